@@ -1,0 +1,10 @@
+//! # spp-baselines
+//!
+//! The reference reset regimes of spp-bench (episodic, periodic-N, FB-RL+GT, agent-decided)
+//! and its task-independent reference agents. Nothing here names a concrete task.
+
+pub mod agents;
+pub mod regimes;
+
+pub use agents::RandomAgent;
+pub use regimes::{build_regime, regime_catalog, RegimeInfo};

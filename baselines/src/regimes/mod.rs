@@ -1,0 +1,96 @@
+//! Reset regimes (the baselines) and the registry that builds them from their names.
+
+mod agent_decides;
+mod episodic;
+mod fb_rl_gt;
+pub mod goals;
+mod periodic;
+pub mod steps;
+
+pub use agent_decides::AgentDecides;
+pub use episodic::Episodic;
+pub use fb_rl_gt::FbRlGt;
+pub use periodic::Periodic;
+
+use spp_benchmark::{RegimeError, ResetRegime, TaskSpec, UnknownName};
+
+use steps::{format_steps, parse_steps};
+
+/// A registered regime family, for `spp-bench list`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RegimeInfo {
+    /// Name or name pattern.
+    pub name: &'static str,
+    /// What it does.
+    pub description: &'static str,
+    /// Its parameters, in words.
+    pub params: &'static str,
+}
+
+/// Every regime family.
+pub fn regime_catalog() -> Vec<RegimeInfo> {
+    vec![
+        RegimeInfo {
+            name: "episodic",
+            description: "reset after every phase; task goals only",
+            params: "none",
+        },
+        RegimeInfo {
+            name: "periodic-N",
+            description: "random goals; reset at the first phase end after N env steps since the last reset",
+            params: "N: steps (10k, 2.5k, 1m, 1500); `periodic` alone takes the task's default",
+        },
+        RegimeInfo {
+            name: "fb-rl-gt",
+            description: "forward/backward goals, periodic resets, GT reset the step the task's irreversibility test fires",
+            params: "optional -N (fb-rl-gt-25k); default: the task's FB interval",
+        },
+        RegimeInfo {
+            name: "agent",
+            description: "random goals; resets only when the agent requests one",
+            params: "none",
+        },
+    ]
+}
+
+/// Concrete names offered in did-you-mean suggestions.
+fn suggestions(spec: &TaskSpec) -> Vec<String> {
+    vec![
+        "episodic".into(),
+        format!("periodic-{}", format_steps(spec.defaults.periodic_reset_steps)),
+        "periodic-1k".into(),
+        "periodic-10k".into(),
+        format!("fb-rl-gt-{}", format_steps(spec.defaults.fb_reset_steps)),
+        "fb-rl-gt".into(),
+        "agent".into(),
+    ]
+}
+
+/// Builds the regime called `name` for a task with `spec`.
+pub fn build_regime(name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetRegime>, RegimeError> {
+    let steps = |rest: &str| {
+        parse_steps(rest).ok_or_else(|| {
+            RegimeError::Config(format!(
+                "regime `{name}`: `{rest}` is not a step count; accepted: a positive integer with an \
+                 optional k or m suffix (periodic-10k, periodic-1500)"
+            ))
+        })
+    };
+    Ok(match name {
+        "episodic" => Box::new(Episodic),
+        "agent" => Box::new(AgentDecides),
+        "periodic" => Box::new(Periodic { interval: spec.defaults.periodic_reset_steps }),
+        "fb-rl-gt" => Box::new(FbRlGt { interval: spec.defaults.fb_reset_steps }),
+        _ => {
+            if let Some(rest) = name.strip_prefix("periodic-") {
+                Box::new(Periodic { interval: steps(rest)? })
+            } else if let Some(rest) = name.strip_prefix("fb-rl-gt-") {
+                Box::new(FbRlGt { interval: steps(rest)? })
+            } else {
+                return Err(RegimeError::Config(
+                    UnknownName::new("regime", name, &suggestions(spec)).to_string(),
+                ));
+            }
+        }
+    })
+}

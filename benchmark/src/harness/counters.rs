@@ -1,0 +1,142 @@
+//! Exact step, reset, phase and success counters, per env and in total.
+
+use serde::{Deserialize, Serialize};
+
+use crate::goal::GoalKind;
+
+/// Why a reset happened.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ResetCause {
+    /// The env's first reset at the start of training (it counts: DESIGN "Counting resets").
+    Initial,
+    /// The regime decided at a phase end (episodic, periodic, a measure firing).
+    Regime,
+    /// The agent requested it at a phase end.
+    Agent,
+    /// The regime ended the phase at once on the task's ground-truth test (FB-RL+GT).
+    GroundTruth,
+    /// The simulation became physically invalid.
+    Fault,
+}
+
+/// Resets by cause.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ResetCounts {
+    /// Initial resets (K per run).
+    pub initial: u64,
+    /// Regime decisions.
+    pub regime: u64,
+    /// Agent requests.
+    pub agent: u64,
+    /// Ground-truth resets.
+    pub ground_truth: u64,
+    /// Fault resets.
+    pub fault: u64,
+}
+
+impl ResetCounts {
+    fn slot(&mut self, cause: ResetCause) -> &mut u64 {
+        match cause {
+            ResetCause::Initial => &mut self.initial,
+            ResetCause::Regime => &mut self.regime,
+            ResetCause::Agent => &mut self.agent,
+            ResetCause::GroundTruth => &mut self.ground_truth,
+            ResetCause::Fault => &mut self.fault,
+        }
+    }
+}
+
+/// A count per goal kind.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PerGoalKind {
+    /// Task goals.
+    pub task: u64,
+    /// Random goals.
+    pub random: u64,
+    /// Backward goals.
+    pub backward: u64,
+}
+
+impl PerGoalKind {
+    /// Adds one to `kind`'s count.
+    pub fn bump(&mut self, kind: GoalKind) {
+        match kind {
+            GoalKind::Task => self.task += 1,
+            GoalKind::Random => self.random += 1,
+            GoalKind::Backward => self.backward += 1,
+        }
+    }
+
+    /// Sum over kinds.
+    pub fn total(&self) -> u64 {
+        self.task + self.random + self.backward
+    }
+
+    fn add(&mut self, o: &PerGoalKind) {
+        self.task += o.task;
+        self.random += o.random;
+        self.backward += o.backward;
+    }
+}
+
+/// The exact counters of one env, or of a whole run (their sum).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Counters {
+    /// Env steps taken.
+    pub env_steps: u64,
+    /// Resets spent, all causes.
+    pub resets: u64,
+    /// Resets by cause.
+    pub resets_by_cause: ResetCounts,
+    /// Phases completed.
+    pub phases: u64,
+    /// Phases completed, by goal kind.
+    pub phases_by_goal_kind: PerGoalKind,
+    /// Successful phases, by goal kind.
+    pub successes: PerGoalKind,
+    /// Failed (blocked or ineffective) actions.
+    pub failed_actions: u64,
+    /// Simulation faults (each also caused a fault reset).
+    pub faults: u64,
+    /// In-place repairs of invalid objects (not resets).
+    pub repairs: u64,
+    /// Env steps spent in a ground-truth irreversible state.
+    pub ground_truth_irreversible_steps: u64,
+}
+
+impl Counters {
+    /// Counts one reset of `cause`.
+    pub fn count_reset(&mut self, cause: ResetCause) {
+        self.resets += 1;
+        *self.resets_by_cause.slot(cause) += 1;
+    }
+
+    /// Adds `other` into `self` (totals over envs).
+    pub fn add(&mut self, other: &Counters) {
+        self.env_steps += other.env_steps;
+        self.resets += other.resets;
+        let (a, b) = (&mut self.resets_by_cause, &other.resets_by_cause);
+        a.initial += b.initial;
+        a.regime += b.regime;
+        a.agent += b.agent;
+        a.ground_truth += b.ground_truth;
+        a.fault += b.fault;
+        self.phases += other.phases;
+        self.phases_by_goal_kind.add(&other.phases_by_goal_kind);
+        self.successes.add(&other.successes);
+        self.failed_actions += other.failed_actions;
+        self.faults += other.faults;
+        self.repairs += other.repairs;
+        self.ground_truth_irreversible_steps += other.ground_truth_irreversible_steps;
+    }
+
+    /// The sum of `parts`.
+    pub fn sum<'a>(parts: impl IntoIterator<Item = &'a Counters>) -> Counters {
+        let mut total = Counters::default();
+        for p in parts {
+            total.add(p);
+        }
+        total
+    }
+}

@@ -1,0 +1,263 @@
+//! One training env: its task, regime instance, named RNG streams, counters and phase state.
+
+use rand::RngCore;
+use serde::{Deserialize, Serialize};
+
+use crate::goal::GoalKind;
+use crate::harness::counters::{Counters, ResetCause};
+use crate::harness::HarnessError;
+use crate::measure_state::MeasureState;
+use crate::observation::Observation;
+use crate::regime::{GoalContext, PhaseDecision, PhaseSummary, ResetRegime, StepVerdict, StepView};
+use crate::results::{PhaseEnd, PhaseRecord};
+use crate::rng::{stream, StreamRng};
+use crate::space::Action;
+use crate::task::Task;
+
+/// The state of the phase in progress.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PhaseState {
+    /// The env's phase index.
+    pub index: u64,
+    /// Goal kind.
+    pub goal_kind: GoalKind,
+    /// Steps taken in the phase.
+    pub length: u32,
+    /// Sum of rewards.
+    pub return_: f64,
+    /// Steps spent in a ground-truth irreversible state.
+    pub ground_truth_steps: u32,
+    /// Env steps since the last reset.
+    pub steps_since_reset: u64,
+    /// Phases since the last reset (this one excluded).
+    pub phases_since_reset: u64,
+}
+
+/// The RNG streams of one env (checkpointed with it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EnvStreams {
+    /// Seeds of `Task::reset`.
+    pub reset: StreamRng,
+    /// Goal sampling.
+    pub goal: StreamRng,
+    /// The regime's goal-kind choices.
+    pub regime: StreamRng,
+}
+
+impl EnvStreams {
+    /// The streams of env `index` under run seed `seed`.
+    pub fn new(seed: u64, index: usize) -> Self {
+        let i = index as u64;
+        Self { reset: stream(seed, "reset", i), goal: stream(seed, "goal", i), regime: stream(seed, "regime", i) }
+    }
+}
+
+/// A phase that ended at this lockstep, waiting for the agent's reset request and the decision.
+#[derive(Clone, Debug)]
+pub(crate) struct PendingEnd {
+    pub end: PhaseEnd,
+    pub success: bool,
+    pub ground_truth: bool,
+}
+
+/// What one step of one env produced.
+#[derive(Clone, Debug)]
+pub(crate) struct StepResult {
+    pub reward: f32,
+    pub success: bool,
+    pub terminated: bool,
+    pub truncated: bool,
+    pub failed_action: bool,
+}
+
+/// What resolving a phase end produced.
+pub(crate) struct PhaseOutcome {
+    pub record: PhaseRecord,
+    pub final_observation: Observation,
+}
+
+/// One training env.
+pub(crate) struct EnvSlot {
+    pub index: usize,
+    pub task: Box<dyn Task>,
+    pub regime: Box<dyn ResetRegime>,
+    pub streams: EnvStreams,
+    pub counters: Counters,
+    pub phase: PhaseState,
+    pub measure: MeasureState,
+    pub pending: Option<PendingEnd>,
+}
+
+impl EnvSlot {
+    /// A new env, not yet reset.
+    pub fn new(index: usize, seed: u64, task: Box<dyn Task>, regime: Box<dyn ResetRegime>) -> Self {
+        Self {
+            index,
+            task,
+            regime,
+            streams: EnvStreams::new(seed, index),
+            counters: Counters::default(),
+            phase: PhaseState {
+                index: 0,
+                goal_kind: GoalKind::Task,
+                length: 0,
+                return_: 0.0,
+                ground_truth_steps: 0,
+                steps_since_reset: 0,
+                phases_since_reset: 0,
+            },
+            measure: MeasureState::default(),
+            pending: None,
+        }
+    }
+
+    /// The env's initial reset (counted) and first task goal.
+    pub fn start(&mut self, obs: &mut Observation) -> Result<(), HarnessError> {
+        self.reset(ResetCause::Initial)?;
+        self.begin_phase(GoalKind::Task)?;
+        self.task.observe(obs);
+        Ok(())
+    }
+
+    fn reset(&mut self, cause: ResetCause) -> Result<(), HarnessError> {
+        let seed = self.streams.reset.next_u64();
+        self.task.reset(seed).map_err(|e| HarnessError::task(self.index, e))?;
+        self.counters.count_reset(cause);
+        self.phase.steps_since_reset = 0;
+        self.phase.phases_since_reset = 0;
+        self.regime.on_reset();
+        Ok(())
+    }
+
+    fn begin_phase(&mut self, kind: GoalKind) -> Result<(), HarnessError> {
+        let goal = self.task.sample_goal(kind, &mut self.streams.goal);
+        self.task.set_goal(&goal).map_err(|e| HarnessError::task(self.index, e))?;
+        self.phase.goal_kind = kind;
+        self.phase.length = 0;
+        self.phase.return_ = 0.0;
+        self.phase.ground_truth_steps = 0;
+        Ok(())
+    }
+
+    /// Applies one validated action and checks every phase-end condition.
+    pub fn step(
+        &mut self,
+        action: &Action,
+        obs: &mut Observation,
+        phase_len: u32,
+    ) -> Result<StepResult, HarnessError> {
+        let out = self.task.step(action).map_err(|e| HarnessError::task(self.index, e))?;
+        self.counters.env_steps += 1;
+        self.counters.failed_actions += u64::from(out.failed_action);
+        self.counters.repairs += u64::from(out.repairs);
+        self.phase.length += 1;
+        self.phase.return_ += f64::from(out.reward);
+        self.phase.steps_since_reset += 1;
+        self.task.measure_state(&mut self.measure);
+        let ground_truth = self.task.ground_truth_irreversible();
+        if ground_truth {
+            self.counters.ground_truth_irreversible_steps += 1;
+            self.phase.ground_truth_steps += 1;
+        }
+        let verdict = self.regime.on_step(&StepView {
+            measure: &self.measure,
+            ground_truth_irreversible: ground_truth,
+            success: out.success,
+            steps_since_reset: self.phase.steps_since_reset,
+        });
+        let terminated = out.fault.is_none() && (out.success || out.terminated);
+        let end = if out.fault.is_some() {
+            self.counters.faults += 1;
+            Some(PhaseEnd::Fault)
+        } else if terminated {
+            Some(PhaseEnd::Terminated)
+        } else if verdict == StepVerdict::ResetNow {
+            Some(PhaseEnd::GroundTruth)
+        } else if self.phase.length >= phase_len {
+            Some(PhaseEnd::Budget)
+        } else {
+            None
+        };
+        self.task.observe(obs);
+        let success = out.success && out.fault.is_none();
+        if let Some(end) = end {
+            self.pending = Some(PendingEnd { end, success, ground_truth });
+        }
+        Ok(StepResult {
+            reward: out.reward,
+            success,
+            terminated,
+            truncated: end.is_some() && !terminated,
+            failed_action: out.failed_action,
+        })
+    }
+
+    /// Resolves a pending phase end: regime decision, optional reset, next goal, new observation.
+    pub fn finish_phase(
+        &mut self,
+        agent_requested_reset: bool,
+        obs: &mut Observation,
+    ) -> Result<Option<PhaseOutcome>, HarnessError> {
+        let Some(pending) = self.pending.take() else { return Ok(None) };
+        let kind = self.phase.goal_kind;
+        let decision = self.regime.on_phase_end(&PhaseSummary {
+            goal_kind: kind,
+            success: pending.success,
+            length: self.phase.length,
+            steps_since_reset: self.phase.steps_since_reset,
+            ground_truth_irreversible: pending.ground_truth,
+            agent_requested_reset,
+        });
+        let cause = match pending.end {
+            PhaseEnd::Fault => Some(ResetCause::Fault),
+            PhaseEnd::GroundTruth => Some(ResetCause::GroundTruth),
+            _ if decision == PhaseDecision::Reset => Some(ResetCause::Regime),
+            _ if agent_requested_reset => Some(ResetCause::Agent),
+            _ => None,
+        };
+        self.counters.phases += 1;
+        self.counters.phases_by_goal_kind.bump(kind);
+        if pending.success {
+            self.counters.successes.bump(kind);
+        }
+        let mut record = PhaseRecord {
+            env: self.index,
+            phase: self.phase.index,
+            total_steps: 0,
+            total_resets: 0,
+            env_steps: self.counters.env_steps,
+            env_resets: 0,
+            goal_kind: kind,
+            length: self.phase.length,
+            return_: self.phase.return_,
+            success: pending.success,
+            end: pending.end,
+            ground_truth_irreversible: pending.ground_truth,
+            ground_truth_steps: self.phase.ground_truth_steps,
+            agent_requested_reset,
+            reset: cause,
+            measures: self.regime.last_values(),
+        };
+        let final_observation = std::mem::take(obs);
+        self.phase.index += 1;
+        let next_kind = match cause {
+            Some(cause) => {
+                self.reset(cause)?;
+                GoalKind::Task
+            }
+            None => {
+                self.phase.phases_since_reset += 1;
+                let context = GoalContext {
+                    previous_kind: kind,
+                    task_goal_satisfied: self.task.task_goal_satisfied(),
+                    phases_since_reset: self.phase.phases_since_reset,
+                };
+                self.regime.goal_kind(&context, &mut self.streams.regime)
+            }
+        };
+        self.begin_phase(next_kind)?;
+        record.env_resets = self.counters.resets;
+        self.task.observe(obs);
+        Ok(Some(PhaseOutcome { record, final_observation }))
+    }
+}

@@ -1,0 +1,218 @@
+//! Checkpoint evaluation: the frozen agent on a split's seeded tasks, episodic, task goals only.
+//!
+//! Task `i` of a split is reset with [`eval_task_seed`]`(task id, split, i)`; its task goal is
+//! drawn from the stream `"goal"` of that seed and the agent's actions from its stream
+//! `"agent"`. Evaluation resets are never counted and the agent never learns here.
+
+use std::collections::BTreeMap;
+
+use crate::agent::{ActInput, ActMode, Agent};
+use crate::goal::GoalKind;
+use crate::harness::events::HarnessEvents;
+use crate::harness::workers::Workers;
+use crate::harness::HarnessError;
+use crate::observation::Observation;
+use crate::rng::{eval_task_seed, stream, StreamRng};
+use crate::stats::wilson_interval;
+use crate::task::{Task, TaskId};
+
+/// How to evaluate one split.
+#[derive(Clone, Debug)]
+pub struct EvalSpec {
+    /// The task's versioned ID (part of every task seed).
+    pub task: TaskId,
+    /// Split name (part of every task seed).
+    pub split: String,
+    /// Number of seeded tasks.
+    pub episodes: u32,
+    /// Step budget of an episode.
+    pub episode_len: u32,
+    /// Greedy actions instead of sampled ones.
+    pub greedy: bool,
+}
+
+/// The result of one evaluation episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeResult {
+    /// Task index in the split.
+    pub index: u32,
+    /// The task goal was achieved.
+    pub success: bool,
+    /// Sum of rewards.
+    pub return_: f64,
+    /// Steps taken.
+    pub length: u32,
+    /// Task metrics at the episode end.
+    pub metrics: BTreeMap<String, f64>,
+}
+
+/// Aggregates of one evaluated split.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EvalSummary {
+    /// Episodes, in task order.
+    pub episodes: Vec<EpisodeResult>,
+    /// Successful episodes.
+    pub successes: u32,
+    /// Success rate.
+    pub success_rate: f64,
+    /// 95 % Wilson interval.
+    pub success_ci95: (f64, f64),
+    /// Mean return.
+    pub mean_return: f64,
+    /// Mean length.
+    pub mean_length: f64,
+    /// Mean of each task metric.
+    pub metrics: BTreeMap<String, f64>,
+}
+
+impl EvalSummary {
+    fn from_episodes(episodes: Vec<EpisodeResult>) -> Self {
+        let n = episodes.len().max(1) as f64;
+        let successes = episodes.iter().filter(|e| e.success).count() as u32;
+        let mut metrics = BTreeMap::new();
+        for e in &episodes {
+            for (k, v) in &e.metrics {
+                *metrics.entry(k.clone()).or_insert(0.0) += v / n;
+            }
+        }
+        Self {
+            successes,
+            success_rate: f64::from(successes) / n,
+            success_ci95: wilson_interval(u64::from(successes), episodes.len() as u64),
+            mean_return: episodes.iter().map(|e| e.return_).sum::<f64>() / n,
+            mean_length: episodes.iter().map(|e| f64::from(e.length)).sum::<f64>() / n,
+            metrics,
+            episodes,
+        }
+    }
+
+    /// Per-episode success as a string of `1`/`0` in task order.
+    pub fn success_string(&self) -> String {
+        self.episodes.iter().map(|e| if e.success { '1' } else { '0' }).collect()
+    }
+}
+
+struct Running {
+    index: u32,
+    return_: f64,
+    length: u32,
+    first: bool,
+    done: bool,
+    success: bool,
+}
+
+/// Evaluates `agent` on `spec`, running up to `pool.len()` tasks in lockstep at a time.
+///
+/// The pool's instances must have been built for the split in evaluation mode. Episodes run
+/// in chunks of the pool size; results are merged in task order.
+pub fn evaluate(
+    pool: &mut [Box<dyn Task>],
+    agent: &mut dyn Agent,
+    spec: &EvalSpec,
+    workers: &Workers,
+    events: &mut dyn HarnessEvents,
+) -> Result<EvalSummary, HarnessError> {
+    assert!(!pool.is_empty(), "evaluation needs at least one task instance");
+    let privileged_agent = agent.uses_privileged_state();
+    let action_space = pool[0].spec().action_space.clone();
+    let mut results = Vec::with_capacity(spec.episodes as usize);
+    events.eval_started(&spec.split, spec.episodes);
+    let mut start = 0u32;
+    while start < spec.episodes {
+        let n = (spec.episodes - start).min(pool.len() as u32) as usize;
+        let tasks = &mut pool[..n];
+        let mut obs: Vec<Observation> = vec![Observation::default(); n];
+        let mut rngs: Vec<StreamRng> = Vec::with_capacity(n);
+        let mut running: Vec<Running> = Vec::with_capacity(n);
+        let seeds: Vec<u64> =
+            (0..n).map(|j| eval_task_seed(&spec.task, &spec.split, u64::from(start) + j as u64)).collect();
+        let started = workers.map3(tasks, &mut obs, &seeds, |_, task, o, &seed| {
+            task.reset(seed)?;
+            let goal = task.sample_goal(GoalKind::Task, &mut stream(seed, "goal", 0));
+            task.set_goal(&goal)?;
+            task.observe(o);
+            Ok::<(), crate::task::TaskError>(())
+        });
+        for (j, r) in started.into_iter().enumerate() {
+            r.map_err(|e| HarnessError::task(j, e))?;
+            rngs.push(stream(seeds[j], "agent", 0));
+            running.push(Running {
+                index: start + j as u32,
+                return_: 0.0,
+                length: 0,
+                first: true,
+                done: false,
+                success: false,
+            });
+        }
+        let mut active: Vec<usize> = (0..n).collect();
+        while !active.is_empty() {
+            let act_obs: Vec<Observation> = active.iter().map(|&j| std::mem::take(&mut obs[j])).collect();
+            let mut act_rngs: Vec<StreamRng> = active.iter().map(|&j| rngs[j].clone()).collect();
+            let phase_start: Vec<bool> = active.iter().map(|&j| running[j].first).collect();
+            let privileged: Vec<Vec<f32>> = if privileged_agent {
+                active.iter().map(|&j| tasks[j].privileged_state()).collect()
+            } else {
+                Vec::new()
+            };
+            let actions = agent
+                .act(ActInput {
+                    observations: &act_obs,
+                    envs: &active,
+                    phase_start: &phase_start,
+                    rngs: &mut act_rngs,
+                    privileged: &privileged,
+                    mode: ActMode::Eval { greedy: spec.greedy },
+                })
+                .map_err(HarnessError::Agent)?;
+            if actions.len() != active.len() {
+                return Err(HarnessError::ActionCount { got: actions.len(), expected: active.len() });
+            }
+            for (k, (&j, o)) in active.iter().zip(act_obs).enumerate() {
+                obs[j] = o;
+                rngs[j] = act_rngs[k].clone();
+                running[j].first = false;
+            }
+            let mut per_slot: Vec<Option<crate::space::Action>> = vec![None; n];
+            for (&j, a) in active.iter().zip(actions) {
+                action_space.validate(&a).map_err(|error| HarnessError::invalid_action(j, error, &action_space))?;
+                per_slot[j] = Some(a);
+            }
+            let outcomes = workers.map3(tasks, &mut obs, &per_slot, |_, task, o, a| match a {
+                None => Ok(None),
+                Some(a) => {
+                    let out = task.step(a)?;
+                    task.observe(o);
+                    Ok(Some(out))
+                }
+            });
+            for (j, out) in outcomes.into_iter().enumerate() {
+                let Some(out) = out.map_err(|e| HarnessError::task(j, e))? else { continue };
+                let r = &mut running[j];
+                r.return_ += f64::from(out.reward);
+                r.length += 1;
+                if out.fault.is_some() {
+                    r.done = true;
+                } else if out.success || out.terminated {
+                    r.done = true;
+                    r.success = out.success;
+                } else if r.length >= spec.episode_len {
+                    r.done = true;
+                }
+            }
+            active.retain(|&j| !running[j].done);
+        }
+        for (j, r) in running.into_iter().enumerate() {
+            results.push(EpisodeResult {
+                index: r.index,
+                success: r.success,
+                return_: r.return_,
+                length: r.length,
+                metrics: tasks[j].episode_metrics(),
+            });
+        }
+        start += n as u32;
+        events.eval_progress(start);
+    }
+    Ok(EvalSummary::from_episodes(results))
+}

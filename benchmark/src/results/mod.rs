@@ -1,0 +1,12 @@
+//! Result records and the run folder they live in.
+
+pub mod atomic;
+pub mod records;
+pub mod run_dir;
+
+pub use atomic::write_atomic;
+pub use records::*;
+pub use run_dir::{
+    names, read_json, read_jsonl, read_run, write_json_atomic, MemoryOutput, ResultsError, RunDir,
+    RunOutput,
+};

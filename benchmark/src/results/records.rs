@@ -1,0 +1,195 @@
+//! Versioned result records: `run.json`, the lines of `train.jsonl` and `eval.jsonl`.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::goal::GoalKind;
+use crate::harness::counters::{Counters, ResetCause};
+use crate::observation::ObsMode;
+use crate::regime::MeasureValue;
+use crate::task::TaskId;
+
+/// Version of the record format; a reader refuses records of another version.
+pub const RESULTS_SCHEMA_VERSION: u32 = 1;
+
+/// Why a phase ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PhaseEnd {
+    /// Success or a hard End (Gymnasium's `terminated`).
+    Terminated,
+    /// The phase budget ran out (`truncated`).
+    Budget,
+    /// The regime ended it at once on the ground-truth test.
+    GroundTruth,
+    /// A simulation fault.
+    Fault,
+}
+
+/// One line of `train.jsonl`: a phase that ended, with the decision that followed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PhaseRecord {
+    /// Env slot.
+    pub env: usize,
+    /// The env's phase index (0-based).
+    pub phase: u64,
+    /// Env steps over all envs when the phase ended (lockstep count times K).
+    pub total_steps: u64,
+    /// Resets over all envs after this decision (envs are resolved in index order).
+    pub total_resets: u64,
+    /// This env's steps so far.
+    pub env_steps: u64,
+    /// This env's resets after this decision.
+    pub env_resets: u64,
+    /// Goal kind of the phase.
+    pub goal_kind: GoalKind,
+    /// Steps in the phase.
+    pub length: u32,
+    /// Sum of rewards in the phase.
+    #[serde(rename = "return")]
+    pub return_: f64,
+    /// The goal was achieved.
+    pub success: bool,
+    /// Why the phase ended.
+    pub end: PhaseEnd,
+    /// The ground-truth test at the phase end (logged for every regime).
+    pub ground_truth_irreversible: bool,
+    /// Steps of the phase spent in a ground-truth irreversible state.
+    pub ground_truth_steps: u32,
+    /// The agent asked for a reset.
+    pub agent_requested_reset: bool,
+    /// The reset that followed, if any.
+    pub reset: Option<ResetCause>,
+    /// Measure values the regime computed at this phase end.
+    pub measures: Vec<MeasureValue>,
+}
+
+/// One line of `eval.jsonl`: one split evaluated at one checkpoint.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvalRecord {
+    /// Checkpoint index (0 = before training, or the only one of an eval-only run).
+    pub checkpoint: u64,
+    /// Training env steps at the checkpoint.
+    pub total_steps: u64,
+    /// Training resets at the checkpoint.
+    pub total_resets: u64,
+    /// Split name.
+    pub split: String,
+    /// Evaluation episodes.
+    pub episodes: u32,
+    /// Successful episodes.
+    pub successes: u32,
+    /// `successes / episodes`.
+    pub success_rate: f64,
+    /// 95 % Wilson interval of the success rate.
+    pub success_ci95: (f64, f64),
+    /// Mean episode return.
+    pub mean_return: f64,
+    /// Mean episode length.
+    pub mean_length: f64,
+    /// Means of task metrics (SPL...).
+    pub metrics: BTreeMap<String, f64>,
+    /// Per-episode success, in task order (`1`/`0`), for bootstrap statistics.
+    pub episode_success: String,
+}
+
+/// Name and parameters of the agent or regime of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ComponentRecord {
+    /// Stable name.
+    pub name: String,
+    /// Parameters.
+    pub params: serde_json::Value,
+}
+
+/// Where a number came from (DESIGN "Provenance").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// spp-bench crate version.
+    pub crate_version: String,
+    /// Git commit the binary was built from (`unknown` outside a checkout).
+    pub git_commit: String,
+    /// Task ID with version.
+    pub task: TaskId,
+    /// Simulator stack facts from the task (physics engine version, render adapter, driver).
+    pub simulator: BTreeMap<String, String>,
+    /// Operating system and architecture.
+    pub platform: String,
+}
+
+/// Lifecycle of a run folder.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RunStatus {
+    /// Started, not finished (or stopped: resume it).
+    Running,
+    /// Finished.
+    Complete,
+}
+
+/// What `run` was asked to do: enough to resume it exactly.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSettings {
+    /// Task ID with version.
+    pub task: TaskId,
+    /// The split training draws from.
+    pub train_split: String,
+    /// Splits evaluated at each checkpoint.
+    pub eval_splits: Vec<String>,
+    /// Task options.
+    pub options: BTreeMap<String, String>,
+    /// Observation mode.
+    pub obs_mode: ObsMode,
+    /// Agent registry name (or checkpoint path) as given.
+    pub agent: String,
+    /// Agent config file, if any.
+    pub agent_config: Option<String>,
+    /// Regime registry name.
+    pub regime: String,
+    /// Run seed.
+    pub seed: u64,
+    /// Training envs K.
+    pub num_envs: usize,
+    /// Training env steps (0: evaluation only).
+    pub train_steps: u64,
+    /// Checkpoint interval in env steps.
+    pub eval_every: u64,
+    /// Episodes per split (`None`: the split's own number).
+    pub eval_episodes: Option<u32>,
+    /// Greedy evaluation actions.
+    pub greedy: bool,
+}
+
+/// `run.json`: settings, provenance and the final counters of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// [`RESULTS_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// The run folder's name.
+    pub run_id: String,
+    /// Running or complete.
+    pub status: RunStatus,
+    /// The protocol track (`lite`, `official` or `custom`) and observation mode.
+    pub track: String,
+    /// What was asked.
+    pub settings: RunSettings,
+    /// The agent's name and parameters.
+    pub agent: ComponentRecord,
+    /// The agent reads privileged state (scripted oracles): marked in every table.
+    pub privileged_agent: bool,
+    /// The regime's name and parameters.
+    pub regime: ComponentRecord,
+    /// Provenance.
+    pub provenance: Provenance,
+    /// Worker threads of the last session (results do not depend on it).
+    pub threads: usize,
+    /// Command lines that produced this folder (one per session, resumes included).
+    pub command_lines: Vec<Vec<String>>,
+    /// Final (or, while running, last checkpoint's) counters over all envs.
+    pub counters: Counters,
+    /// Seconds since the Unix epoch when the run started.
+    pub started_at: u64,
+    /// Seconds since the Unix epoch when it finished.
+    pub finished_at: Option<u64>,
+}

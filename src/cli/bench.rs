@@ -1,0 +1,93 @@
+//! `spp-bench bench`: speed measurements (never asserted in tests).
+
+use std::time::Instant;
+
+use anyhow::Result;
+use clap::{Args, ValueEnum};
+use spp_baselines::RandomAgent;
+use spp_benchmark::harness::{TrainConfig, Trainer};
+use spp_benchmark::results::MemoryOutput;
+use spp_benchmark::ObsMode;
+
+use crate::registry::Registry;
+
+/// What to measure.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum BenchTarget {
+    /// Harness overhead: the phase loop on the line world with a random agent.
+    Harness,
+}
+
+/// Arguments of `spp-bench bench`.
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// What to measure.
+    #[arg(value_enum, default_value = "harness")]
+    target: BenchTarget,
+    /// Envs K.
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    envs: u64,
+    /// Env steps per measurement.
+    #[arg(long, default_value_t = 4_000_000, value_parser = clap::value_parser!(u64).range(1..))]
+    steps: u64,
+    /// Worker threads (comma-separated list to compare).
+    #[arg(long, value_delimiter = ',', default_value = "1")]
+    threads: Vec<usize>,
+    /// Regime.
+    #[arg(long, default_value = "periodic-10k")]
+    regime: String,
+    /// Repetitions (the best is reported with the median).
+    #[arg(long, default_value_t = 3)]
+    repeat: u32,
+}
+
+/// Runs the benchmark and prints steps per second.
+pub fn bench(args: BenchArgs) -> Result<()> {
+    match args.target {
+        BenchTarget::Harness => harness(&args),
+    }
+}
+
+fn harness(args: &BenchArgs) -> Result<()> {
+    let registry = Registry::load()?;
+    let factory = registry.task("line")?;
+    println!(
+        "harness overhead: line world, random agent, regime {}, K = {}, {} env steps, phase records counted not kept",
+        args.regime, args.envs, args.steps
+    );
+    for &threads in &args.threads {
+        let mut rates = Vec::new();
+        for rep in 0..args.repeat {
+            let config = TrainConfig {
+                seed: u64::from(rep),
+                num_envs: args.envs as usize,
+                train_steps: args.steps,
+                eval_every: args.steps,
+                eval_splits: Vec::new(),
+                eval_episodes: None,
+                eval_batch: 1,
+                greedy: false,
+                obs_mode: ObsMode::State,
+                options: Default::default(),
+                interrupt_at_step: None,
+            };
+            let mut trainer = Trainer::new(factory, config, threads, &|spec| registry.regime(&args.regime, spec))?;
+            let mut agent = RandomAgent::new(trainer.spec().action_space.clone());
+            let mut out = MemoryOutput::default();
+            let t = Instant::now();
+            let summary = trainer.run(&mut agent, &mut out, &mut ())?;
+            let secs = t.elapsed().as_secs_f64();
+            rates.push(summary.totals.env_steps as f64 / secs);
+        }
+        rates.sort_by(f64::total_cmp);
+        let median = rates[rates.len() / 2];
+        let best = rates[rates.len() - 1];
+        println!(
+            "threads {threads}: median {:.0} env steps/s ({:.0} ns/step), best {:.0} env steps/s",
+            median,
+            1e9 / median,
+            best
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,105 @@
+//! Command-line parsing and dispatch.
+
+mod bench;
+mod list;
+mod run;
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::{Args, Parser, Subcommand};
+
+/// spp-bench: a benchmark for reset-minimizing reinforcement learning.
+#[derive(Parser, Debug)]
+#[command(name = "spp-bench", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// List tasks, splits, regimes and agents with their parameters.
+    List,
+    /// Train under a reset regime and evaluate on splits (or only evaluate).
+    Run(RunArgs),
+    /// Measure speed (harness overhead).
+    Bench(bench::BenchArgs),
+}
+
+/// Arguments of `spp-bench run`.
+#[derive(Args, Debug, Clone)]
+pub struct RunArgs {
+    /// Splits to evaluate (repeat or comma-separate); a split unique to one task selects it.
+    #[arg(long, value_delimiter = ',', required_unless_present = "resume")]
+    pub split: Vec<String>,
+    /// Task name (needed when a split name is shared by several tasks).
+    #[arg(long)]
+    pub task: Option<String>,
+    /// Agent name.
+    #[arg(long, default_value = "random")]
+    pub agent: String,
+    /// Reset regime (episodic, periodic-10k, fb-rl-gt, agent, ...).
+    #[arg(long, default_value = "episodic")]
+    pub regime: String,
+    /// Training env steps; 0 evaluates only (default: 0 for agents that do not learn, else the
+    /// task's lite protocol).
+    #[arg(long)]
+    pub train_steps: Option<u64>,
+    /// Checkpoint and evaluation interval in env steps (default: the task's lite protocol).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub eval_every: Option<u64>,
+    /// Evaluation episodes per split (default: the split's own number, 200 for the paper's tasks).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub episodes: Option<u32>,
+    /// Training envs K (default: the task's protocol value).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    pub envs: Option<u64>,
+    /// Worker threads (results are bit-identical for any number).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=512))]
+    pub threads: Option<u64>,
+    /// Run seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Observation mode.
+    #[arg(long, default_value = "state", value_parser = ["state", "rgb"])]
+    pub obs_mode: String,
+    /// Task option `name=value` (repeatable), validated by the task.
+    #[arg(long = "option", value_name = "NAME=VALUE", value_parser = parse_key_value)]
+    pub options: Vec<(String, String)>,
+    /// Take the most likely action in evaluation instead of sampling.
+    #[arg(long)]
+    pub greedy: bool,
+    /// Folder the run folder is created in.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Name of the run folder (default: task, split, agent, regime, seed and time).
+    #[arg(long)]
+    pub run_id: Option<String>,
+    /// Continue a stopped run from its last checkpoint.
+    #[arg(long, conflicts_with_all = ["split", "task", "train_steps", "eval_every", "episodes", "envs", "options", "run_id"])]
+    pub resume: Option<PathBuf>,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Stop abruptly at this many env steps (to test resuming).
+    #[arg(long, hide = true)]
+    pub interrupt_at_step: Option<u64>,
+}
+
+fn parse_key_value(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.is_empty() => Ok((k.to_string(), v.to_string())),
+        _ => Err(format!("`{s}` is not NAME=VALUE")),
+    }
+}
+
+/// Parses the command line and runs the command.
+pub fn main() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::List => list::list(),
+        Command::Run(args) => run::run(args),
+        Command::Bench(args) => bench::bench(args),
+    }
+}

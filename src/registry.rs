@@ -1,0 +1,148 @@
+//! The registry: tasks, splits, regimes and agents by their stable names.
+
+use anyhow::{bail, Context, Result};
+use spp_baselines::{build_regime, RandomAgent};
+use spp_benchmark::{Agent, RegimeError, ResetRegime, TaskFactory, TaskSpec, UnknownName};
+
+/// A registered agent, for `spp-bench list`.
+pub struct AgentInfo {
+    /// Registry name.
+    pub name: &'static str,
+    /// What it is.
+    pub description: &'static str,
+}
+
+/// Every agent name `--agent` accepts.
+pub const AGENTS: [AgentInfo; 2] = [
+    AgentInfo { name: "random", description: "uniform random actions (the default); learns nothing" },
+    AgentInfo {
+        name: "oracle",
+        description: "the task's scripted oracle; reads privileged state (marked in results)",
+    },
+];
+
+/// Names to tasks, splits, regimes and agents.
+pub struct Registry {
+    tasks: Vec<Box<dyn TaskFactory>>,
+}
+
+impl Registry {
+    /// Loads every task and its split files.
+    pub fn load() -> Result<Self> {
+        let tasks = spp_tasks::task_factories().context("loading the task registry")?;
+        Ok(Self { tasks })
+    }
+
+    /// Every task factory, in a stable order.
+    pub fn tasks(&self) -> &[Box<dyn TaskFactory>] {
+        &self.tasks
+    }
+
+    /// The task called `name` (`line` or `line-v1`).
+    pub fn task(&self, name: &str) -> Result<&dyn TaskFactory, UnknownName> {
+        self.tasks
+            .iter()
+            .find(|t| t.id().name == name || t.id().to_string() == name)
+            .map(|t| t.as_ref())
+            .ok_or_else(|| {
+                let names: Vec<String> = self.tasks.iter().map(|t| t.id().name.clone()).collect();
+                UnknownName::new("task", name, &names)
+            })
+    }
+
+    /// Resolves `--split` names (and an optional `--task`) to one task. A split name unique to
+    /// one task selects it; a name several tasks share needs `--task`.
+    pub fn resolve(&self, task: Option<&str>, splits: &[String]) -> Result<&dyn TaskFactory> {
+        if let Some(name) = task {
+            let factory = self.task(name)?;
+            for s in splits {
+                factory.split(s)?;
+            }
+            return Ok(factory);
+        }
+        let mut chosen: Option<&dyn TaskFactory> = None;
+        for s in splits {
+            let owners: Vec<&dyn TaskFactory> = self
+                .tasks
+                .iter()
+                .filter(|t| t.splits().iter().any(|sp| &sp.name == s))
+                .map(|t| t.as_ref())
+                .collect();
+            let factory = match owners.as_slice() {
+                [] => {
+                    let mut all: Vec<String> =
+                        self.tasks.iter().flat_map(|t| t.splits().iter().map(|sp| sp.name.clone())).collect();
+                    all.sort();
+                    all.dedup();
+                    return Err(UnknownName::new("split", s, &all).into());
+                }
+                [one] => *one,
+                many => {
+                    let names: Vec<String> = many.iter().map(|t| t.id().name.clone()).collect();
+                    bail!(
+                        "split `{s}` belongs to several tasks ({}); choose one with --task",
+                        names.join(", ")
+                    );
+                }
+            };
+            if let Some(c) = chosen {
+                if c.id() != factory.id() {
+                    bail!("splits {splits:?} belong to different tasks; evaluate one task per run");
+                }
+            }
+            chosen = Some(factory);
+        }
+        chosen.context("give at least one --split")
+    }
+
+    /// Builds the agent called `name` for `factory`'s task with `spec`.
+    pub fn agent(&self, name: &str, factory: &dyn TaskFactory, spec: &TaskSpec) -> Result<Box<dyn Agent>> {
+        match name {
+            "random" => Ok(Box::new(RandomAgent::new(spec.action_space.clone()))),
+            "oracle" => factory
+                .oracle(spec)
+                .with_context(|| format!("task `{}` has no scripted oracle", factory.id())),
+            other => {
+                let names: Vec<&str> = AGENTS.iter().map(|a| a.name).collect();
+                Err(UnknownName::new("agent", other, &names).into())
+            }
+        }
+    }
+
+    /// Builds the regime called `name` for a task with `spec`.
+    pub fn regime(&self, name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetRegime>, RegimeError> {
+        build_regime(name, spec)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unknown_split_suggests_the_closest() {
+        let r = Registry::load().unwrap();
+        let err = r.resolve(None, &["fra".into()]).err().unwrap().to_string();
+        assert!(err.contains("unknown split `fra`") && err.contains("did you mean `far`?"), "{err}");
+    }
+
+    #[test]
+    fn unknown_task_and_agent_list_the_accepted_names() {
+        let r = Registry::load().unwrap();
+        let err = r.task("lin").err().unwrap().to_string();
+        assert!(err.contains("did you mean `line`?") && err.contains("accepted: line"), "{err}");
+        let f = r.task("line-v1").unwrap();
+        let spec = spp_benchmark::TaskSpec::clone(
+            f.make(&spp_benchmark::TaskRequest {
+                split: f.train_split(),
+                mode: spp_benchmark::TaskMode::Train,
+                obs_mode: spp_benchmark::ObsMode::State,
+                options: &Default::default(),
+            })
+            .unwrap()
+            .spec(),
+        );
+        let err = r.agent("randon", f, &spec).err().unwrap().to_string();
+        assert!(err.contains("did you mean `random`?") && err.contains("oracle"), "{err}");
+    }
+}

@@ -1,0 +1,50 @@
+//! The summary table printed at the end of `run`.
+
+use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
+use spp_benchmark::harness::Counters;
+use spp_benchmark::results::EvalRecord;
+
+/// The evaluation records and final counters as a table.
+pub fn summary_table(evals: &[EvalRecord], totals: &Counters) -> String {
+    let mut t = Table::new();
+    t.load_preset(UTF8_FULL_CONDENSED).set_header(vec![
+        "checkpoint",
+        "env steps",
+        "resets",
+        "split",
+        "success [95% CI]",
+        "return",
+        "length",
+    ]);
+    for e in evals {
+        t.add_row(vec![
+            e.checkpoint.to_string(),
+            e.total_steps.to_string(),
+            e.total_resets.to_string(),
+            e.split.clone(),
+            format!(
+                "{:.3} [{:.3}, {:.3}] ({}/{})",
+                e.success_rate, e.success_ci95.0, e.success_ci95.1, e.successes, e.episodes
+            ),
+            format!("{:.2}", e.mean_return),
+            format!("{:.1}", e.mean_length),
+        ]);
+    }
+    format!(
+        "{t}\ntraining: {} env steps, {} resets ({} initial, {} regime, {} agent, {} ground-truth, {} fault), \
+         {} phases, {} successes (task {}, random {}, backward {}), {} repairs",
+        totals.env_steps,
+        totals.resets,
+        totals.resets_by_cause.initial,
+        totals.resets_by_cause.regime,
+        totals.resets_by_cause.agent,
+        totals.resets_by_cause.ground_truth,
+        totals.resets_by_cause.fault,
+        totals.phases,
+        totals.successes.total(),
+        totals.successes.task,
+        totals.successes.random,
+        totals.successes.backward,
+        totals.repairs,
+    )
+}
