@@ -130,3 +130,34 @@ pub trait Agent: Send {
         Ok(())
     }
 }
+
+/// A boxed agent is an agent (so wrappers and registries can hold `Box<dyn Agent>`).
+impl<A: Agent + ?Sized> Agent for Box<A> {
+    fn name(&self) -> String {
+        (**self).name()
+    }
+    fn act(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
+        (**self).act(input)
+    }
+    fn observe(&mut self, transitions: &[Transition]) -> Result<(), AgentError> {
+        (**self).observe(transitions)
+    }
+    fn wants_reset(&mut self, env: usize) -> bool {
+        (**self).wants_reset(env)
+    }
+    fn learns(&self) -> bool {
+        (**self).learns()
+    }
+    fn uses_privileged_state(&self) -> bool {
+        (**self).uses_privileged_state()
+    }
+    fn params(&self) -> serde_json::Value {
+        (**self).params()
+    }
+    fn save(&self, dir: &Path) -> Result<(), AgentError> {
+        (**self).save(dir)
+    }
+    fn load(&mut self, dir: &Path) -> Result<(), AgentError> {
+        (**self).load(dir)
+    }
+}

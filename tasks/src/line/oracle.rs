@@ -12,6 +12,11 @@ impl Agent for LineOracle {
     }
 
     fn act(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
+        if input.privileged.len() != input.observations.len() {
+            return Err(AgentError::Incompatible(
+                "the line oracle needs privileged state (declare uses_privileged_state)".into(),
+            ));
+        }
         input
             .privileged
             .iter()

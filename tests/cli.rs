@@ -1,0 +1,161 @@
+//! End-to-end tests of the `spp-bench` command line.
+
+use std::fs;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn bench(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spp-bench")).args(args).output().expect("spp-bench runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn read_all(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<_> = walk(dir).into_iter().map(|p| (p.display().to_string(), fs::read(&p).unwrap())).collect();
+    files.sort();
+    files
+}
+
+fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
+}
+
+#[test]
+fn list_prints_tasks_splits_regimes_and_agents() {
+    let o = bench(&["list"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    for word in ["line-v1", "far", "train", "episodic", "periodic-N", "fb-rl-gt", "agent", "random", "oracle", "slip"] {
+        assert!(text.contains(word), "`{word}` missing from list:\n{text}");
+    }
+}
+
+#[test]
+fn unknown_names_fail_with_did_you_mean_and_the_accepted_names() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().to_str().unwrap();
+    let cases: [(&[&str], &str); 4] = [
+        (&["run", "--split", "fra", "--out", out], "unknown split `fra` (did you mean `far`?); accepted: far, train"),
+        (&["run", "--split", "far", "--task", "lien", "--out", out], "unknown task `lien` (did you mean `line`?)"),
+        (&["run", "--split", "far", "--agent", "oracel", "--out", out], "unknown agent `oracel` (did you mean `oracle`?)"),
+        (&["run", "--split", "far", "--regime", "episodc", "--out", out], "unknown regime `episodc` (did you mean `episodic`?)"),
+    ];
+    for (args, expected) in cases {
+        let o = bench(args);
+        assert!(!o.status.success());
+        assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
+    }
+    assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 0, "a failed run left files behind");
+}
+
+#[test]
+fn bad_numbers_and_options_are_rejected() {
+    for (args, expected) in [
+        (vec!["run", "--split", "far", "--envs", "0"], "0 is not in 1..=4096"),
+        (vec!["run", "--split", "far", "--episodes", "0"], "--episodes"),
+        (vec!["run", "--split", "far", "--train-steps", "ten"], "invalid digit"),
+        (vec!["run", "--split", "far", "--option", "slip"], "is not NAME=VALUE"),
+        (vec!["run", "--split", "far", "--option", "slip=lots"], "option `slip` has bad value `lots`"),
+        (vec!["run", "--split", "far", "--option", "slap=0.1"], "did you mean `slip`?"),
+        (vec!["run", "--split", "far", "--obs-mode", "depth"], "possible values: state, rgb"),
+        (vec!["run", "--resume", "x", "--split", "far"], "cannot be used with"),
+    ] {
+        let o = bench(&args);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn evaluation_only_run_writes_complete_records_with_provenance() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().to_str().unwrap();
+    let o = bench(&["run", "--split", "far", "--agent", "oracle", "--episodes", "10", "--out", out, "--run-id", "r", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("1.000 ["), "the oracle solves every task:\n{}", stdout(&o));
+    let run: serde_json::Value = serde_json::from_str(&fs::read_to_string(tmp.path().join("r/run.json")).unwrap()).unwrap();
+    assert_eq!(run["status"], "complete");
+    assert_eq!(run["privileged_agent"], true);
+    assert_eq!(run["provenance"]["task"]["name"], "line");
+    assert_eq!(run["track"], "state/eval-only");
+    assert!(run["provenance"]["git_commit"].as_str().unwrap().len() >= 7);
+    let again = bench(&["run", "--split", "far", "--out", out, "--run-id", "r", "--quiet"]);
+    assert!(stderr(&again).contains("already holds a run"), "{}", stderr(&again));
+}
+
+#[test]
+fn an_interrupted_cli_run_resumes_without_loss_or_duplication() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().to_str().unwrap();
+    let common = ["run", "--split", "far", "--regime", "periodic-200", "--train-steps", "3000", "--eval-every", "1000",
+        "--episodes", "8", "--envs", "4", "--seed", "3", "--out", out, "--quiet"];
+    let full = bench(&[&common[..], &["--run-id", "full", "--threads", "2"]].concat());
+    assert!(full.status.success(), "{}", stderr(&full));
+    let cut = bench(&[&common[..], &["--run-id", "cut", "--interrupt-at-step", "1500"]].concat());
+    assert!(!cut.status.success());
+    assert!(stderr(&cut).contains("--resume"), "{}", stderr(&cut));
+    let cut_dir = tmp.path().join("cut");
+    let resumed = bench(&["run", "--resume", cut_dir.to_str().unwrap(), "--quiet", "--threads", "1"]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    for f in ["train.jsonl", "eval.jsonl"] {
+        assert_eq!(fs::read(tmp.path().join("full").join(f)).unwrap(), fs::read(cut_dir.join(f)).unwrap(), "{f}");
+    }
+    let a: serde_json::Value = serde_json::from_str(&fs::read_to_string(tmp.path().join("full/run.json")).unwrap()).unwrap();
+    let b: serde_json::Value = serde_json::from_str(&fs::read_to_string(cut_dir.join("run.json")).unwrap()).unwrap();
+    assert_eq!(a["counters"], b["counters"]);
+    assert_eq!(b["status"], "complete");
+    assert_eq!(b["command_lines"].as_array().unwrap().len(), 2);
+    // A complete run is not resumed again.
+    let again = bench(&["run", "--resume", cut_dir.to_str().unwrap()]);
+    assert!(stderr(&again).contains("complete run"), "{}", stderr(&again));
+    // No temporary files are left anywhere.
+    assert!(walk(tmp.path()).iter().all(|p| !p.to_string_lossy().contains(".tmp-")));
+}
+
+#[test]
+fn unusable_resume_folders_are_clear_errors_and_nothing_is_overwritten() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().to_str().unwrap();
+    let missing = bench(&["run", "--resume", tmp.path().join("nope").to_str().unwrap()]);
+    assert!(stderr(&missing).contains("not a run folder"), "{}", stderr(&missing));
+
+    let o = bench(&["run", "--split", "far", "--train-steps", "400", "--eval-every", "200", "--episodes", "4", "--out", out,
+        "--run-id", "r", "--interrupt-at-step", "300", "--quiet"]);
+    assert!(!o.status.success());
+    let dir = tmp.path().join("r");
+    let run_json = fs::read_to_string(dir.join("run.json")).unwrap();
+
+    fs::write(dir.join("run.json"), run_json.replace("\"crate_version\": \"0.1.0\"", "\"crate_version\": \"0.0.9\"")).unwrap();
+    let before = read_all(&dir);
+    let other = bench(&["run", "--resume", dir.to_str().unwrap()]);
+    assert!(stderr(&other).contains("written by spp-bench 0.0.9"), "{}", stderr(&other));
+    assert_eq!(before, read_all(&dir), "a refused resume changed files");
+
+    fs::write(dir.join("run.json"), "{ not json").unwrap();
+    let before = read_all(&dir);
+    let corrupt = bench(&["run", "--resume", dir.to_str().unwrap()]);
+    assert!(stderr(&corrupt).contains("run.json") && stderr(&corrupt).contains("malformed"), "{}", stderr(&corrupt));
+    assert_eq!(before, read_all(&dir));
+
+    fs::write(dir.join("run.json"), &run_json).unwrap();
+    fs::write(dir.join("ckpt-200/harness.json"), "{\"version\": 1}").unwrap();
+    let before = read_all(&dir);
+    let bad_ckpt = bench(&["run", "--resume", dir.to_str().unwrap()]);
+    assert!(stderr(&bad_ckpt).contains("ckpt-200"), "{}", stderr(&bad_ckpt));
+    assert_eq!(before, read_all(&dir));
+}
