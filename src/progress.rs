@@ -18,7 +18,12 @@ pub struct ProgressEvents<'a> {
 impl<'a> ProgressEvents<'a> {
     /// Bars unless `quiet` or stdout is not a terminal; `on_checkpoint` runs at each checkpoint.
     pub fn new(quiet: bool, on_checkpoint: Box<dyn FnMut(&Counters) + 'a>) -> Self {
-        Self { visible: !quiet && std::io::stdout().is_terminal(), train: None, eval: None, on_checkpoint }
+        Self {
+            visible: !quiet && std::io::stdout().is_terminal(),
+            train: None,
+            eval: None,
+            on_checkpoint,
+        }
     }
 
     fn bar(&self, len: u64, template: &str) -> ProgressBar {
@@ -26,7 +31,9 @@ impl<'a> ProgressEvents<'a> {
             Some(len),
             if self.visible { ProgressDrawTarget::stdout() } else { ProgressDrawTarget::hidden() },
         );
-        bar.set_style(ProgressStyle::with_template(template).expect("valid template").progress_chars("=> "));
+        bar.set_style(
+            ProgressStyle::with_template(template).expect("valid template").progress_chars("=> "),
+        );
         bar
     }
 }
@@ -49,7 +56,10 @@ impl HarnessEvents for ProgressEvents<'_> {
     }
 
     fn eval_started(&mut self, split: &str, episodes: u32) {
-        let bar = self.bar(u64::from(episodes), &format!("  eval {split} [{{bar:20}}] {{pos}}/{{len}} episodes  ETA {{eta}}"));
+        let bar = self.bar(
+            u64::from(episodes),
+            &format!("  eval {split} [{{bar:20}}] {{pos}}/{{len}} episodes  ETA {{eta}}"),
+        );
         self.eval = Some(bar);
     }
 

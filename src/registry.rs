@@ -14,7 +14,10 @@ pub struct AgentInfo {
 
 /// Every agent name `--agent` accepts.
 pub const AGENTS: [AgentInfo; 2] = [
-    AgentInfo { name: "random", description: "uniform random actions (the default); learns nothing" },
+    AgentInfo {
+        name: "random",
+        description: "uniform random actions (the default); learns nothing",
+    },
     AgentInfo {
         name: "oracle",
         description: "the task's scripted oracle; reads privileged state (marked in results)",
@@ -70,8 +73,11 @@ impl Registry {
                 .collect();
             let factory = match owners.as_slice() {
                 [] => {
-                    let mut all: Vec<String> =
-                        self.tasks.iter().flat_map(|t| t.splits().iter().map(|sp| sp.name.clone())).collect();
+                    let mut all: Vec<String> = self
+                        .tasks
+                        .iter()
+                        .flat_map(|t| t.splits().iter().map(|sp| sp.name.clone()))
+                        .collect();
                     all.sort();
                     all.dedup();
                     return Err(UnknownName::new("split", s, &all).into());
@@ -96,7 +102,12 @@ impl Registry {
     }
 
     /// Builds the agent called `name` for `factory`'s task with `spec`.
-    pub fn agent(&self, name: &str, factory: &dyn TaskFactory, spec: &TaskSpec) -> Result<Box<dyn Agent>> {
+    pub fn agent(
+        &self,
+        name: &str,
+        factory: &dyn TaskFactory,
+        spec: &TaskSpec,
+    ) -> Result<Box<dyn Agent>> {
         match name {
             "random" => Ok(Box::new(RandomAgent::new(spec.action_space.clone()))),
             "oracle" => factory
@@ -123,7 +134,10 @@ mod tests {
     fn unknown_split_suggests_the_closest() {
         let r = Registry::load().unwrap();
         let err = r.resolve(None, &["fra".into()]).err().unwrap().to_string();
-        assert!(err.contains("unknown split `fra`") && err.contains("did you mean `far`?"), "{err}");
+        assert!(
+            err.contains("unknown split `fra`") && err.contains("did you mean `far`?"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -17,7 +17,8 @@ fn stdout(o: &Output) -> String {
 }
 
 fn read_all(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut files: Vec<_> = walk(dir).into_iter().map(|p| (p.display().to_string(), fs::read(&p).unwrap())).collect();
+    let mut files: Vec<_> =
+        walk(dir).into_iter().map(|p| (p.display().to_string(), fs::read(&p).unwrap())).collect();
     files.sort();
     files
 }
@@ -40,7 +41,18 @@ fn list_prints_tasks_splits_regimes_and_agents() {
     let o = bench(&["list"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
-    for word in ["line-v1", "far", "train", "episodic", "periodic-N", "fb-rl-gt", "agent", "random", "oracle", "slip"] {
+    for word in [
+        "line-v1",
+        "far",
+        "train",
+        "episodic",
+        "periodic-N",
+        "fb-rl-gt",
+        "agent",
+        "random",
+        "oracle",
+        "slip",
+    ] {
         assert!(text.contains(word), "`{word}` missing from list:\n{text}");
     }
 }
@@ -50,10 +62,22 @@ fn unknown_names_fail_with_did_you_mean_and_the_accepted_names() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().to_str().unwrap();
     let cases: [(&[&str], &str); 4] = [
-        (&["run", "--split", "fra", "--out", out], "unknown split `fra` (did you mean `far`?); accepted: far, train"),
-        (&["run", "--split", "far", "--task", "lien", "--out", out], "unknown task `lien` (did you mean `line`?)"),
-        (&["run", "--split", "far", "--agent", "oracel", "--out", out], "unknown agent `oracel` (did you mean `oracle`?)"),
-        (&["run", "--split", "far", "--regime", "episodc", "--out", out], "unknown regime `episodc` (did you mean `episodic`?)"),
+        (
+            &["run", "--split", "fra", "--out", out],
+            "unknown split `fra` (did you mean `far`?); accepted: far, train",
+        ),
+        (
+            &["run", "--split", "far", "--task", "lien", "--out", out],
+            "unknown task `lien` (did you mean `line`?)",
+        ),
+        (
+            &["run", "--split", "far", "--agent", "oracel", "--out", out],
+            "unknown agent `oracel` (did you mean `oracle`?)",
+        ),
+        (
+            &["run", "--split", "far", "--regime", "episodc", "--out", out],
+            "unknown regime `episodc` (did you mean `episodic`?)",
+        ),
     ];
     for (args, expected) in cases {
         let o = bench(args);
@@ -70,7 +94,10 @@ fn bad_numbers_and_options_are_rejected() {
         (vec!["run", "--split", "far", "--episodes", "0"], "--episodes"),
         (vec!["run", "--split", "far", "--train-steps", "ten"], "invalid digit"),
         (vec!["run", "--split", "far", "--option", "slip"], "is not NAME=VALUE"),
-        (vec!["run", "--split", "far", "--option", "slip=lots"], "option `slip` has bad value `lots`"),
+        (
+            vec!["run", "--split", "far", "--option", "slip=lots"],
+            "option `slip` has bad value `lots`",
+        ),
         (vec!["run", "--split", "far", "--option", "slap=0.1"], "did you mean `slip`?"),
         (vec!["run", "--split", "far", "--obs-mode", "depth"], "possible values: state, rgb"),
         (vec!["run", "--resume", "x", "--split", "far"], "cannot be used with"),
@@ -85,10 +112,24 @@ fn bad_numbers_and_options_are_rejected() {
 fn evaluation_only_run_writes_complete_records_with_provenance() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().to_str().unwrap();
-    let o = bench(&["run", "--split", "far", "--agent", "oracle", "--episodes", "10", "--out", out, "--run-id", "r", "--quiet"]);
+    let o = bench(&[
+        "run",
+        "--split",
+        "far",
+        "--agent",
+        "oracle",
+        "--episodes",
+        "10",
+        "--out",
+        out,
+        "--run-id",
+        "r",
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("1.000 ["), "the oracle solves every task:\n{}", stdout(&o));
-    let run: serde_json::Value = serde_json::from_str(&fs::read_to_string(tmp.path().join("r/run.json")).unwrap()).unwrap();
+    let run: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(tmp.path().join("r/run.json")).unwrap()).unwrap();
     assert_eq!(run["status"], "complete");
     assert_eq!(run["privileged_agent"], true);
     assert_eq!(run["provenance"]["task"]["name"], "line");
@@ -102,21 +143,47 @@ fn evaluation_only_run_writes_complete_records_with_provenance() {
 fn an_interrupted_cli_run_resumes_without_loss_or_duplication() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().to_str().unwrap();
-    let common = ["run", "--split", "far", "--regime", "periodic-200", "--train-steps", "3000", "--eval-every", "1000",
-        "--episodes", "8", "--envs", "4", "--seed", "3", "--out", out, "--quiet"];
+    let common = [
+        "run",
+        "--split",
+        "far",
+        "--regime",
+        "periodic-200",
+        "--train-steps",
+        "3000",
+        "--eval-every",
+        "1000",
+        "--episodes",
+        "8",
+        "--envs",
+        "4",
+        "--seed",
+        "3",
+        "--out",
+        out,
+        "--quiet",
+    ];
     let full = bench(&[&common[..], &["--run-id", "full", "--threads", "2"]].concat());
     assert!(full.status.success(), "{}", stderr(&full));
     let cut = bench(&[&common[..], &["--run-id", "cut", "--interrupt-at-step", "1500"]].concat());
     assert!(!cut.status.success());
     assert!(stderr(&cut).contains("--resume"), "{}", stderr(&cut));
     let cut_dir = tmp.path().join("cut");
-    let resumed = bench(&["run", "--resume", cut_dir.to_str().unwrap(), "--quiet", "--threads", "1"]);
+    let resumed =
+        bench(&["run", "--resume", cut_dir.to_str().unwrap(), "--quiet", "--threads", "1"]);
     assert!(resumed.status.success(), "{}", stderr(&resumed));
     for f in ["train.jsonl", "eval.jsonl"] {
-        assert_eq!(fs::read(tmp.path().join("full").join(f)).unwrap(), fs::read(cut_dir.join(f)).unwrap(), "{f}");
+        assert_eq!(
+            fs::read(tmp.path().join("full").join(f)).unwrap(),
+            fs::read(cut_dir.join(f)).unwrap(),
+            "{f}"
+        );
     }
-    let a: serde_json::Value = serde_json::from_str(&fs::read_to_string(tmp.path().join("full/run.json")).unwrap()).unwrap();
-    let b: serde_json::Value = serde_json::from_str(&fs::read_to_string(cut_dir.join("run.json")).unwrap()).unwrap();
+    let a: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(tmp.path().join("full/run.json")).unwrap())
+            .unwrap();
+    let b: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(cut_dir.join("run.json")).unwrap()).unwrap();
     assert_eq!(a["counters"], b["counters"]);
     assert_eq!(b["status"], "complete");
     assert_eq!(b["command_lines"].as_array().unwrap().len(), 2);
@@ -134,13 +201,33 @@ fn unusable_resume_folders_are_clear_errors_and_nothing_is_overwritten() {
     let missing = bench(&["run", "--resume", tmp.path().join("nope").to_str().unwrap()]);
     assert!(stderr(&missing).contains("not a run folder"), "{}", stderr(&missing));
 
-    let o = bench(&["run", "--split", "far", "--train-steps", "400", "--eval-every", "200", "--episodes", "4", "--out", out,
-        "--run-id", "r", "--interrupt-at-step", "300", "--quiet"]);
+    let o = bench(&[
+        "run",
+        "--split",
+        "far",
+        "--train-steps",
+        "400",
+        "--eval-every",
+        "200",
+        "--episodes",
+        "4",
+        "--out",
+        out,
+        "--run-id",
+        "r",
+        "--interrupt-at-step",
+        "300",
+        "--quiet",
+    ]);
     assert!(!o.status.success());
     let dir = tmp.path().join("r");
     let run_json = fs::read_to_string(dir.join("run.json")).unwrap();
 
-    fs::write(dir.join("run.json"), run_json.replace("\"crate_version\": \"0.1.0\"", "\"crate_version\": \"0.0.9\"")).unwrap();
+    fs::write(
+        dir.join("run.json"),
+        run_json.replace("\"crate_version\": \"0.1.0\"", "\"crate_version\": \"0.0.9\""),
+    )
+    .unwrap();
     let before = read_all(&dir);
     let other = bench(&["run", "--resume", dir.to_str().unwrap()]);
     assert!(stderr(&other).contains("written by spp-bench 0.0.9"), "{}", stderr(&other));
@@ -149,7 +236,11 @@ fn unusable_resume_folders_are_clear_errors_and_nothing_is_overwritten() {
     fs::write(dir.join("run.json"), "{ not json").unwrap();
     let before = read_all(&dir);
     let corrupt = bench(&["run", "--resume", dir.to_str().unwrap()]);
-    assert!(stderr(&corrupt).contains("run.json") && stderr(&corrupt).contains("malformed"), "{}", stderr(&corrupt));
+    assert!(
+        stderr(&corrupt).contains("run.json") && stderr(&corrupt).contains("malformed"),
+        "{}",
+        stderr(&corrupt)
+    );
     assert_eq!(before, read_all(&dir));
 
     fs::write(dir.join("run.json"), &run_json).unwrap();
@@ -158,4 +249,49 @@ fn unusable_resume_folders_are_clear_errors_and_nothing_is_overwritten() {
     let bad_ckpt = bench(&["run", "--resume", dir.to_str().unwrap()]);
     assert!(stderr(&bad_ckpt).contains("ckpt-200"), "{}", stderr(&bad_ckpt));
     assert_eq!(before, read_all(&dir));
+}
+
+#[test]
+fn run_folders_load_and_group_for_reports() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().to_str().unwrap();
+    for seed in ["1", "2"] {
+        let o = bench(&[
+            "run",
+            "--split",
+            "far,train",
+            "--train-steps",
+            "200",
+            "--eval-every",
+            "100",
+            "--episodes",
+            "4",
+            "--seed",
+            seed,
+            "--out",
+            out,
+            "--run-id",
+            seed,
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let runs: Vec<_> = ["1", "2"]
+        .iter()
+        .map(|id| {
+            spp_leaderboard::load_run(&tmp.path().join(id), env!("CARGO_PKG_VERSION")).unwrap()
+        })
+        .collect();
+    let groups = spp_leaderboard::group_evals(&runs);
+    assert_eq!(groups.len(), 2, "{:?}", groups.keys().collect::<Vec<_>>());
+    for (key, per_run) in &groups {
+        assert_eq!(
+            (key.task.as_str(), key.regime.as_str(), key.agent.as_str()),
+            ("line-v1", "episodic", "random")
+        );
+        assert_eq!(per_run.len(), 2);
+        assert!(per_run
+            .iter()
+            .all(|evals| evals.iter().map(|e| e.checkpoint).collect::<Vec<_>>() == [1, 2]));
+    }
 }

@@ -8,7 +8,11 @@ use spp_baselines::RandomAgent;
 use spp_benchmark::results::MemoryOutput;
 use spp_benchmark::Space;
 
-fn run(threads: usize, regime: &str, seed: u64) -> (MemoryOutput, spp_benchmark::harness::Counters) {
+fn run(
+    threads: usize,
+    regime: &str,
+    seed: u64,
+) -> (MemoryOutput, spp_benchmark::harness::Counters) {
     let f = line();
     let mut c = config(6, 3000, 1000, &["train", "far"]);
     c.seed = seed;
@@ -41,16 +45,18 @@ fn the_run_seed_changes_training_but_not_the_evaluation_tasks() {
 #[test]
 fn evaluation_tasks_do_not_depend_on_agent_regime_seed_or_training() {
     let f = line();
-    let starts = |regime: &str, seed: u64, train_steps: u64, agent: Box<dyn spp_benchmark::Agent>| {
-        let mut c = config(2, train_steps, 400, &["far"]);
-        c.seed = seed;
-        c.options.insert("slip".into(), "0.2".into());
-        let mut t = trainer(f.as_ref(), c, 1, regime);
-        let mut a = EvalStarts { inner: agent, starts: Vec::new() };
-        t.run(&mut a, &mut MemoryOutput::default(), &mut ()).unwrap();
-        a.starts
-    };
-    let random = || Box::new(RandomAgent::new(Space::Discrete { n: 3 })) as Box<dyn spp_benchmark::Agent>;
+    let starts =
+        |regime: &str, seed: u64, train_steps: u64, agent: Box<dyn spp_benchmark::Agent>| {
+            let mut c = config(2, train_steps, 400, &["far"]);
+            c.seed = seed;
+            c.options.insert("slip".into(), "0.2".into());
+            let mut t = trainer(f.as_ref(), c, 1, regime);
+            let mut a = EvalStarts { inner: agent, starts: Vec::new() };
+            t.run(&mut a, &mut MemoryOutput::default(), &mut ()).unwrap();
+            a.starts
+        };
+    let random =
+        || Box::new(RandomAgent::new(Space::Discrete { n: 3 })) as Box<dyn spp_benchmark::Agent>;
     let base = starts("episodic", 1, 0, random());
     assert_eq!(base.len(), 12);
     let others = [

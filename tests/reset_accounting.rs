@@ -3,8 +3,8 @@
 mod common;
 
 use common::{config, line, trainer, AlwaysReset, Constant};
-use spp_benchmark::results::{MemoryOutput, PhaseEnd};
 use spp_benchmark::harness::ResetCause;
+use spp_benchmark::results::{MemoryOutput, PhaseEnd};
 use spp_benchmark::GoalKind;
 
 fn out() -> MemoryOutput {
@@ -24,7 +24,10 @@ fn episodic_resets_after_every_phase_and_counts_the_initial_resets() {
     assert_eq!(s.totals.resets_by_cause.initial, 4);
     assert_eq!(s.totals.resets_by_cause.regime, 16);
     assert_eq!(o.phases.len(), 16);
-    assert!(o.phases.iter().all(|p| p.length == 50 && p.end == PhaseEnd::Budget && p.goal_kind == GoalKind::Task));
+    assert!(o
+        .phases
+        .iter()
+        .all(|p| p.length == 50 && p.end == PhaseEnd::Budget && p.goal_kind == GoalKind::Task));
     for c in t.env_counters() {
         assert_eq!((c.env_steps, c.resets, c.phases), (200, 5, 4));
     }
@@ -41,7 +44,8 @@ fn periodic_resets_at_the_first_phase_end_after_n_steps() {
     let mut o = out();
     let s = t.run(&mut Constant(1), &mut o, &mut ()).unwrap();
     assert_eq!(s.totals.resets, 3 + 3);
-    let resets: Vec<u64> = o.phases.iter().filter(|p| p.env == 0).map(|p| u64::from(p.reset.is_some())).collect();
+    let resets: Vec<u64> =
+        o.phases.iter().filter(|p| p.env == 0).map(|p| u64::from(p.reset.is_some())).collect();
     assert_eq!(resets, [0, 0, 1, 0]);
     // The first goal after a reset is the task goal.
     let env0: Vec<_> = o.phases.iter().filter(|p| p.env == 0).collect();

@@ -38,7 +38,10 @@ fn an_interrupted_run_resumes_to_the_same_records_bit_for_bit() {
     let err = t.run(&mut Tally::default(), &mut out, &mut ()).unwrap_err();
     assert!(matches!(err, HarnessError::Interrupted { at_step: 2700 }), "{err}");
     let phases_before: Vec<PhaseRecord> = read_jsonl(&cut.join(names::TRAIN)).unwrap();
-    assert!(phases_before.iter().any(|p| p.total_steps > 2000), "records past the checkpoint exist");
+    assert!(
+        phases_before.iter().any(|p| p.total_steps > 2000),
+        "records past the checkpoint exist"
+    );
 
     // Resume in a new "process": new trainer, new agent, state from the checkpoint.
     let (steps, ckpt) = latest_checkpoint(&cut).unwrap().unwrap();

@@ -9,7 +9,11 @@ fn every_registered_task_passes_the_checker() {
     for f in &factories {
         let report = check_task(f.as_ref(), &Default::default()).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(report.combinations, f.splits().len() * f.obs_modes().len() * 2);
-        assert!(f.splits().iter().any(|s| s.role == spp_benchmark::SplitRole::Train), "{} has no train split", f.id());
+        assert!(
+            f.splits().iter().any(|s| s.role == spp_benchmark::SplitRole::Train),
+            "{} has no train split",
+            f.id()
+        );
     }
 }
 
@@ -17,7 +21,8 @@ fn every_registered_task_passes_the_checker() {
 fn the_checker_catches_a_task_that_ignores_its_seed() {
     let f = spp_tasks::line::LineWorldFactory::new().unwrap();
     // A split whose start range is a single cell makes every seed give the same start.
-    let text = "task = \"line\"\nname = \"one\"\nrole = \"train\"\ndescription = \"d\"\nepisodes = 1\n\
+    let text =
+        "task = \"line\"\nname = \"one\"\nrole = \"train\"\ndescription = \"d\"\nepisodes = 1\n\
         [config]\nstart_min = 5\nstart_max = 5\n";
     struct OneCell(spp_tasks::line::LineWorldFactory, Vec<spp_benchmark::SplitDef>);
     impl spp_benchmark::TaskFactory for OneCell {
@@ -30,7 +35,10 @@ fn the_checker_catches_a_task_that_ignores_its_seed() {
         fn splits(&self) -> &[spp_benchmark::SplitDef] {
             &self.1
         }
-        fn make(&self, r: &spp_benchmark::TaskRequest<'_>) -> Result<Box<dyn spp_benchmark::Task>, spp_benchmark::TaskError> {
+        fn make(
+            &self,
+            r: &spp_benchmark::TaskRequest<'_>,
+        ) -> Result<Box<dyn spp_benchmark::Task>, spp_benchmark::TaskError> {
             self.0.make(r)
         }
     }

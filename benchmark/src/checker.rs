@@ -52,7 +52,12 @@ fn outcome_bits(o: &StepOutcome) -> (u32, bool, bool, bool, bool, u32) {
 type Trace = Vec<((u32, bool, bool, bool, bool, u32), Observation)>;
 
 /// Steps `task` with actions from `rng`, switching to a random goal whenever a phase ends.
-fn roll(task: &mut dyn Task, rng: &mut StreamRng, goals: &mut StreamRng, n: usize) -> Result<Trace, String> {
+fn roll(
+    task: &mut dyn Task,
+    rng: &mut StreamRng,
+    goals: &mut StreamRng,
+    n: usize,
+) -> Result<Trace, String> {
     let space = task.spec().action_space.clone();
     let mut trace = Vec::with_capacity(n);
     for _ in 0..n {
@@ -87,7 +92,10 @@ fn same(a: &Trace, b: &Trace) -> Option<usize> {
 }
 
 /// Runs every check on every split and observation mode of `factory`.
-pub fn check_task(factory: &dyn TaskFactory, options: &TaskOptions) -> Result<CheckReport, CheckFailure> {
+pub fn check_task(
+    factory: &dyn TaskFactory,
+    options: &TaskOptions,
+) -> Result<CheckReport, CheckFailure> {
     let mut report = CheckReport::default();
     let id = factory.id().to_string();
     for split in factory.splits() {
@@ -133,7 +141,10 @@ fn check_instance(
     // Seeded determinism.
     let (oa, ob) = (start(a, 11)?, start(b, 11)?);
     if !oa.bit_eq(&ob) {
-        return Err(fail("seeded determinism", "one seed gave two different start observations".into()));
+        return Err(fail(
+            "seeded determinism",
+            "one seed gave two different start observations".into(),
+        ));
     }
     let distinct = (12..17).map(|s| start(b, s)).collect::<Result<Vec<_>, _>>()?;
     if distinct.iter().all(|o| o.bit_eq(&oa)) {
@@ -141,7 +152,8 @@ fn check_instance(
     }
     start(b, 11)?;
     let run = |t: &mut dyn Task| {
-        roll(t, &mut stream(5, "actions", 0), &mut stream(5, "goals", 0), STEPS).map_err(|e| fail("step", e))
+        roll(t, &mut stream(5, "actions", 0), &mut stream(5, "goals", 0), STEPS)
+            .map_err(|e| fail("step", e))
     };
     let (ta, tb) = (run(a)?, run(b)?);
     if let Some(i) = same(&ta, &tb) {
@@ -157,7 +169,10 @@ fn check_instance(
         match m.get(&key.name) {
             Some(v) if v.len() == key.dim && v.iter().all(|x| x.is_finite()) => {}
             other => {
-                return Err(fail("measure state", format!("key `{}` is {other:?}, dim {}", key.name, key.dim)))
+                return Err(fail(
+                    "measure state",
+                    format!("key `{}` is {other:?}, dim {}", key.name, key.dim),
+                ))
             }
         }
     }
@@ -171,7 +186,10 @@ fn check_instance(
         let mut o = Observation::default();
         a.observe(&mut o);
         if a.goal() != &g || o.goal_kind != Some(kind) {
-            return Err(fail("goals", format!("set a {kind} goal, the task reports {:?}", o.goal_kind)));
+            return Err(fail(
+                "goals",
+                format!("set a {kind} goal, the task reports {:?}", o.goal_kind),
+            ));
         }
         space.check(&o).map_err(|e| fail("observation space", e.to_string()))?;
     }
@@ -181,12 +199,18 @@ fn check_instance(
     a.restore(&snap).map_err(|e| fail("restore", e.to_string()))?;
     let again = run(a)?;
     if let Some(i) = same(&after, &again) {
-        return Err(fail("snapshot/restore", format!("stepping after a restore differs at step {i}")));
+        return Err(fail(
+            "snapshot/restore",
+            format!("stepping after a restore differs at step {i}"),
+        ));
     }
     b.restore(&snap).map_err(|e| fail("restore", e.to_string()))?;
     let on_other = run(b)?;
     if let Some(i) = same(&after, &on_other) {
-        return Err(fail("snapshot/restore", format!("restoring into another instance differs at step {i}")));
+        return Err(fail(
+            "snapshot/restore",
+            format!("restoring into another instance differs at step {i}"),
+        ));
     }
     Ok(5 * STEPS as u64)
 }

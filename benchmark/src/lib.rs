@@ -32,7 +32,9 @@ pub use checker::{check_task, CheckFailure, CheckReport};
 pub use goal::{Goal, GoalKind};
 pub use measure_state::MeasureState;
 pub use names::UnknownName;
-pub use observation::{CameraSpec, Image, ObsMode, Observation, ObservationError, ObservationSpace};
+pub use observation::{
+    CameraSpec, Image, ObsMode, Observation, ObservationError, ObservationSpace,
+};
 pub use regime::{
     GoalContext, MeasureValue, PhaseDecision, PhaseSummary, RegimeError, ResetRegime, StepVerdict,
     StepView,
@@ -41,7 +43,9 @@ pub use rng::{derive_seed, eval_task_seed, stream, SeedPart, StreamRng};
 pub use space::{Action, ActionError, BoxSpace, Space};
 pub use split::{SplitDef, SplitError, SplitRole};
 pub use task::{
-    MeasureKey, SimFault, StepOutcome, Task, TaskDefaults, TaskError, TaskId, TaskMode, TaskSnapshot,
-    TaskSpec,
+    MeasureKey, SimFault, StepOutcome, Task, TaskDefaults, TaskError, TaskId, TaskMode,
+    TaskSnapshot, TaskSpec,
 };
-pub use task_factory::{check_option_names, parse_option, TaskFactory, TaskOptionSpec, TaskOptions, TaskRequest};
+pub use task_factory::{
+    check_option_names, parse_option, TaskFactory, TaskOptionSpec, TaskOptions, TaskRequest,
+};

@@ -100,11 +100,19 @@ mod tests {
     #[test]
     fn eval_seed_is_pinned() {
         const PINNED: u64 = 0x790f_bd5a_e673_0e36; // also computed by an independent Python script
-        // Pinned so that a change of the hash (which would change every published number) fails.
+                                                   // Pinned so that a change of the hash (which would change every published number) fails.
         let id = TaskId::new("line", 1);
         assert_eq!(eval_task_seed(&id, "train", 0), eval_task_seed(&id, "train", 0));
         assert_ne!(eval_task_seed(&id, "train", 0), eval_task_seed(&id, "far", 0));
-        assert_ne!(eval_task_seed(&id, "train", 0), eval_task_seed(&TaskId::new("line", 2), "train", 0));
-        assert_eq!(eval_task_seed(&id, "train", 0), PINNED, "got {:#x}", eval_task_seed(&id, "train", 0));
+        assert_ne!(
+            eval_task_seed(&id, "train", 0),
+            eval_task_seed(&TaskId::new("line", 2), "train", 0)
+        );
+        assert_eq!(
+            eval_task_seed(&id, "train", 0),
+            PINNED,
+            "got {:#x}",
+            eval_task_seed(&id, "train", 0)
+        );
     }
 }

@@ -95,7 +95,9 @@ impl SplitDef {
 
     /// Parses the `[config]` table into the task's typed configuration.
     pub fn config<T: DeserializeOwned>(&self) -> Result<T, SplitError> {
-        toml::from_str::<ConfigOnly<T>>(&self.text).map(|c| c.config).map_err(|e| error(&self.file, e))
+        toml::from_str::<ConfigOnly<T>>(&self.text)
+            .map(|c| c.config)
+            .map_err(|e| error(&self.file, e))
     }
 }
 

@@ -86,12 +86,17 @@ pub trait TaskFactory: Send + Sync {
 }
 
 /// Checks that every given option is one of `specs`, naming the bad one and the accepted ones.
-pub fn check_option_names(options: &TaskOptions, specs: &[TaskOptionSpec]) -> Result<(), TaskError> {
+pub fn check_option_names(
+    options: &TaskOptions,
+    specs: &[TaskOptionSpec],
+) -> Result<(), TaskError> {
     let names: Vec<&str> = specs.iter().map(|s| s.name.as_str()).collect();
     for key in options.keys() {
         if !names.contains(&key.as_str()) {
             let accepted: Vec<&str> = if names.is_empty() { vec!["(none)"] } else { names.clone() };
-            return Err(TaskError::Config(UnknownName::new("task option", key, &accepted).to_string()));
+            return Err(TaskError::Config(
+                UnknownName::new("task option", key, &accepted).to_string(),
+            ));
         }
     }
     Ok(())

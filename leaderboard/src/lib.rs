@@ -1,1 +1,61 @@
-//! placeholder
+//! # spp-leaderboard
+//!
+//! Reports and the leaderboard of spp-bench are pure functions of result records. This crate
+//! reads run folders (`run.json` + `eval.jsonl`) and groups them by (task, split, regime,
+//! agent), the unit every table and plot is drawn over.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use spp_benchmark::results::{names, read_jsonl, read_run, EvalRecord, ResultsError, RunRecord};
+
+/// One run folder, read and checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedRun {
+    /// `run.json`.
+    pub run: RunRecord,
+    /// Every line of `eval.jsonl`, in file order.
+    pub evals: Vec<EvalRecord>,
+}
+
+/// The key results are grouped by: seeds of one configuration share it.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct GroupKey {
+    /// Task ID with version.
+    pub task: String,
+    /// Evaluation split.
+    pub split: String,
+    /// Regime name.
+    pub regime: String,
+    /// Agent name.
+    pub agent: String,
+}
+
+/// Reads a run folder written by spp-bench `crate_version`, refusing other versions.
+pub fn load_run(dir: &Path, crate_version: &str) -> Result<LoadedRun, ResultsError> {
+    let run = read_run(dir, crate_version)?;
+    let evals = read_jsonl(&dir.join(names::EVAL))?;
+    Ok(LoadedRun { run, evals })
+}
+
+/// Evaluation records of many runs grouped by (task, split, regime, agent); within a group,
+/// one list per run, in the order the runs were given.
+pub fn group_evals(runs: &[LoadedRun]) -> BTreeMap<GroupKey, Vec<Vec<EvalRecord>>> {
+    let mut groups: BTreeMap<GroupKey, Vec<Vec<EvalRecord>>> = BTreeMap::new();
+    for r in runs {
+        let mut by_split: BTreeMap<&str, Vec<EvalRecord>> = BTreeMap::new();
+        for e in &r.evals {
+            by_split.entry(e.split.as_str()).or_default().push(e.clone());
+        }
+        for (split, evals) in by_split {
+            let key = GroupKey {
+                task: r.run.settings.task.to_string(),
+                split: split.to_string(),
+                regime: r.run.regime.name.clone(),
+                agent: r.run.agent.name.clone(),
+            };
+            groups.entry(key).or_default().push(evals);
+        }
+    }
+    groups
+}

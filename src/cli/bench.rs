@@ -71,7 +71,9 @@ fn harness(args: &BenchArgs) -> Result<()> {
                 options: Default::default(),
                 interrupt_at_step: None,
             };
-            let mut trainer = Trainer::new(factory, config, threads, &|spec| registry.regime(&args.regime, spec))?;
+            let mut trainer = Trainer::new(factory, config, threads, &|spec| {
+                registry.regime(&args.regime, spec)
+            })?;
             let mut agent = RandomAgent::new(trainer.spec().action_space.clone());
             let mut out = MemoryOutput::default();
             let t = Instant::now();

@@ -21,12 +21,20 @@ pub fn list() -> Result<()> {
         let options: Vec<String> = f
             .options()
             .iter()
-            .map(|o| format!("{} ({}; default {}): {}", o.name, o.accepted, o.default, o.description))
+            .map(|o| {
+                format!("{} ({}; default {}): {}", o.name, o.accepted, o.default, o.description)
+            })
             .collect();
         tasks.add_row(vec![f.id().to_string(), f.description(), options.join("\n")]);
         for s in f.splits() {
             let role = format!("{:?}", s.role).to_lowercase();
-            splits.add_row(vec![f.id().name, s.name.clone(), role, s.episodes.to_string(), s.description.clone()]);
+            splits.add_row(vec![
+                f.id().name,
+                s.name.clone(),
+                role,
+                s.episodes.to_string(),
+                s.description.clone(),
+            ]);
         }
     }
     let mut regimes = table(&["regime", "description", "parameters"]);

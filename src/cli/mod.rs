@@ -22,7 +22,7 @@ enum Command {
     /// List tasks, splits, regimes and agents with their parameters.
     List,
     /// Train under a reset regime and evaluate on splits (or only evaluate).
-    Run(RunArgs),
+    Run(Box<RunArgs>),
     /// Measure speed (harness overhead).
     Bench(bench::BenchArgs),
 }
@@ -99,7 +99,7 @@ pub fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::List => list::list(),
-        Command::Run(args) => run::run(args),
+        Command::Run(args) => run::run(*args),
         Command::Bench(args) => bench::bench(args),
     }
 }

@@ -32,7 +32,12 @@ fn default_threads() -> usize {
 }
 
 /// Builds the settings of a new run from the arguments, with the task's protocol defaults.
-fn new_settings(args: &RunArgs, factory: &dyn TaskFactory, spec: &TaskSpec, learns: bool) -> RunSettings {
+fn new_settings(
+    args: &RunArgs,
+    factory: &dyn TaskFactory,
+    spec: &TaskSpec,
+    learns: bool,
+) -> RunSettings {
     let d = &spec.defaults;
     let train_steps = args.train_steps.unwrap_or(if learns { d.lite_train_steps } else { 0 });
     RunSettings {
@@ -70,9 +75,17 @@ fn track(settings: &RunSettings, spec: &TaskSpec) -> String {
 }
 
 fn default_run_id(s: &RunSettings) -> String {
-    let stamp = humantime::format_rfc3339_seconds(SystemTime::now()).to_string().replace([':', '-'], "");
+    let stamp =
+        humantime::format_rfc3339_seconds(SystemTime::now()).to_string().replace([':', '-'], "");
     let split = s.eval_splits.join("+");
-    format!("{}-{split}-{}-{}-s{}-{}", s.task, s.agent, s.regime, s.seed, stamp.trim_end_matches('Z'))
+    format!(
+        "{}-{split}-{}-{}-s{}-{}",
+        s.task,
+        s.agent,
+        s.regime,
+        s.seed,
+        stamp.trim_end_matches('Z')
+    )
 }
 
 fn train_config(s: &RunSettings, interrupt_at_step: Option<u64>) -> TrainConfig {
@@ -98,13 +111,19 @@ pub fn run(args: RunArgs) -> Result<()> {
     let command_line: Vec<String> = std::env::args().collect();
     let (factory, mut settings, resume_from) = match &args.resume {
         Some(dir) => {
-            let record = read_run(dir, CRATE_VERSION).with_context(|| format!("cannot resume {}", dir.display()))?;
+            let record = read_run(dir, CRATE_VERSION)
+                .with_context(|| format!("cannot resume {}", dir.display()))?;
             if record.status == RunStatus::Complete {
                 bail!("{} is a complete run; nothing to resume", dir.display());
             }
             let factory = registry.task(&record.settings.task.name)?;
             if factory.id() != record.settings.task {
-                bail!("{} was run on {}, this spp-bench has {}", dir.display(), record.settings.task, factory.id());
+                bail!(
+                    "{} was run on {}, this spp-bench has {}",
+                    dir.display(),
+                    record.settings.task,
+                    factory.id()
+                );
             }
             (factory, record.settings.clone(), Some((dir.clone(), record)))
         }
@@ -120,9 +139,10 @@ pub fn run(args: RunArgs) -> Result<()> {
         settings = new_settings(&args, factory, &spec, agent.learns());
     }
     let regime_probe = registry.regime(&settings.regime, &spec)?;
-    let mut trainer = Trainer::new(factory, train_config(&settings, args.interrupt_at_step), threads, &|spec| {
-        registry.regime(&settings.regime, spec)
-    })?;
+    let mut trainer =
+        Trainer::new(factory, train_config(&settings, args.interrupt_at_step), threads, &|spec| {
+            registry.regime(&settings.regime, spec)
+        })?;
 
     let (run_dir, mut record) = match resume_from {
         Some((dir, mut record)) => {
@@ -148,7 +168,10 @@ pub fn run(args: RunArgs) -> Result<()> {
                 track: track(&settings, &spec),
                 agent: ComponentRecord { name: agent.name(), params: agent.params() },
                 privileged_agent: agent.uses_privileged_state(),
-                regime: ComponentRecord { name: regime_probe.name(), params: regime_probe.params() },
+                regime: ComponentRecord {
+                    name: regime_probe.name(),
+                    params: regime_probe.params(),
+                },
                 provenance: Provenance {
                     crate_version: CRATE_VERSION.to_string(),
                     git_commit: env!("SPP_BENCH_GIT_COMMIT").to_string(),
@@ -183,7 +206,10 @@ pub fn run(args: RunArgs) -> Result<()> {
     let summary = match outcome {
         Ok(s) => s,
         Err(HarnessError::Interrupted { at_step }) => {
-            bail!("run interrupted at {at_step} env steps; continue it with --resume {}", root.display())
+            bail!(
+                "run interrupted at {at_step} env steps; continue it with --resume {}",
+                root.display()
+            )
         }
         Err(e) => return Err(e.into()),
     };

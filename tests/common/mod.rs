@@ -4,7 +4,9 @@
 use std::path::Path;
 
 use spp_benchmark::harness::{TrainConfig, Trainer};
-use spp_benchmark::{ActInput, Action, Agent, AgentError, ObsMode, Observation, TaskFactory, Transition};
+use spp_benchmark::{
+    ActInput, Action, Agent, AgentError, ObsMode, Observation, TaskFactory, Transition,
+};
 
 /// Always takes the same action (1 = stay, 0 = left, 2 = right on the line world).
 pub struct Constant(pub u32);
@@ -69,7 +71,8 @@ impl Agent for Tally {
             .map_err(|e| AgentError::Other(e.to_string()))
     }
     fn load(&mut self, dir: &Path) -> Result<(), AgentError> {
-        let text = std::fs::read_to_string(dir.join("tally.txt")).map_err(|e| AgentError::Other(e.to_string()))?;
+        let text = std::fs::read_to_string(dir.join("tally.txt"))
+            .map_err(|e| AgentError::Other(e.to_string()))?;
         let mut it = text.split(' ').map(|s| s.parse::<u64>().unwrap());
         self.steps = it.next().unwrap();
         self.reward_bits = it.next().unwrap();
@@ -114,7 +117,12 @@ pub fn line() -> Box<dyn TaskFactory> {
 }
 
 /// A training config on the line world with no slip (deterministic dynamics).
-pub fn config(num_envs: usize, train_steps: u64, eval_every: u64, eval_splits: &[&str]) -> TrainConfig {
+pub fn config(
+    num_envs: usize,
+    train_steps: u64,
+    eval_every: u64,
+    eval_splits: &[&str],
+) -> TrainConfig {
     TrainConfig {
         seed: 7,
         num_envs,
@@ -131,7 +139,13 @@ pub fn config(num_envs: usize, train_steps: u64, eval_every: u64, eval_splits: &
 }
 
 /// A trainer under the named regime.
-pub fn trainer<'f>(factory: &'f dyn TaskFactory, config: TrainConfig, threads: usize, regime: &str) -> Trainer<'f> {
+pub fn trainer<'f>(
+    factory: &'f dyn TaskFactory,
+    config: TrainConfig,
+    threads: usize,
+    regime: &str,
+) -> Trainer<'f> {
     let regime = regime.to_string();
-    Trainer::new(factory, config, threads, &move |spec| spp_baselines::build_regime(&regime, spec)).unwrap()
+    Trainer::new(factory, config, threads, &move |spec| spp_baselines::build_regime(&regime, spec))
+        .unwrap()
 }

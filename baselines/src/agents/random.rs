@@ -1,6 +1,6 @@
 //! `random`: uniform actions from the action space, drawn from the harness's seeded streams.
 
-use spp_benchmark::{Action, ActInput, Agent, AgentError, Space};
+use spp_benchmark::{ActInput, Action, Agent, AgentError, Space};
 
 /// Acts uniformly at random; learns nothing. `--greedy` makes no difference (no action is more
 /// likely than another).

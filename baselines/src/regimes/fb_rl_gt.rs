@@ -3,7 +3,8 @@
 
 use serde_json::json;
 use spp_benchmark::{
-    GoalContext, GoalKind, PhaseDecision, PhaseSummary, ResetRegime, StepVerdict, StepView, StreamRng,
+    GoalContext, GoalKind, PhaseDecision, PhaseSummary, ResetRegime, StepVerdict, StepView,
+    StreamRng,
 };
 
 use super::steps::format_steps;

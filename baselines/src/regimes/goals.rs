@@ -26,14 +26,19 @@ mod tests {
     use spp_benchmark::stream;
 
     fn ctx(satisfied: bool) -> GoalContext {
-        GoalContext { previous_kind: GoalKind::Task, task_goal_satisfied: satisfied, phases_since_reset: 1 }
+        GoalContext {
+            previous_kind: GoalKind::Task,
+            task_goal_satisfied: satisfied,
+            phases_since_reset: 1,
+        }
     }
 
     #[test]
     fn about_thirty_percent_task_goals() {
         let mut rng = stream(1, "regime", 0);
         let n = 20_000;
-        let task = (0..n).filter(|_| random_goal_kind(&ctx(false), &mut rng) == GoalKind::Task).count();
+        let task =
+            (0..n).filter(|_| random_goal_kind(&ctx(false), &mut rng) == GoalKind::Task).count();
         let p = task as f64 / n as f64;
         assert!((p - 0.3).abs() < 0.015, "{p}");
     }

@@ -102,7 +102,10 @@ pub fn read_checkpoint(dir: &Path) -> Result<(CheckpointState, Vec<TaskSnapshot>
     if state.version != CHECKPOINT_VERSION {
         return Err(err(
             dir,
-            format!("checkpoint format {}, this spp-bench reads {CHECKPOINT_VERSION}", state.version),
+            format!(
+                "checkpoint format {}, this spp-bench reads {CHECKPOINT_VERSION}",
+                state.version
+            ),
         ));
     }
     let mut snaps = Vec::with_capacity(state.envs.len());

@@ -48,7 +48,11 @@ impl EnvStreams {
     /// The streams of env `index` under run seed `seed`.
     pub fn new(seed: u64, index: usize) -> Self {
         let i = index as u64;
-        Self { reset: stream(seed, "reset", i), goal: stream(seed, "goal", i), regime: stream(seed, "regime", i) }
+        Self {
+            reset: stream(seed, "reset", i),
+            goal: stream(seed, "goal", i),
+            regime: stream(seed, "regime", i),
+        }
     }
 }
 

@@ -124,8 +124,9 @@ pub fn evaluate(
         let mut obs: Vec<Observation> = vec![Observation::default(); n];
         let mut rngs: Vec<StreamRng> = Vec::with_capacity(n);
         let mut running: Vec<Running> = Vec::with_capacity(n);
-        let seeds: Vec<u64> =
-            (0..n).map(|j| eval_task_seed(&spec.task, &spec.split, u64::from(start) + j as u64)).collect();
+        let seeds: Vec<u64> = (0..n)
+            .map(|j| eval_task_seed(&spec.task, &spec.split, u64::from(start) + j as u64))
+            .collect();
         let started = workers.map3(tasks, &mut obs, &seeds, |_, task, o, &seed| {
             task.reset(seed)?;
             let goal = task.sample_goal(GoalKind::Task, &mut stream(seed, "goal", 0));
@@ -147,7 +148,8 @@ pub fn evaluate(
         }
         let mut active: Vec<usize> = (0..n).collect();
         while !active.is_empty() {
-            let act_obs: Vec<Observation> = active.iter().map(|&j| std::mem::take(&mut obs[j])).collect();
+            let act_obs: Vec<Observation> =
+                active.iter().map(|&j| std::mem::take(&mut obs[j])).collect();
             let mut act_rngs: Vec<StreamRng> = active.iter().map(|&j| rngs[j].clone()).collect();
             let phase_start: Vec<bool> = active.iter().map(|&j| running[j].first).collect();
             let privileged: Vec<Vec<f32>> = if privileged_agent {
@@ -166,7 +168,10 @@ pub fn evaluate(
                 })
                 .map_err(HarnessError::Agent)?;
             if actions.len() != active.len() {
-                return Err(HarnessError::ActionCount { got: actions.len(), expected: active.len() });
+                return Err(HarnessError::ActionCount {
+                    got: actions.len(),
+                    expected: active.len(),
+                });
             }
             for (k, (&j, o)) in active.iter().zip(act_obs).enumerate() {
                 obs[j] = o;
@@ -175,7 +180,9 @@ pub fn evaluate(
             }
             let mut per_slot: Vec<Option<crate::space::Action>> = vec![None; n];
             for (&j, a) in active.iter().zip(actions) {
-                action_space.validate(&a).map_err(|error| HarnessError::invalid_action(j, error, &action_space))?;
+                action_space
+                    .validate(&a)
+                    .map_err(|error| HarnessError::invalid_action(j, error, &action_space))?;
                 per_slot[j] = Some(a);
             }
             let outcomes = workers.map3(tasks, &mut obs, &per_slot, |_, task, o, a| match a {

@@ -115,10 +115,8 @@ impl<'f> Trainer<'f> {
         };
         let mut eval_pools = Vec::new();
         for name in &config.eval_splits {
-            let split = factory
-                .split(name)
-                .map_err(|e| HarnessError::Config(e.to_string()))?
-                .clone();
+            let split =
+                factory.split(name).map_err(|e| HarnessError::Config(e.to_string()))?.clone();
             let tasks = (0..config.eval_batch)
                 .map(|_| make(&split, TaskMode::Eval))
                 .collect::<Result<Vec<_>, _>>()?;
@@ -180,11 +178,19 @@ impl<'f> Trainer<'f> {
 
     /// Restores the state of checkpoint folder `dir` into the envs and `agent`; returns the
     /// (train, eval) log sizes the checkpoint covers.
-    pub fn restore(&mut self, dir: &Path, agent: &mut dyn Agent) -> Result<(u64, u64), HarnessError> {
+    pub fn restore(
+        &mut self,
+        dir: &Path,
+        agent: &mut dyn Agent,
+    ) -> Result<(u64, u64), HarnessError> {
         let (state, snaps) = read_checkpoint(dir)?;
-        let mismatch = |what: String| HarnessError::Checkpoint { path: dir.to_path_buf(), message: what };
+        let mismatch =
+            |what: String| HarnessError::Checkpoint { path: dir.to_path_buf(), message: what };
         if state.task != self.spec.id {
-            return Err(mismatch(format!("is for task {}, this run is {}", state.task, self.spec.id)));
+            return Err(mismatch(format!(
+                "is for task {}, this run is {}",
+                state.task, self.spec.id
+            )));
         }
         if state.envs.len() != self.envs.len() {
             return Err(mismatch(format!(
@@ -275,12 +281,17 @@ impl<'f> Trainer<'f> {
             return Err(HarnessError::ActionCount { got: actions.len(), expected: k });
         }
         for (i, a) in actions.iter().enumerate() {
-            action_space.validate(a).map_err(|e| HarnessError::invalid_action(i, e, action_space))?;
+            action_space
+                .validate(a)
+                .map_err(|e| HarnessError::invalid_action(i, e, action_space))?;
         }
         let phase_len = self.spec.phase_len;
-        let results = self.workers.map3(&mut self.envs, &mut self.observations, &actions, |_, env, obs, a| {
-            env.step(a, obs, phase_len)
-        });
+        let results = self.workers.map3(
+            &mut self.envs,
+            &mut self.observations,
+            &actions,
+            |_, env, obs, a| env.step(a, obs, phase_len),
+        );
         self.lockstep += 1;
         let mut transitions = Vec::with_capacity(k);
         let mut any_end = false;
@@ -319,9 +330,12 @@ impl<'f> Trainer<'f> {
             .collect();
         let before: Vec<u64> = self.envs.iter().map(|e| e.counters.resets).collect();
         let mut running_resets: u64 = before.iter().sum();
-        let outcomes = self.workers.map3(&mut self.envs, &mut self.observations, &requests, |_, env, obs, &req| {
-            env.finish_phase(req, obs)
-        });
+        let outcomes = self.workers.map3(
+            &mut self.envs,
+            &mut self.observations,
+            &requests,
+            |_, env, obs, &req| env.finish_phase(req, obs),
+        );
         let total_steps = self.total_steps();
         for (i, outcome) in outcomes.into_iter().enumerate() {
             let Some(mut phase) = outcome? else { continue };

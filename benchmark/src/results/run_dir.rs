@@ -120,7 +120,8 @@ struct JsonlAppender {
 
 impl JsonlAppender {
     fn open(path: PathBuf, truncate_to: Option<u64>) -> Result<Self, ResultsError> {
-        let file = OpenOptions::new().create(true).append(true).open(&path).map_err(io_err(&path))?;
+        let file =
+            OpenOptions::new().create(true).append(true).open(&path).map_err(io_err(&path))?;
         let len = file.metadata().map_err(io_err(&path))?.len();
         let bytes = match truncate_to {
             Some(n) if n > len => {

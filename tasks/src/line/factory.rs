@@ -65,7 +65,8 @@ impl TaskFactory for LineWorldFactory {
         if !(0.0..=1.0).contains(&slip) {
             return Err(TaskError::Config(format!("option `slip` = {slip} is outside [0, 1]")));
         }
-        let config = request.split.config::<LineConfig>().map_err(|e| TaskError::Config(e.to_string()))?;
+        let config =
+            request.split.config::<LineConfig>().map_err(|e| TaskError::Config(e.to_string()))?;
         Ok(Box::new(LineWorld::new(config, request.obs_mode, slip)?))
     }
 }

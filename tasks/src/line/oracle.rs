@@ -21,7 +21,13 @@ impl Agent for LineOracle {
             .privileged
             .iter()
             .map(|p| match p.as_slice() {
-                [pos, goal] => Ok(Action::Discrete(if goal > pos { 2 } else if goal < pos { 0 } else { 1 })),
+                [pos, goal] => Ok(Action::Discrete(if goal > pos {
+                    2
+                } else if goal < pos {
+                    0
+                } else {
+                    1
+                })),
                 other => Err(AgentError::Incompatible(format!(
                     "the line oracle needs privileged [position, goal], got {other:?}"
                 ))),

@@ -56,7 +56,8 @@ impl LineWorld {
 
     /// A line world for `config`, observation mode `obs_mode` and slip probability `slip`.
     pub fn new(config: LineConfig, obs_mode: ObsMode, slip: f32) -> Result<Self, TaskError> {
-        if config.start_min < 1 || config.start_max >= TARGET || config.start_min > config.start_max {
+        if config.start_min < 1 || config.start_max >= TARGET || config.start_min > config.start_max
+        {
             return Err(TaskError::Config(format!(
                 "start cells {}..={} must lie inside 1..={}",
                 config.start_min,
@@ -90,7 +91,8 @@ impl LineWorld {
                 eval_episode_len: 50,
             },
         };
-        let goal = Goal { kind: GoalKind::Task, target: vec![TARGET as f32], label: prompt(TARGET) };
+        let goal =
+            Goal { kind: GoalKind::Task, target: vec![TARGET as f32], label: prompt(TARGET) };
         let state = State {
             position: CANONICAL_START,
             goal,
@@ -122,7 +124,8 @@ impl Task for LineWorld {
 
     fn reset(&mut self, seed: u64) -> Result<(), TaskError> {
         self.state.rng = StreamRng::seed_from_u64(seed);
-        self.state.position = self.state.rng.random_range(self.config.start_min..=self.config.start_max);
+        self.state.position =
+            self.state.rng.random_range(self.config.start_min..=self.config.start_max);
         self.state.prev_distance = self.distance();
         Ok(())
     }
@@ -183,7 +186,7 @@ impl Task for LineWorld {
             }
             ObsMode::Rgb => {
                 out.privileged = None;
-                let img = out.images.entry("strip".into()).or_insert_with(Image::default);
+                let img = out.images.entry("strip".into()).or_default();
                 draw_strip(img, s.position, s.goal_cell);
             }
         }
@@ -213,7 +216,14 @@ impl Task for LineWorld {
             reward += 10.0;
         }
         self.state.prev_distance = distance;
-        Ok(StepOutcome { reward, success, terminated: success, failed_action: failed, fault: None, repairs: 0 })
+        Ok(StepOutcome {
+            reward,
+            success,
+            terminated: success,
+            failed_action: failed,
+            fault: None,
+            repairs: 0,
+        })
     }
 
     fn measure_state(&self, out: &mut MeasureState) {
@@ -233,12 +243,14 @@ impl Task for LineWorld {
     }
 
     fn snapshot(&self) -> Result<TaskSnapshot, TaskError> {
-        serde_json::to_vec(&self.state).map(TaskSnapshot).map_err(|e| TaskError::Snapshot(e.to_string()))
+        serde_json::to_vec(&self.state)
+            .map(TaskSnapshot)
+            .map_err(|e| TaskError::Snapshot(e.to_string()))
     }
 
     fn restore(&mut self, snapshot: &TaskSnapshot) -> Result<(), TaskError> {
-        let state: State =
-            serde_json::from_slice(&snapshot.0).map_err(|e| TaskError::Snapshot(format!("line world: {e}")))?;
+        let state: State = serde_json::from_slice(&snapshot.0)
+            .map_err(|e| TaskError::Snapshot(format!("line world: {e}")))?;
         self.prompt = state.goal.label.as_str().into();
         self.state = state;
         Ok(())
@@ -271,7 +283,8 @@ mod tests {
     use super::*;
 
     fn world(slip: f32) -> LineWorld {
-        let mut w = LineWorld::new(LineConfig { start_min: 4, start_max: 8 }, ObsMode::State, slip).unwrap();
+        let mut w = LineWorld::new(LineConfig { start_min: 4, start_max: 8 }, ObsMode::State, slip)
+            .unwrap();
         w.reset(1).unwrap();
         w
     }
@@ -311,7 +324,9 @@ mod tests {
 
     #[test]
     fn bad_config_is_refused() {
-        let e = LineWorld::new(LineConfig { start_min: 0, start_max: 3 }, ObsMode::State, 0.0).err().unwrap();
+        let e = LineWorld::new(LineConfig { start_min: 0, start_max: 3 }, ObsMode::State, 0.0)
+            .err()
+            .unwrap();
         assert!(e.to_string().contains("1..=14"), "{e}");
     }
 }
