@@ -6,6 +6,7 @@
 //! - [`line`]: a 1-D world with an irreversible pit, for harness tests and tutorials.
 
 pub mod line;
+pub mod sim;
 
 use spp_benchmark::{SplitError, TaskFactory};
 

@@ -1,0 +1,8 @@
+//! The simulation layer shared by every task: rapier physics, URDF robots, the renderer and
+//! the asset catalogue.
+
+pub mod physics;
+pub mod shapes;
+
+pub use physics::{BodyId, BodyKind, BodySpec, GuardEvent, Physics, PhysicsConfig, PhysicsState};
+pub use shapes::Shape;

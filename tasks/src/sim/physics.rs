@@ -1,0 +1,458 @@
+//! The rapier world of one env: bodies, a fixed control step with substeps, queries, a guard
+//! against invalid states, `settle`, and bit-identical snapshot / restore.
+
+use glam::Vec3;
+use rapier3d::prelude::*;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::shapes::Shape;
+
+/// Stable handle of a body of a [`Physics`] world.
+pub type BodyId = RigidBodyHandle;
+
+/// How a body moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyKind {
+    /// Never moves (floor, walls, table).
+    Fixed,
+    /// Simulated (loose objects).
+    Dynamic,
+    /// Moved by position targets (robot links).
+    Kinematic,
+}
+
+/// A body to add: its kind, pose, shapes and surface parameters.
+#[derive(Clone, Debug)]
+pub struct BodySpec {
+    /// How it moves.
+    pub kind: BodyKind,
+    /// Initial pose.
+    pub pose: Pose,
+    /// Shapes with their poses relative to the body.
+    pub shapes: Vec<(Shape, Pose)>,
+    /// Density in kg/m^3 (dynamic bodies).
+    pub density: f32,
+    /// Friction coefficient.
+    pub friction: f32,
+    /// Restitution.
+    pub restitution: f32,
+    /// The shapes are triggers (no contact forces), for success volumes.
+    pub sensor: bool,
+    /// Linear and angular damping (loose objects roll forever without some).
+    pub damping: (f32, f32),
+    /// An application tag (the render instance ID) stored in the body's user data.
+    pub tag: u32,
+}
+
+impl BodySpec {
+    /// A body of one shape at `pose`, with common defaults (density 500, friction 0.7).
+    pub fn new(kind: BodyKind, shape: Shape, pose: Pose, tag: u32) -> Self {
+        Self {
+            kind,
+            pose,
+            shapes: vec![(shape, Pose::IDENTITY)],
+            density: 500.0,
+            friction: 0.7,
+            restitution: 0.0,
+            sensor: false,
+            damping: (0.1, 0.5),
+            tag,
+        }
+    }
+}
+
+/// Settings of a world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhysicsConfig {
+    /// Seconds per control step (one env step).
+    pub control_dt: f32,
+    /// Physics substeps per control step.
+    pub substeps: u32,
+    /// Solver iterations per substep.
+    pub solver_iterations: usize,
+    /// Gravity.
+    pub gravity: Vec3,
+    /// Bodies whose centre leaves this box have escaped the scene.
+    pub bounds: (Vec3, Vec3),
+}
+
+impl Default for PhysicsConfig {
+    fn default() -> Self {
+        Self {
+            control_dt: 1.0 / 20.0,
+            substeps: 3,
+            solver_iterations: 4,
+            gravity: Vec3::new(0.0, 0.0, -9.81),
+            bounds: (Vec3::splat(-20.0), Vec3::splat(20.0)),
+        }
+    }
+}
+
+/// What the guard found after a step: an invalid state the task must turn into a counted fault.
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum GuardEvent {
+    /// A body's pose or velocity is NaN or infinite.
+    #[error("body with tag {tag} has a non-finite pose or velocity")]
+    NonFinite {
+        /// The body.
+        body: BodyId,
+        /// Its tag.
+        tag: u32,
+    },
+    /// A body's centre left the scene bounds.
+    #[error("body with tag {tag} escaped the scene to {position:?}")]
+    Escaped {
+        /// The body.
+        body: BodyId,
+        /// Its tag.
+        tag: u32,
+        /// Where it was.
+        position: [f32; 3],
+    },
+}
+
+impl GuardEvent {
+    /// The body concerned.
+    pub fn body(&self) -> BodyId {
+        match self {
+            GuardEvent::NonFinite { body, .. } | GuardEvent::Escaped { body, .. } => *body,
+        }
+    }
+
+    /// The fault to report in the results.
+    pub fn to_fault(&self) -> spp_benchmark::SimFault {
+        let kind = match self {
+            GuardEvent::NonFinite { .. } => "non-finite",
+            GuardEvent::Escaped { .. } => "escaped",
+        };
+        spp_benchmark::SimFault { kind: kind.into(), detail: self.to_string() }
+    }
+}
+
+/// The complete simulation state: everything stepping reads, so cloning it is a snapshot.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct PhysicsState {
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd_solver: CCDSolver,
+    params: IntegrationParameters,
+    gravity: Vec3,
+    steps: u64,
+}
+
+/// A malformed snapshot.
+#[derive(Debug, Error)]
+#[error("physics snapshot: {0}")]
+pub struct SnapshotError(String);
+
+/// A rapier world with a fixed control step.
+pub struct Physics {
+    state: PhysicsState,
+    pipeline: PhysicsPipeline,
+    config: PhysicsConfig,
+}
+
+impl Physics {
+    /// An empty world.
+    pub fn new(config: PhysicsConfig) -> Self {
+        let mut params = IntegrationParameters::default();
+        params.dt = config.control_dt / config.substeps.max(1) as f32;
+        params.num_solver_iterations = config.solver_iterations.max(1);
+        Self {
+            state: PhysicsState {
+                islands: IslandManager::new(),
+                broad_phase: DefaultBroadPhase::default(),
+                narrow_phase: NarrowPhase::new(),
+                bodies: RigidBodySet::new(),
+                colliders: ColliderSet::new(),
+                impulse_joints: ImpulseJointSet::new(),
+                multibody_joints: MultibodyJointSet::new(),
+                soft_bodies: SoftBodySet::new(),
+                ccd_solver: CCDSolver::new(),
+                params,
+                gravity: config.gravity,
+                steps: 0,
+            },
+            pipeline: PhysicsPipeline::new(),
+            config,
+        }
+    }
+
+    /// The world's settings.
+    pub fn config(&self) -> &PhysicsConfig {
+        &self.config
+    }
+
+    /// Adds a body with its colliders.
+    pub fn add(&mut self, spec: &BodySpec) -> BodyId {
+        let builder = match spec.kind {
+            BodyKind::Fixed => RigidBodyBuilder::fixed(),
+            BodyKind::Dynamic => RigidBodyBuilder::dynamic(),
+            BodyKind::Kinematic => RigidBodyBuilder::kinematic_position_based(),
+        };
+        let body = builder
+            .pose(spec.pose)
+            .linear_damping(spec.damping.0)
+            .angular_damping(spec.damping.1)
+            .user_data(u128::from(spec.tag))
+            .build();
+        let s = &mut self.state;
+        let handle = s.bodies.insert(body);
+        for (shape, local) in &spec.shapes {
+            let collider = ColliderBuilder::new(shape.to_shared())
+                .position(*local)
+                .density(spec.density)
+                .friction(spec.friction)
+                .restitution(spec.restitution)
+                .sensor(spec.sensor)
+                .user_data(u128::from(spec.tag))
+                .build();
+            s.colliders.insert_with_parent(collider, handle, &mut s.bodies);
+        }
+        handle
+    }
+
+    /// A body's pose.
+    pub fn pose(&self, body: BodyId) -> Pose {
+        *self.state.bodies[body].position()
+    }
+
+    /// A body's tag.
+    pub fn tag(&self, body: BodyId) -> u32 {
+        self.state.bodies[body].user_data as u32
+    }
+
+    /// A body's linear and angular velocity.
+    pub fn velocity(&self, body: BodyId) -> (Vec3, Vec3) {
+        let b = &self.state.bodies[body];
+        (b.linvel(), b.angvel())
+    }
+
+    /// Sets the pose a kinematic body reaches at the end of the next control step.
+    pub fn set_kinematic_target(&mut self, body: BodyId, pose: Pose) {
+        self.state.bodies[body].set_next_kinematic_position(pose);
+    }
+
+    /// Teleports a body (resets and grasps), waking and re-enabling it (rapier disables a body
+    /// it quarantined for non-finite values).
+    pub fn set_pose(&mut self, body: BodyId, pose: Pose) {
+        let b = &mut self.state.bodies[body];
+        b.set_enabled(true);
+        b.set_position(pose, true);
+    }
+
+    /// Sets a body's velocities (zero them to repair a body in place).
+    pub fn set_velocity(&mut self, body: BodyId, linear: Vec3, angular: Vec3) {
+        let b = &mut self.state.bodies[body];
+        b.set_linvel(linear, true);
+        b.set_angvel(angular, true);
+    }
+
+    /// Switches a body between dynamic and kinematic (a magic grasp holds an object kinematically).
+    pub fn set_kind(&mut self, body: BodyId, kind: BodyKind) {
+        let t = match kind {
+            BodyKind::Fixed => RigidBodyType::Fixed,
+            BodyKind::Dynamic => RigidBodyType::Dynamic,
+            BodyKind::Kinematic => RigidBodyType::KinematicPositionBased,
+        };
+        self.state.bodies[body].set_body_type(t, true);
+    }
+
+    /// Control steps taken.
+    pub fn steps(&self) -> u64 {
+        self.state.steps
+    }
+
+    /// One control step (its substeps), then the guard. Kinematic targets are interpolated over
+    /// the substeps so contacts see a smooth motion.
+    pub fn step(&mut self) -> Vec<GuardEvent> {
+        let substeps = self.config.substeps.max(1);
+        let targets: Vec<(BodyId, Pose, Pose)> = self
+            .state
+            .bodies
+            .iter()
+            .filter(|(_, b)| b.is_kinematic())
+            .map(|(h, b)| (h, *b.position(), *b.next_position()))
+            .collect();
+        let mut quarantined: Vec<BodyId> = Vec::new();
+        for i in 1..=substeps {
+            let t = i as f32 / substeps as f32;
+            for (h, from, to) in &targets {
+                self.state.bodies[*h].set_next_kinematic_position(from.lerp(to, t));
+            }
+            let s = &mut self.state;
+            self.pipeline.step(
+                s.gravity,
+                &s.params,
+                &mut s.islands,
+                &mut s.broad_phase,
+                &mut s.narrow_phase,
+                &mut s.bodies,
+                &mut s.colliders,
+                &mut s.impulse_joints,
+                &mut s.multibody_joints,
+                &mut s.soft_bodies,
+                &mut s.ccd_solver,
+                &(),
+                &(),
+            );
+            // Rapier neutralises non-finite bodies (last valid pose, zero velocity, disabled):
+            // report them, or the fault would pass silently.
+            for &b in self.pipeline.quarantine().bodies() {
+                if !quarantined.contains(&b) {
+                    quarantined.push(b);
+                }
+            }
+        }
+        self.state.steps += 1;
+        let mut events: Vec<GuardEvent> = quarantined
+            .into_iter()
+            .map(|body| GuardEvent::NonFinite {
+                body,
+                tag: self.state.bodies[body].user_data as u32,
+            })
+            .collect();
+        for e in self.guard() {
+            if !events.iter().any(|x| x.body() == e.body()) {
+                events.push(e);
+            }
+        }
+        events
+    }
+
+    /// Non-finite and escaped dynamic bodies.
+    pub fn guard(&self) -> Vec<GuardEvent> {
+        let (lo, hi) = self.config.bounds;
+        let mut events = Vec::new();
+        for (h, b) in self.state.bodies.iter().filter(|(_, b)| !b.is_fixed()) {
+            let tag = b.user_data as u32;
+            let p = b.translation();
+            if !b.position().is_finite() || !b.linvel().is_finite() || !b.angvel().is_finite() {
+                events.push(GuardEvent::NonFinite { body: h, tag });
+            } else if p.cmplt(lo).any() || p.cmpgt(hi).any() {
+                events.push(GuardEvent::Escaped { body: h, tag, position: p.to_array() });
+            }
+        }
+        events
+    }
+
+    /// Steps until every dynamic body has been asleep or slower than `speed` m/s for three
+    /// consecutive control steps, at most `max_steps`; returns the steps taken and whether the
+    /// bodies came to rest (false also when the guard fired).
+    pub fn settle(&mut self, speed: f32, max_steps: u32) -> (u32, bool) {
+        let mut calm = 0;
+        for n in 1..=max_steps {
+            if !self.step().is_empty() {
+                return (n, false);
+            }
+            calm = if self.at_rest(speed) { calm + 1 } else { 0 };
+            if calm >= 3 {
+                return (n, true);
+            }
+        }
+        (max_steps, false)
+    }
+
+    /// Whether every dynamic body is asleep or slower than `speed` (linear and angular).
+    pub fn at_rest(&self, speed: f32) -> bool {
+        self.state.bodies.iter().filter(|(_, b)| b.is_dynamic()).all(|(_, b)| {
+            b.is_sleeping() || (b.linvel().length() < speed && b.angvel().length() < speed * 4.0)
+        })
+    }
+
+    /// Bodies touching `body` with at least one active contact.
+    pub fn touching(&self, body: BodyId) -> Vec<BodyId> {
+        let s = &self.state;
+        let mut out = Vec::new();
+        for &c in s.bodies[body].colliders() {
+            for pair in s.narrow_phase.contact_pairs_with(c) {
+                if !pair.has_any_active_contact() {
+                    continue;
+                }
+                let other = if pair.collider1 == c { pair.collider2 } else { pair.collider1 };
+                if let Some(p) = s.colliders[other].parent() {
+                    if !out.contains(&p) {
+                        out.push(p);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Bodies overlapping the sensor shapes of `sensor`.
+    pub fn in_sensor(&self, sensor: BodyId) -> Vec<BodyId> {
+        let s = &self.state;
+        let mut out = Vec::new();
+        for &c in s.bodies[sensor].colliders() {
+            for (c1, c2, intersecting) in s.narrow_phase.intersection_pairs_with(c) {
+                let other = if c1 == c { c2 } else { c1 };
+                if let (true, Some(p)) = (intersecting, s.colliders[other].parent()) {
+                    if !out.contains(&p) {
+                        out.push(p);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The first body hit by the ray from `origin` along `dir` within `max_dist` (solid shapes,
+    /// sensors ignored), with the distance.
+    pub fn cast_ray(&self, origin: Vec3, dir: Vec3, max_dist: f32) -> Option<(BodyId, f32)> {
+        let s = &self.state;
+        let dir = dir.normalize_or_zero();
+        let pipeline = s.broad_phase.as_query_pipeline(
+            s.narrow_phase.query_dispatcher(),
+            &s.bodies,
+            &s.colliders,
+            QueryFilter::default().exclude_sensors(),
+        );
+        let (c, toi) = pipeline.cast_ray(&Ray::new(origin, dir), max_dist, true)?;
+        Some((s.colliders[c].parent()?, toi))
+    }
+
+    /// The complete state (a clone: a few microseconds for a table scene).
+    pub fn snapshot(&self) -> PhysicsState {
+        self.state.clone()
+    }
+
+    /// Restores a state taken by [`Physics::snapshot`]; stepping afterwards is bit-identical.
+    pub fn restore(&mut self, state: &PhysicsState) {
+        self.state = state.clone();
+    }
+
+    /// The state as bytes (for task snapshots on disk).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        bincode::serde::encode_to_vec(&self.state, bincode::config::standard())
+            .expect("physics state always serialises")
+    }
+
+    /// Restores a state written by [`Physics::to_bytes`].
+    pub fn restore_bytes(&mut self, bytes: &[u8]) -> Result<(), SnapshotError> {
+        let (state, _): (PhysicsState, usize) =
+            bincode::serde::decode_from_slice(bytes, bincode::config::standard())
+                .map_err(|e| SnapshotError(e.to_string()))?;
+        self.state = state;
+        Ok(())
+    }
+
+    /// Every body with its tag and pose, and each collider's shape with its world pose.
+    pub fn colliders(&self) -> impl Iterator<Item = (BodyId, u32, &Collider)> {
+        self.state
+            .colliders
+            .iter()
+            .filter_map(|(_, c)| c.parent().map(|p| (p, c.user_data as u32, c)))
+    }
+}
+
+#[cfg(test)]
+#[path = "physics_tests.rs"]
+mod tests;
