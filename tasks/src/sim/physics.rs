@@ -162,9 +162,11 @@ pub struct Physics {
 impl Physics {
     /// An empty world.
     pub fn new(config: PhysicsConfig) -> Self {
-        let mut params = IntegrationParameters::default();
-        params.dt = config.control_dt / config.substeps.max(1) as f32;
-        params.num_solver_iterations = config.solver_iterations.max(1);
+        let params = IntegrationParameters {
+            dt: config.control_dt / config.substeps.max(1) as f32,
+            num_solver_iterations: config.solver_iterations.max(1),
+            ..Default::default()
+        };
         Self {
             state: PhysicsState {
                 islands: IslandManager::new(),
