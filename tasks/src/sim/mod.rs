@@ -2,6 +2,7 @@
 //! the asset catalogue.
 
 pub mod physics;
+pub mod render;
 pub mod shapes;
 
 pub use physics::{BodyId, BodyKind, BodySpec, GuardEvent, Physics, PhysicsConfig, PhysicsState};

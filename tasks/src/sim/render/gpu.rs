@@ -1,0 +1,110 @@
+//! The GPU device: a hardware adapter if there is one, else lavapipe (llvmpipe) on the CPU.
+
+use thiserror::Error;
+
+/// Environment variable that selects an adapter by (part of) its name.
+pub const ADAPTER_ENV: &str = "SPP_BENCH_ADAPTER";
+
+/// Rendering failures.
+#[derive(Debug, Error)]
+pub enum RenderError {
+    /// No Vulkan adapter at all.
+    #[error(
+        "no Vulkan adapter found: install Mesa's Vulkan driver (on Debian/Ubuntu: \
+         `apt-get install mesa-vulkan-drivers libvulkan1`) or a GPU driver"
+    )]
+    NoAdapter,
+    /// `SPP_BENCH_ADAPTER` names no adapter.
+    #[error("{ADAPTER_ENV}=`{wanted}` matches no adapter; available: {available}")]
+    UnknownAdapter {
+        /// The requested name.
+        wanted: String,
+        /// Adapter names found.
+        available: String,
+    },
+    /// The device could not be created.
+    #[error("cannot open the GPU device: {0}")]
+    Device(String),
+    /// Reading the rendered image back failed.
+    #[error("reading the frame back failed: {0}")]
+    Readback(String),
+    /// A view or scene is unusable.
+    #[error("invalid render request: {0}")]
+    Request(String),
+}
+
+/// Facts about the adapter, for result provenance.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AdapterFacts {
+    /// Adapter name (`llvmpipe (LLVM 15.0.6, 256 bits)`).
+    pub name: String,
+    /// Driver name and version.
+    pub driver: String,
+    /// `cpu`, `discrete-gpu`, ...
+    pub device_type: String,
+}
+
+/// An open device and queue.
+pub struct Gpu {
+    /// The device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    /// Adapter facts.
+    pub facts: AdapterFacts,
+}
+
+fn rank(t: wgpu::DeviceType) -> u8 {
+    match t {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Cpu => 3,
+        wgpu::DeviceType::Other => 4,
+    }
+}
+
+impl Gpu {
+    /// Opens the best adapter (or the one `SPP_BENCH_ADAPTER` names). Takes about 0.2 s on
+    /// lavapipe: open one per process.
+    pub fn open() -> Result<Self, RenderError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = wgpu::Backends::VULKAN;
+        let instance = wgpu::Instance::new(desc);
+        let mut adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::VULKAN));
+        if adapters.is_empty() {
+            return Err(RenderError::NoAdapter);
+        }
+        adapters.sort_by_key(|a| rank(a.get_info().device_type));
+        let adapter = match std::env::var(ADAPTER_ENV) {
+            Ok(wanted) if !wanted.is_empty() => {
+                let lower = wanted.to_lowercase();
+                let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+                let pos = names.iter().position(|n| n.to_lowercase().contains(&lower));
+                match pos {
+                    Some(i) => adapters.swap_remove(i),
+                    None => {
+                        return Err(RenderError::UnknownAdapter {
+                            wanted,
+                            available: names.join(", "),
+                        })
+                    }
+                }
+            }
+            _ => adapters.remove(0),
+        };
+        let info = adapter.get_info();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("spp-bench"),
+            required_limits: adapter.limits(),
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::Device(e.to_string()))?;
+        let facts = AdapterFacts {
+            name: info.name.clone(),
+            driver: format!("{} {}", info.driver, info.driver_info).trim().to_string(),
+            device_type: format!("{:?}", info.device_type).to_lowercase(),
+        };
+        Ok(Self { device, queue, facts })
+    }
+}

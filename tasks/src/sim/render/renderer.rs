@@ -1,0 +1,490 @@
+//! The batched offscreen renderer: many views (cameras of many envs) in one submission.
+//!
+//! Views are packed into one atlas texture (colour + instance ID + depth) and drawn in one
+//! render pass, one viewport each; one copy and one map bring every image back. On lavapipe
+//! the cost is per submission, not per pixel, so batching is what makes rendering fast.
+
+use std::ops::Range;
+
+use spp_benchmark::Image;
+use wgpu::util::DeviceExt;
+
+use super::gpu::{Gpu, RenderError};
+use super::mesh::{MeshKind, MeshSet, Vertex};
+use super::scene::{InstanceRaw, Scene, View, ViewRaw};
+
+const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+const ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+const ATLAS_MAX_WIDTH: u32 = 2048;
+
+/// One rendered view: the RGB image and, when asked for, the instance ID of every pixel.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Frame {
+    /// RGB8 image.
+    pub image: Image,
+    /// Instance ID per pixel, row-major (0 = background).
+    pub ids: Option<Vec<u32>>,
+}
+
+impl Frame {
+    /// Number of pixels showing instance `id`.
+    pub fn pixels_of(&self, id: u32) -> usize {
+        self.ids.as_ref().map_or(0, |ids| ids.iter().filter(|&&i| i == id).count())
+    }
+}
+
+struct Atlas {
+    width: u32,
+    height: u32,
+    color: wgpu::Texture,
+    ids: wgpu::Texture,
+    depth: wgpu::Texture,
+    color_read: wgpu::Buffer,
+    ids_read: wgpu::Buffer,
+}
+
+fn padded_row(width: u32) -> u32 {
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    (width * 4).div_ceil(align) * align
+}
+
+impl Atlas {
+    fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        let tex = |format, usage, label| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let target = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        let read = |label| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: u64::from(padded_row(width)) * u64::from(height),
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            })
+        };
+        Self {
+            width,
+            height,
+            color: tex(COLOR_FORMAT, target, "color"),
+            ids: tex(ID_FORMAT, target, "ids"),
+            depth: tex(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT, "depth"),
+            color_read: read("color readback"),
+            ids_read: read("id readback"),
+        }
+    }
+}
+
+/// Where each view sits in the atlas, and the atlas size.
+struct Layout {
+    offsets: Vec<(u32, u32)>,
+    width: u32,
+    height: u32,
+}
+
+/// Packs views left to right in rows no wider than the atlas limit.
+fn pack(views: &[View]) -> Result<Layout, RenderError> {
+    let (mut x, mut y, mut row_h, mut width) = (0u32, 0u32, 0u32, 0u32);
+    let mut offsets = Vec::with_capacity(views.len());
+    for v in views {
+        let (w, h) = (v.camera.width, v.camera.height);
+        if w == 0 || h == 0 || w > ATLAS_MAX_WIDTH || h > ATLAS_MAX_WIDTH {
+            return Err(RenderError::Request(format!(
+                "camera size {w}x{h} must be in 1..={ATLAS_MAX_WIDTH}"
+            )));
+        }
+        if x + w > ATLAS_MAX_WIDTH {
+            y += row_h;
+            x = 0;
+            row_h = 0;
+        }
+        offsets.push((x, y));
+        x += w;
+        row_h = row_h.max(h);
+        width = width.max(x);
+    }
+    Ok(Layout { offsets, width, height: y + row_h })
+}
+
+/// A batched renderer on one GPU device.
+pub struct Renderer {
+    gpu: Gpu,
+    pipeline: wgpu::RenderPipeline,
+    clear_pipeline: wgpu::RenderPipeline,
+    view_layout: wgpu::BindGroupLayout,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    ranges: Vec<Range<u32>>,
+    uniform_stride: u64,
+    uniforms: Option<(wgpu::Buffer, wgpu::BindGroup, u64)>,
+    instances: Option<(wgpu::Buffer, u64)>,
+    atlas: Option<Atlas>,
+}
+
+impl Renderer {
+    /// Opens the GPU and builds the pipeline.
+    pub fn new() -> Result<Self, RenderError> {
+        let gpu = Gpu::open()?;
+        let device = &gpu.device;
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("spp-bench shader"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
+        });
+        let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("view"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: true,
+                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<ViewRaw>() as u64),
+                },
+                count: None,
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("layout"),
+            bind_group_layouts: &[Some(&view_layout)],
+            immediate_size: 0,
+        });
+        let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let instance_attrs = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Uint32
+        ];
+        let targets = [
+            Some(wgpu::ColorTargetState {
+                format: COLOR_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            }),
+            Some(wgpu::ColorTargetState {
+                format: ID_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            }),
+        ];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("primitives"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &vertex_attrs,
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<InstanceRaw>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &instance_attrs,
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let clear_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("background"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_clear"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::Always),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_clear"),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let meshes = MeshSet::primitives();
+        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("vertices"),
+            contents: bytemuck::cast_slice(&meshes.vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("indices"),
+            contents: bytemuck::cast_slice(&meshes.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        let align = u64::from(gpu.device.limits().min_uniform_buffer_offset_alignment);
+        let uniform_stride = (std::mem::size_of::<ViewRaw>() as u64).div_ceil(align) * align;
+        Ok(Self {
+            gpu,
+            pipeline,
+            clear_pipeline,
+            view_layout,
+            vertices,
+            indices,
+            ranges: meshes.ranges,
+            uniform_stride,
+            uniforms: None,
+            instances: None,
+            atlas: None,
+        })
+    }
+
+    /// The adapter's name, driver and type.
+    pub fn adapter(&self) -> &super::gpu::AdapterFacts {
+        &self.gpu.facts
+    }
+
+    fn ensure_buffers(&mut self, views: usize, instances: usize, width: u32, height: u32) {
+        let device = &self.gpu.device;
+        let need_u = self.uniform_stride * views as u64;
+        if self.uniforms.as_ref().is_none_or(|u| u.2 < need_u) {
+            let size = need_u.next_power_of_two().max(self.uniform_stride * 4);
+            let buf = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("views"),
+                size,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("views"),
+                layout: &self.view_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &buf,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(std::mem::size_of::<ViewRaw>() as u64),
+                    }),
+                }],
+            });
+            self.uniforms = Some((buf, bind, size));
+        }
+        let need_i = (std::mem::size_of::<InstanceRaw>() * instances.max(1)) as u64;
+        if self.instances.as_ref().is_none_or(|i| i.1 < need_i) {
+            let size = need_i.next_power_of_two();
+            let buf = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("instances"),
+                size,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            self.instances = Some((buf, size));
+        }
+        if self.atlas.as_ref().is_none_or(|a| a.width != width || a.height != height) {
+            self.atlas = Some(Atlas::new(device, width, height));
+        }
+    }
+
+    /// Renders every view of the batch in one submission; `ids` also reads instance IDs back.
+    pub fn render(
+        &mut self,
+        scenes: &[Scene],
+        views: &[View],
+        ids: bool,
+    ) -> Result<Vec<Frame>, RenderError> {
+        if views.is_empty() {
+            return Ok(Vec::new());
+        }
+        if let Some(v) = views.iter().find(|v| v.scene >= scenes.len()) {
+            return Err(RenderError::Request(format!(
+                "view names scene {} of {}",
+                v.scene,
+                scenes.len()
+            )));
+        }
+        let Layout { offsets, width, height } = pack(views)?;
+        // Instances grouped by scene, then mesh kind: each (scene, mesh) is one instanced draw.
+        let mut raw: Vec<InstanceRaw> = Vec::new();
+        let mut draws: Vec<Vec<(usize, Range<u32>)>> = Vec::with_capacity(scenes.len());
+        for scene in scenes {
+            let mut per_mesh = Vec::new();
+            for kind in MeshKind::ALL {
+                let start = raw.len() as u32;
+                raw.extend(
+                    scene.instances.iter().filter(|i| i.mesh == kind).map(InstanceRaw::from),
+                );
+                if raw.len() as u32 > start {
+                    per_mesh.push((kind.index(), start..raw.len() as u32));
+                }
+            }
+            draws.push(per_mesh);
+        }
+        self.ensure_buffers(views.len(), raw.len(), width, height);
+        let (ubuf, bind, _) = self.uniforms.as_ref().expect("allocated above");
+        let (ibuf, _) = self.instances.as_ref().expect("allocated above");
+        let atlas = self.atlas.as_ref().expect("allocated above");
+        let queue = &self.gpu.queue;
+        let mut ubytes = vec![0u8; self.uniform_stride as usize * views.len()];
+        for (i, v) in views.iter().enumerate() {
+            let data = ViewRaw::new(&v.camera, &scenes[v.scene]);
+            let at = i * self.uniform_stride as usize;
+            ubytes[at..at + std::mem::size_of::<ViewRaw>()]
+                .copy_from_slice(bytemuck::bytes_of(&data));
+        }
+        queue.write_buffer(ubuf, 0, &ubytes);
+        if !raw.is_empty() {
+            queue.write_buffer(ibuf, 0, bytemuck::cast_slice(&raw));
+        }
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        {
+            let color_view = atlas.color.create_view(&Default::default());
+            let id_view = atlas.ids.create_view(&Default::default());
+            let depth_view = atlas.depth.create_view(&Default::default());
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("views"),
+                color_attachments: &[
+                    Some(wgpu::RenderPassColorAttachment {
+                        view: &color_view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    }),
+                    Some(wgpu::RenderPassColorAttachment {
+                        view: &id_view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    }),
+                ],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_vertex_buffer(0, self.vertices.slice(..));
+            pass.set_vertex_buffer(1, ibuf.slice(..));
+            pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+            for (i, (v, &(x, y))) in views.iter().zip(&offsets).enumerate() {
+                let (w, h) = (v.camera.width, v.camera.height);
+                pass.set_viewport(x as f32, y as f32, w as f32, h as f32, 0.0, 1.0);
+                pass.set_scissor_rect(x, y, w, h);
+                pass.set_bind_group(0, bind, &[(i as u64 * self.uniform_stride) as u32]);
+                pass.set_pipeline(&self.clear_pipeline);
+                pass.draw(0..3, 0..1);
+                pass.set_pipeline(&self.pipeline);
+                for (mesh, inst) in &draws[v.scene] {
+                    pass.draw_indexed(self.ranges[*mesh].clone(), 0, inst.clone());
+                }
+            }
+        }
+        let copy = |enc: &mut wgpu::CommandEncoder, tex: &wgpu::Texture, buf: &wgpu::Buffer| {
+            enc.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture: tex,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                wgpu::TexelCopyBufferInfo {
+                    buffer: buf,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(padded_row(width)),
+                        rows_per_image: Some(height),
+                    },
+                },
+                wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            );
+        };
+        copy(&mut encoder, &atlas.color, &atlas.color_read);
+        if ids {
+            copy(&mut encoder, &atlas.ids, &atlas.ids_read);
+        }
+        self.gpu.queue.submit([encoder.finish()]);
+        let color = read_back(&self.gpu.device, &atlas.color_read)?;
+        let id_bytes = if ids { Some(read_back(&self.gpu.device, &atlas.ids_read)?) } else { None };
+        let row = padded_row(width) as usize;
+        let frames = views
+            .iter()
+            .zip(&offsets)
+            .map(|(v, &(x, y))| {
+                let (w, h) = (v.camera.width as usize, v.camera.height as usize);
+                let mut rgb = Vec::with_capacity(w * h * 3);
+                let mut id_out = id_bytes.as_ref().map(|_| Vec::with_capacity(w * h));
+                for r in 0..h {
+                    let start = (y as usize + r) * row + x as usize * 4;
+                    for c in 0..w {
+                        let at = start + c * 4;
+                        let id = id_bytes
+                            .as_ref()
+                            .map(|b| u32::from_le_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]]));
+                        rgb.extend_from_slice(&color[at..at + 3]);
+                        if let (Some(out), Some(id)) = (id_out.as_mut(), id) {
+                            out.push(id);
+                        }
+                    }
+                }
+                Frame { image: Image { width: w as u32, height: h as u32, rgb }, ids: id_out }
+            })
+            .collect();
+        Ok(frames)
+    }
+}
+
+fn read_back(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = tx.send(r);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    let bytes =
+        buffer.get_mapped_range(..).map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
+    buffer.unmap();
+    Ok(bytes)
+}

@@ -1,0 +1,152 @@
+// Instanced primitives with procedural materials, lights, and an instance-ID target.
+
+struct Light {
+    // xyz: direction toward the light (w = 0) or position (w = 1).
+    pos: vec4<f32>,
+    // rgb colour, a = intensity.
+    color: vec4<f32>,
+};
+
+struct ViewData {
+    view_proj: mat4x4<f32>,
+    eye: vec4<f32>,
+    ambient: vec4<f32>,
+    background: vec4<f32>,
+    lights: array<Light, 4>,
+    light_count: vec4<u32>,
+};
+
+@group(0) @binding(0) var<uniform> view: ViewData;
+
+struct VsIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) m0: vec4<f32>,
+    @location(3) m1: vec4<f32>,
+    @location(4) m2: vec4<f32>,
+    @location(5) m3: vec4<f32>,
+    @location(6) color: vec4<f32>,
+    @location(7) params: vec4<f32>,
+    @location(8) scale: vec4<f32>,
+    @location(9) id: u32,
+};
+
+struct VsOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) local: vec3<f32>,
+    @location(3) color: vec4<f32>,
+    @location(4) params: vec4<f32>,
+    @location(5) @interpolate(flat) id: u32,
+};
+
+@vertex
+fn vs_main(v: VsIn) -> VsOut {
+    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
+    let local = v.position * v.scale.xyz;
+    let world = model * vec4<f32>(local, 1.0);
+    var out: VsOut;
+    out.clip = view.view_proj * world;
+    out.world = world.xyz;
+    out.normal = normalize((model * vec4<f32>(v.normal / v.scale.xyz, 0.0)).xyz);
+    out.local = local;
+    out.color = v.color;
+    out.params = v.params;
+    out.id = v.id;
+    return out;
+}
+
+fn hash3(p: vec3<f32>) -> f32 {
+    return fract(sin(dot(p, vec3<f32>(127.1, 311.7, 74.7))) * 43758.5453);
+}
+
+fn noise3(p: vec3<f32>) -> f32 {
+    let i = floor(p);
+    let f = fract(p);
+    let u = f * f * (3.0 - 2.0 * f);
+    let a = mix(mix(hash3(i), hash3(i + vec3<f32>(1.0, 0.0, 0.0)), u.x),
+                mix(hash3(i + vec3<f32>(0.0, 1.0, 0.0)), hash3(i + vec3<f32>(1.0, 1.0, 0.0)), u.x), u.y);
+    let b = mix(mix(hash3(i + vec3<f32>(0.0, 0.0, 1.0)), hash3(i + vec3<f32>(1.0, 0.0, 1.0)), u.x),
+                mix(hash3(i + vec3<f32>(0.0, 1.0, 1.0)), hash3(i + vec3<f32>(1.0, 1.0, 1.0)), u.x), u.y);
+    return mix(a, b, u.z);
+}
+
+fn pattern(kind: f32, s: f32, p: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
+    let q = p * s;
+    if (kind < 0.5) {
+        return base;
+    }
+    if (kind < 1.5) {
+        // Wood: noisy rings around the object's z axis.
+        let r = length(q.xy) * 3.0 + noise3(q * 2.0) * 1.5;
+        return base * (0.68 + 0.32 * (0.5 + 0.5 * sin(r * 6.2831853)));
+    }
+    if (kind < 2.5) {
+        // Checker tiles of 1/s metres.
+        let c = floor(q + vec3<f32>(1e-3));
+        let parity = (i32(c.x) + i32(c.y) + i32(c.z)) & 1;
+        return select(base, base * 0.45, parity == 1);
+    }
+    if (kind < 3.5) {
+        // Brushed metal: streaks along x.
+        return base * (0.82 + 0.18 * noise3(vec3<f32>(q.x * 0.5, q.y * 40.0, q.z * 40.0)));
+    }
+    // Fabric: a fine weave with some noise.
+    let weave = 0.5 + 0.5 * sin(q.x * 40.0) * sin(q.y * 40.0 + q.z * 40.0);
+    return base * (0.78 + 0.16 * weave + 0.12 * noise3(q * 6.0));
+}
+
+struct FsOut {
+    @location(0) color: vec4<f32>,
+    @location(1) id: u32,
+};
+
+@fragment
+fn fs_main(f: VsOut) -> FsOut {
+    let base = pattern(f.params.x, f.params.y, f.local, f.color.rgb);
+    let n = normalize(f.normal);
+    let v = normalize(view.eye.xyz - f.world);
+    var light = view.ambient.rgb;
+    var spec = vec3<f32>(0.0);
+    for (var i = 0u; i < view.light_count.x; i = i + 1u) {
+        let l = view.lights[i];
+        var dir = normalize(l.pos.xyz);
+        var power = l.color.a;
+        if (l.pos.w > 0.5) {
+            let d = l.pos.xyz - f.world;
+            dir = normalize(d);
+            power = power / (1.0 + 0.15 * dot(d, d));
+        }
+        let lambert = max(dot(n, dir), 0.0);
+        light = light + l.color.rgb * power * lambert;
+        let h = normalize(dir + v);
+        spec = spec + l.color.rgb * power * pow(max(dot(n, h), 0.0), f.params.z) * f.color.a * step(0.0, lambert);
+    }
+    var out: FsOut;
+    out.color = vec4<f32>(clamp(base * light + spec, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+    out.id = f.id;
+    return out;
+}
+
+// The background: one full-viewport triangle per view in its scene's clear colour, drawn first.
+struct ClearOut {
+    @builtin(position) clip: vec4<f32>,
+};
+
+@vertex
+fn vs_clear(@builtin(vertex_index) i: u32) -> ClearOut {
+    let x = f32(i32(i & 1u) * 4 - 1);
+    let y = f32(i32(i >> 1u) * 4 - 1);
+    var out: ClearOut;
+    out.clip = vec4<f32>(x, y, 1.0, 1.0);
+    return out;
+}
+
+@fragment
+fn fs_clear(f: ClearOut) -> FsOut {
+    var out: FsOut;
+    out.color = vec4<f32>(view.background.rgb, 1.0);
+    out.id = 0u;
+    return out;
+}
