@@ -16,6 +16,8 @@ use crate::registry::Registry;
 pub enum BenchTarget {
     /// Harness overhead: the phase loop on the line world with a random agent.
     Harness,
+    /// The simulation layer: physics step, snapshot/restore, rendering on the current adapter.
+    Sim,
 }
 
 /// Arguments of `spp-bench bench`.
@@ -45,7 +47,17 @@ pub struct BenchArgs {
 pub fn bench(args: BenchArgs) -> Result<()> {
     match args.target {
         BenchTarget::Harness => harness(&args),
+        BenchTarget::Sim => sim(&args),
     }
+}
+
+fn sim(args: &BenchArgs) -> Result<()> {
+    let (figures, adapter) = spp_tasks::sim::bench::run(args.repeat.max(1))?;
+    println!("simulation layer: 60-body table scene; adapter {adapter}");
+    for f in figures {
+        println!("  {:<62} {:>12.1} {}", f.name, f.value, f.unit);
+    }
+    Ok(())
 }
 
 fn harness(args: &BenchArgs) -> Result<()> {

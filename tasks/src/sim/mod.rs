@@ -1,8 +1,10 @@
 //! The simulation layer shared by every task: rapier physics, URDF robots, the renderer and
 //! the asset catalogue.
 
+pub mod bench;
 pub mod physics;
 pub mod render;
+pub mod robot;
 pub mod shapes;
 
 pub use physics::{BodyId, BodyKind, BodySpec, GuardEvent, Physics, PhysicsConfig, PhysicsState};

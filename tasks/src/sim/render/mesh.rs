@@ -55,8 +55,8 @@ pub struct MeshSet {
     pub ranges: Vec<Range<u32>>,
 }
 
-const SEGMENTS: u32 = 24;
-const RINGS: u32 = 12;
+const SEGMENTS: u32 = 12;
+const RINGS: u32 = 6;
 
 struct Builder<'a> {
     set: &'a mut MeshSet,

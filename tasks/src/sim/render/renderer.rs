@@ -363,6 +363,10 @@ impl Renderer {
         if !raw.is_empty() {
             queue.write_buffer(ibuf, 0, bytemuck::cast_slice(&raw));
         }
+        // The pass clears to the first view's background; only views with another background
+        // draw their own (a full-viewport triangle costs a shading pass on lavapipe).
+        let clear = scenes[views[0].scene].background;
+        let clear_color = wgpu::Color { r: f64::from(clear[0]), g: f64::from(clear[1]), b: f64::from(clear[2]), a: 1.0 };
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         {
             let color_view = atlas.color.create_view(&Default::default());
@@ -376,7 +380,7 @@ impl Renderer {
                         depth_slice: None,
                         resolve_target: None,
                         ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            load: wgpu::LoadOp::Clear(clear_color),
                             store: wgpu::StoreOp::Store,
                         },
                     }),
@@ -410,8 +414,10 @@ impl Renderer {
                 pass.set_viewport(x as f32, y as f32, w as f32, h as f32, 0.0, 1.0);
                 pass.set_scissor_rect(x, y, w, h);
                 pass.set_bind_group(0, bind, &[(i as u64 * self.uniform_stride) as u32]);
-                pass.set_pipeline(&self.clear_pipeline);
-                pass.draw(0..3, 0..1);
+                if scenes[v.scene].background != clear {
+                    pass.set_pipeline(&self.clear_pipeline);
+                    pass.draw(0..3, 0..1);
+                }
                 pass.set_pipeline(&self.pipeline);
                 for (mesh, inst) in &draws[v.scene] {
                     pass.draw_indexed(self.ranges[*mesh].clone(), 0, inst.clone());

@@ -39,7 +39,19 @@ struct VsOut {
     @location(3) color: vec4<f32>,
     @location(4) params: vec4<f32>,
     @location(5) @interpolate(flat) id: u32,
+    // Ambient + diffuse light, computed per vertex: lavapipe shades on the CPU, and per-pixel
+    // lighting was most of the frame time.
+    @location(6) diffuse: vec3<f32>,
 };
+
+fn light_dir(l: Light, p: vec3<f32>) -> vec4<f32> {
+    // Direction toward the light, and its power at p.
+    if (l.pos.w > 0.5) {
+        let d = l.pos.xyz - p;
+        return vec4<f32>(normalize(d), l.color.a / (1.0 + 0.15 * dot(d, d)));
+    }
+    return vec4<f32>(normalize(l.pos.xyz), l.color.a);
+}
 
 @vertex
 fn vs_main(v: VsIn) -> VsOut {
@@ -54,11 +66,23 @@ fn vs_main(v: VsIn) -> VsOut {
     out.color = v.color;
     out.params = v.params;
     out.id = v.id;
+    var light = view.ambient.rgb;
+    for (var i = 0u; i < view.light_count.x; i = i + 1u) {
+        let l = view.lights[i];
+        let dp = light_dir(l, out.world);
+        light = light + l.color.rgb * dp.w * max(dot(out.normal, dp.xyz), 0.0);
+    }
+    out.diffuse = light;
     return out;
 }
 
+// An integer hash of a lattice point (cheap on lavapipe's SIMD, unlike sin-based hashes).
 fn hash3(p: vec3<f32>) -> f32 {
-    return fract(sin(dot(p, vec3<f32>(127.1, 311.7, 74.7))) * 43758.5453);
+    let q = bitcast<vec3<u32>>(vec3<i32>(p));
+    var h = q.x * 73856093u ^ q.y * 19349663u ^ q.z * 83492791u;
+    h = (h ^ (h >> 13u)) * 1274126177u;
+    h = h ^ (h >> 16u);
+    return f32(h & 0xffffffu) / 16777216.0;
 }
 
 fn noise3(p: vec3<f32>) -> f32 {
@@ -105,26 +129,20 @@ struct FsOut {
 @fragment
 fn fs_main(f: VsOut) -> FsOut {
     let base = pattern(f.params.x, f.params.y, f.local, f.color.rgb);
-    let n = normalize(f.normal);
-    let v = normalize(view.eye.xyz - f.world);
-    var light = view.ambient.rgb;
     var spec = vec3<f32>(0.0);
-    for (var i = 0u; i < view.light_count.x; i = i + 1u) {
-        let l = view.lights[i];
-        var dir = normalize(l.pos.xyz);
-        var power = l.color.a;
-        if (l.pos.w > 0.5) {
-            let d = l.pos.xyz - f.world;
-            dir = normalize(d);
-            power = power / (1.0 + 0.15 * dot(d, d));
+    // Specular highlights only for shiny materials (metal): per pixel, as a highlight must be.
+    if (f.color.a > 0.2) {
+        let n = normalize(f.normal);
+        let v = normalize(view.eye.xyz - f.world);
+        for (var i = 0u; i < view.light_count.x; i = i + 1u) {
+            let l = view.lights[i];
+            let dp = light_dir(l, f.world);
+            let h = normalize(dp.xyz + v);
+            spec = spec + l.color.rgb * dp.w * pow(max(dot(n, h), 0.0), f.params.z) * f.color.a * step(0.0, dot(n, dp.xyz));
         }
-        let lambert = max(dot(n, dir), 0.0);
-        light = light + l.color.rgb * power * lambert;
-        let h = normalize(dir + v);
-        spec = spec + l.color.rgb * power * pow(max(dot(n, h), 0.0), f.params.z) * f.color.a * step(0.0, lambert);
     }
     var out: FsOut;
-    out.color = vec4<f32>(clamp(base * light + spec, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+    out.color = vec4<f32>(clamp(base * f.diffuse + spec, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
     out.id = f.id;
     return out;
 }
