@@ -62,10 +62,10 @@
     <parent link="gripper"/><child link="grasp_center"/><origin xyz="0 -0.07 0"/>
   </joint>
   <link name="grasp_center"/>
-  <!-- Wrist camera above the gripper looking along the fingers (its +x), tilted down 40 deg. -->
+  <!-- Wrist camera above the fingers looking along them (its +x), tilted down about 50 deg. -->
   <joint name="joint_wrist_camera" type="fixed">
     <parent link="gripper"/><child link="wrist_camera"/>
-    <origin xyz="0 0.07 0.09" rpy="0 0.7 -1.5708"/>
+    <origin xyz="0 -0.02 0.1" rpy="0 0.9 -1.5708"/>
   </joint>
   <link name="wrist_camera"/>
 </robot>

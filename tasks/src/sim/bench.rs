@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 use rapier3d::math::Pose;
 
 use super::physics::{BodyKind, BodySpec, Physics, PhysicsConfig};
@@ -24,8 +24,18 @@ pub struct Figure {
 pub fn table_scene() -> Physics {
     let mut p = Physics::new(PhysicsConfig::default());
     let at = |x: f32, y: f32, z: f32| Pose::from_translation(Vec3::new(x, y, z));
-    p.add(&BodySpec::new(BodyKind::Fixed, Shape::Box { half: [3.0, 3.0, 0.05] }, at(0.0, 0.0, -0.05), 1));
-    p.add(&BodySpec::new(BodyKind::Fixed, Shape::Box { half: [0.8, 0.5, 0.32] }, at(0.0, 0.0, 0.32), 2));
+    p.add(&BodySpec::new(
+        BodyKind::Fixed,
+        Shape::Box { half: [3.0, 3.0, 0.05] },
+        at(0.0, 0.0, -0.05),
+        1,
+    ));
+    p.add(&BodySpec::new(
+        BodyKind::Fixed,
+        Shape::Box { half: [0.8, 0.5, 0.32] },
+        at(0.0, 0.0, 0.32),
+        2,
+    ));
     for i in 0..58u32 {
         let shape = match i % 3 {
             0 => Shape::Box { half: [0.025, 0.02, 0.02] },
@@ -38,39 +48,23 @@ pub fn table_scene() -> Physics {
     p
 }
 
-/// The render scene of a physics world: every collider as a primitive with a material.
-pub fn scene_of(p: &Physics, shapes: &[(u32, Shape)]) -> Scene {
+/// The render scene of a physics world, with a material per tag.
+pub fn scene_of(p: &Physics) -> Scene {
     let mut s = Scene {
-        lights: vec![Light::Directional { direction: [0.4, 0.3, 1.0], color: [1.0, 1.0, 1.0], intensity: 1.0 }],
+        lights: vec![Light::Directional {
+            direction: [0.4, 0.3, 1.0],
+            color: [1.0, 1.0, 1.0],
+            intensity: 1.0,
+        }],
         ambient: [0.35, 0.35, 0.35],
         background: [0.7, 0.75, 0.8],
         ..Default::default()
     };
-    for &(body_tag, shape) in shapes {
-        let body = p.colliders().find(|(_, tag, _)| *tag == body_tag).map(|(b, _, _)| b);
-        let Some(body) = body else { continue };
-        let pose = p.pose(body);
-        let m = Mat4::from_rotation_translation(pose.rotation, pose.translation);
-        let pattern = Pattern::ALL[(body_tag % 5) as usize];
-        let color = [0.3 + 0.1 * (body_tag % 7) as f32, 0.5, 0.9 - 0.1 * (body_tag % 5) as f32];
-        s.add_shape(shape, m, if std::env::var_os("PLAIN").is_some() { Material::plain(color) } else { Material::patterned(color, pattern) }, body_tag);
-    }
+    s.add_physics(p, |tag| {
+        let color = [0.3 + 0.1 * (tag % 7) as f32, 0.5, 0.9 - 0.1 * (tag % 5) as f32];
+        Material::patterned(color, Pattern::ALL[(tag % 5) as usize])
+    });
     s
-}
-
-fn shapes_of_table_scene() -> Vec<(u32, Shape)> {
-    let mut v = vec![(1, Shape::Box { half: [3.0, 3.0, 0.05] }), (2, Shape::Box { half: [0.8, 0.5, 0.32] })];
-    for i in 0..58u32 {
-        v.push((
-            10 + i,
-            match i % 3 {
-                0 => Shape::Box { half: [0.025, 0.02, 0.02] },
-                1 => Shape::Sphere { radius: 0.025 },
-                _ => Shape::Cylinder { radius: 0.02, half_length: 0.025 },
-            },
-        ));
-    }
-    v
 }
 
 fn time<F: FnMut()>(n: u32, mut f: F) -> f64 {
@@ -85,13 +79,15 @@ fn time<F: FnMut()>(n: u32, mut f: F) -> f64 {
 /// Runs every measurement; `scale` multiplies the repetitions.
 pub fn run(scale: u32) -> Result<(Vec<Figure>, String), RenderError> {
     let mut out = Vec::new();
-    let mut fig = |name: &str, value: f64, unit| out.push(Figure { name: name.into(), value, unit });
+    let mut fig =
+        |name: &str, value: f64, unit| out.push(Figure { name: name.into(), value, unit });
     let mut p = table_scene();
     p.settle(0.01, 300);
     // Keep the objects awake so the step cost is the worst case (a robot keeps touching them).
+    let loose: Vec<_> = p.bodies().filter(|(_, tag)| *tag >= 10).map(|(b, _)| b).collect();
     let step = time(200 * scale, || {
-        for (b, tag, _) in p.colliders().map(|(b, t, c)| (b, t, c.is_sensor())).collect::<Vec<_>>() {
-            if tag >= 10 {
+        for &b in &loose {
+            {
                 let (v, w) = p.velocity(b);
                 p.set_velocity(b, v, w);
             }
@@ -100,18 +96,30 @@ pub fn run(scale: u32) -> Result<(Vec<Figure>, String), RenderError> {
     });
     fig("physics control step (3 substeps, 60 bodies, awake)", step * 1e6, "us");
     let snap = p.snapshot();
-    fig("physics snapshot", time(2000 * scale, || drop(std::hint::black_box(p.snapshot()))) * 1e6, "us");
+    fig(
+        "physics snapshot",
+        time(2000 * scale, || drop(std::hint::black_box(p.snapshot()))) * 1e6,
+        "us",
+    );
     fig("physics restore", time(2000 * scale, || p.restore(&snap)) * 1e6, "us");
 
     let mut r = Renderer::new()?;
-    let adapter = format!("{} ({}, {})", r.adapter().name, r.adapter().driver, r.adapter().device_type);
-    let shapes = shapes_of_table_scene();
-    let scene = scene_of(&p, &shapes);
+    let adapter =
+        format!("{} ({}, {})", r.adapter().name, r.adapter().driver, r.adapter().device_type);
+    let scene = scene_of(&p);
     let cam = |w, h, i: usize| {
-        Camera::look_at(Vec3::new(1.2 - 0.02 * i as f32, 0.9, 1.3), Vec3::new(0.0, 0.0, 0.64), 75.0, w, h)
+        Camera::look_at(
+            Vec3::new(1.2 - 0.02 * i as f32, 0.9, 1.3),
+            Vec3::new(0.0, 0.0, 0.64),
+            75.0,
+            w,
+            h,
+        )
     };
     let one = [View { scene: 0, camera: cam(224, 224, 0) }];
-    let t1 = time(100 * scale, || drop(r.render(std::slice::from_ref(&scene), &one, false).expect("render")));
+    let t1 = time(100 * scale, || {
+        drop(r.render(std::slice::from_ref(&scene), &one, false).expect("render"))
+    });
     fig("one 224x224 view + readback", 1.0 / t1, "frames/s");
     let scenes: Vec<Scene> = (0..16).map(|_| scene.clone()).collect();
     let sixteen: Vec<View> = (0..16).map(|i| View { scene: i, camera: cam(224, 224, i) }).collect();
@@ -120,19 +128,26 @@ pub fn run(scale: u32) -> Result<(Vec<Figure>, String), RenderError> {
     let two: Vec<View> = (0..32).map(|i| View { scene: i / 2, camera: cam(84, 84, i) }).collect();
     let t32 = time(30 * scale, || drop(r.render(&scenes, &two, false).expect("render")));
     fig("16 envs x two 84x84, one submission (render only)", 16.0 / t32, "env steps/s");
-    let mut worlds: Vec<Physics> = (0..16).map(|_| p.snapshot()).map(|s| {
-        let mut w = table_scene();
-        w.restore(&s);
-        w
-    }).collect();
+    let mut worlds: Vec<Physics> = (0..16)
+        .map(|_| p.snapshot())
+        .map(|s| {
+            let mut w = table_scene();
+            w.restore(&s);
+            w
+        })
+        .collect();
     let tfull = time(20 * scale, || {
         for w in &mut worlds {
             w.step();
         }
-        let scenes: Vec<Scene> = worlds.iter().map(|w| scene_of(w, &shapes)).collect();
+        let scenes: Vec<Scene> = worlds.iter().map(scene_of).collect();
         drop(r.render(&scenes, &two, false).expect("render"));
     });
-    fig("16 envs x (physics step + scene build + two 84x84), 1 thread", 16.0 / tfull, "env steps/s");
+    fig(
+        "16 envs x (physics step + scene build + two 84x84), 1 thread",
+        16.0 / tfull,
+        "env steps/s",
+    );
     let tids = time(30 * scale, || drop(r.render(&scenes, &sixteen, true).expect("render")));
     fig("16 envs x 224x224 with instance IDs", 16.0 / tids, "frames/s");
     Ok((out, adapter))

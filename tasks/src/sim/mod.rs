@@ -1,7 +1,10 @@
 //! The simulation layer shared by every task: rapier physics, URDF robots, the renderer and
 //! the asset catalogue.
 
+pub mod assets;
 pub mod bench;
+pub mod body_spec;
+pub mod guard;
 pub mod physics;
 pub mod render;
 pub mod robot;

@@ -8,59 +8,11 @@ use thiserror::Error;
 
 use super::shapes::Shape;
 
+pub use super::body_spec::{BodyKind, BodySpec};
+pub use super::guard::GuardEvent;
+
 /// Stable handle of a body of a [`Physics`] world.
 pub type BodyId = RigidBodyHandle;
-
-/// How a body moves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BodyKind {
-    /// Never moves (floor, walls, table).
-    Fixed,
-    /// Simulated (loose objects).
-    Dynamic,
-    /// Moved by position targets (robot links).
-    Kinematic,
-}
-
-/// A body to add: its kind, pose, shapes and surface parameters.
-#[derive(Clone, Debug)]
-pub struct BodySpec {
-    /// How it moves.
-    pub kind: BodyKind,
-    /// Initial pose.
-    pub pose: Pose,
-    /// Shapes with their poses relative to the body.
-    pub shapes: Vec<(Shape, Pose)>,
-    /// Density in kg/m^3 (dynamic bodies).
-    pub density: f32,
-    /// Friction coefficient.
-    pub friction: f32,
-    /// Restitution.
-    pub restitution: f32,
-    /// The shapes are triggers (no contact forces), for success volumes.
-    pub sensor: bool,
-    /// Linear and angular damping (loose objects roll forever without some).
-    pub damping: (f32, f32),
-    /// An application tag (the render instance ID) stored in the body's user data.
-    pub tag: u32,
-}
-
-impl BodySpec {
-    /// A body of one shape at `pose`, with common defaults (density 500, friction 0.7).
-    pub fn new(kind: BodyKind, shape: Shape, pose: Pose, tag: u32) -> Self {
-        Self {
-            kind,
-            pose,
-            shapes: vec![(shape, Pose::IDENTITY)],
-            density: 500.0,
-            friction: 0.7,
-            restitution: 0.0,
-            sensor: false,
-            damping: (0.1, 0.5),
-            tag,
-        }
-    }
-}
 
 /// Settings of a world.
 #[derive(Clone, Debug, PartialEq)]
@@ -86,47 +38,6 @@ impl Default for PhysicsConfig {
             gravity: Vec3::new(0.0, 0.0, -9.81),
             bounds: (Vec3::splat(-20.0), Vec3::splat(20.0)),
         }
-    }
-}
-
-/// What the guard found after a step: an invalid state the task must turn into a counted fault.
-#[derive(Clone, Debug, PartialEq, Error)]
-pub enum GuardEvent {
-    /// A body's pose or velocity is NaN or infinite.
-    #[error("body with tag {tag} has a non-finite pose or velocity")]
-    NonFinite {
-        /// The body.
-        body: BodyId,
-        /// Its tag.
-        tag: u32,
-    },
-    /// A body's centre left the scene bounds.
-    #[error("body with tag {tag} escaped the scene to {position:?}")]
-    Escaped {
-        /// The body.
-        body: BodyId,
-        /// Its tag.
-        tag: u32,
-        /// Where it was.
-        position: [f32; 3],
-    },
-}
-
-impl GuardEvent {
-    /// The body concerned.
-    pub fn body(&self) -> BodyId {
-        match self {
-            GuardEvent::NonFinite { body, .. } | GuardEvent::Escaped { body, .. } => *body,
-        }
-    }
-
-    /// The fault to report in the results.
-    pub fn to_fault(&self) -> spp_benchmark::SimFault {
-        let kind = match self {
-            GuardEvent::NonFinite { .. } => "non-finite",
-            GuardEvent::Escaped { .. } => "escaped",
-        };
-        spp_benchmark::SimFault { kind: kind.into(), detail: self.to_string() }
     }
 }
 
@@ -157,6 +68,8 @@ pub struct Physics {
     state: PhysicsState,
     pipeline: PhysicsPipeline,
     config: PhysicsConfig,
+    /// Every body's shapes as added (bodies are never removed), for rendering.
+    shapes: Vec<(BodyId, Shape, Pose, u32)>,
 }
 
 impl Physics {
@@ -184,6 +97,7 @@ impl Physics {
             },
             pipeline: PhysicsPipeline::new(),
             config,
+            shapes: Vec::new(),
         }
     }
 
@@ -217,6 +131,9 @@ impl Physics {
                 .user_data(u128::from(spec.tag))
                 .build();
             s.colliders.insert_with_parent(collider, handle, &mut s.bodies);
+            if !spec.sensor {
+                self.shapes.push((handle, *shape, *local, spec.tag));
+            }
         }
         handle
     }
@@ -446,12 +363,16 @@ impl Physics {
         Ok(())
     }
 
-    /// Every body with its tag and pose, and each collider's shape with its world pose.
-    pub fn colliders(&self) -> impl Iterator<Item = (BodyId, u32, &Collider)> {
-        self.state
-            .colliders
-            .iter()
-            .filter_map(|(_, c)| c.parent().map(|p| (p, c.user_data as u32, c)))
+    /// Every solid shape with its current world pose and its body's tag (sensors excluded).
+    pub fn shapes(&self) -> impl Iterator<Item = (Shape, Pose, u32)> + '_ {
+        self.shapes.iter().map(|(b, shape, local, tag)| {
+            (*shape, *self.state.bodies[*b].position() * *local, *tag)
+        })
+    }
+
+    /// Every body handle with its tag.
+    pub fn bodies(&self) -> impl Iterator<Item = (BodyId, u32)> + '_ {
+        self.state.bodies.iter().map(|(h, b)| (h, b.user_data as u32))
     }
 }
 

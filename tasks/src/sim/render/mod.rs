@@ -1,6 +1,7 @@
 //! Headless offscreen rendering on wgpu: instanced primitives, procedural materials, lights,
 //! many cameras per submission, RGB8 and instance-ID readback, PNG output.
 
+mod atlas;
 pub mod gpu;
 pub mod mesh;
 pub mod png;

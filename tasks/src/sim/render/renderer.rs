@@ -9,14 +9,12 @@ use std::ops::Range;
 use spp_benchmark::Image;
 use wgpu::util::DeviceExt;
 
+use super::atlas::{
+    pack, padded_row, read_back, Atlas, Layout, COLOR_FORMAT, DEPTH_FORMAT, ID_FORMAT,
+};
 use super::gpu::{Gpu, RenderError};
 use super::mesh::{MeshKind, MeshSet, Vertex};
 use super::scene::{InstanceRaw, Scene, View, ViewRaw};
-
-const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-const ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
-const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-const ATLAS_MAX_WIDTH: u32 = 2048;
 
 /// One rendered view: the RGB image and, when asked for, the instance ID of every pixel.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -32,87 +30,6 @@ impl Frame {
     pub fn pixels_of(&self, id: u32) -> usize {
         self.ids.as_ref().map_or(0, |ids| ids.iter().filter(|&&i| i == id).count())
     }
-}
-
-struct Atlas {
-    width: u32,
-    height: u32,
-    color: wgpu::Texture,
-    ids: wgpu::Texture,
-    depth: wgpu::Texture,
-    color_read: wgpu::Buffer,
-    ids_read: wgpu::Buffer,
-}
-
-fn padded_row(width: u32) -> u32 {
-    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    (width * 4).div_ceil(align) * align
-}
-
-impl Atlas {
-    fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        let tex = |format, usage, label| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let target = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
-        let read = |label| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: u64::from(padded_row(width)) * u64::from(height),
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            })
-        };
-        Self {
-            width,
-            height,
-            color: tex(COLOR_FORMAT, target, "color"),
-            ids: tex(ID_FORMAT, target, "ids"),
-            depth: tex(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT, "depth"),
-            color_read: read("color readback"),
-            ids_read: read("id readback"),
-        }
-    }
-}
-
-/// Where each view sits in the atlas, and the atlas size.
-struct Layout {
-    offsets: Vec<(u32, u32)>,
-    width: u32,
-    height: u32,
-}
-
-/// Packs views left to right in rows no wider than the atlas limit.
-fn pack(views: &[View]) -> Result<Layout, RenderError> {
-    let (mut x, mut y, mut row_h, mut width) = (0u32, 0u32, 0u32, 0u32);
-    let mut offsets = Vec::with_capacity(views.len());
-    for v in views {
-        let (w, h) = (v.camera.width, v.camera.height);
-        if w == 0 || h == 0 || w > ATLAS_MAX_WIDTH || h > ATLAS_MAX_WIDTH {
-            return Err(RenderError::Request(format!(
-                "camera size {w}x{h} must be in 1..={ATLAS_MAX_WIDTH}"
-            )));
-        }
-        if x + w > ATLAS_MAX_WIDTH {
-            y += row_h;
-            x = 0;
-            row_h = 0;
-        }
-        offsets.push((x, y));
-        x += w;
-        row_h = row_h.max(h);
-        width = width.max(x);
-    }
-    Ok(Layout { offsets, width, height: y + row_h })
 }
 
 /// A batched renderer on one GPU device.
@@ -366,7 +283,12 @@ impl Renderer {
         // The pass clears to the first view's background; only views with another background
         // draw their own (a full-viewport triangle costs a shading pass on lavapipe).
         let clear = scenes[views[0].scene].background;
-        let clear_color = wgpu::Color { r: f64::from(clear[0]), g: f64::from(clear[1]), b: f64::from(clear[2]), a: 1.0 };
+        let clear_color = wgpu::Color {
+            r: f64::from(clear[0]),
+            g: f64::from(clear[1]),
+            b: f64::from(clear[2]),
+            a: 1.0,
+        };
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         {
             let color_view = atlas.color.create_view(&Default::default());
@@ -476,21 +398,4 @@ impl Renderer {
             .collect();
         Ok(frames)
     }
-}
-
-fn read_back(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    let bytes =
-        buffer.get_mapped_range(..).map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
-    buffer.unmap();
-    Ok(bytes)
 }

@@ -128,6 +128,22 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// Adds every solid shape of a physics world, with the material `material(tag)` gives.
+    pub fn add_physics(
+        &mut self,
+        physics: &crate::sim::Physics,
+        material: impl Fn(u32) -> Material,
+    ) {
+        for (shape, pose, tag) in physics.shapes() {
+            self.add_shape(
+                shape,
+                Mat4::from_rotation_translation(pose.rotation, pose.translation),
+                material(tag),
+                tag,
+            );
+        }
+    }
+
     /// Adds a physics shape at `pose` as mesh instances (a capsule becomes a cylinder and two
     /// spheres).
     pub fn add_shape(&mut self, shape: Shape, pose: Mat4, material: Material, id: u32) {

@@ -28,7 +28,13 @@ pub struct RobotBody {
 
 impl RobotBody {
     /// Adds the robot's links to `physics` at configuration `q`; link `i` gets tag `tag0 + i`.
-    pub fn spawn(physics: &mut Physics, model: &RobotModel, base: Isometry3<f64>, q: &[f64], tag0: u32) -> Self {
+    pub fn spawn(
+        physics: &mut Physics,
+        model: &RobotModel,
+        base: Isometry3<f64>,
+        q: &[f64],
+        tag0: u32,
+    ) -> Self {
         let poses = model.link_poses(&base, q);
         let links = model
             .links
@@ -39,7 +45,12 @@ impl RobotBody {
                 if link.collisions.is_empty() {
                     return None;
                 }
-                let mut spec = BodySpec::new(BodyKind::Kinematic, link.collisions[0].0, to_pose(pose), tag0 + i as u32);
+                let mut spec = BodySpec::new(
+                    BodyKind::Kinematic,
+                    link.collisions[0].0,
+                    to_pose(pose),
+                    tag0 + i as u32,
+                );
                 spec.shapes = link.collisions.iter().map(|(s, p)| (*s, to_pose(p))).collect();
                 spec.friction = 1.0;
                 Some(physics.add(&spec))

@@ -32,11 +32,17 @@ impl RobotModel {
                 JointKind::Fixed => Isometry3::identity(),
                 JointKind::Revolute | JointKind::Continuous => {
                     dof += 1;
-                    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&j.axis, q[dof - 1]))
+                    Isometry3::from_parts(
+                        Translation3::identity(),
+                        UnitQuaternion::from_axis_angle(&j.axis, q[dof - 1]),
+                    )
                 }
                 JointKind::Prismatic => {
                     dof += 1;
-                    Isometry3::from_parts(Translation3::from(j.axis.into_inner() * q[dof - 1]), UnitQuaternion::identity())
+                    Isometry3::from_parts(
+                        Translation3::from(j.axis.into_inner() * q[dof - 1]),
+                        UnitQuaternion::identity(),
+                    )
                 }
             };
             poses[j.child] = poses[j.parent] * j.origin * motion;
@@ -97,7 +103,8 @@ impl RobotModel {
         q0: &[f64],
     ) -> Result<Vec<f64>, Unreachable> {
         let chain = self.chain_dofs(link);
-        let prismatic = chain.iter().all(|&d| self.joints[self.dofs[d]].kind == JointKind::Prismatic);
+        let prismatic =
+            chain.iter().all(|&d| self.joints[self.dofs[d]].kind == JointKind::Prismatic);
         let mut best = (f64::INFINITY, q0.to_vec());
         let starts = if prismatic { 1 } else { 8 };
         for start in 0..starts {
@@ -122,13 +129,18 @@ impl RobotModel {
                 if dist < IK_TOLERANCE {
                     return Ok(q);
                 }
-                let lambda2 = if prismatic { 0.0 } else { (0.05 * dist.min(0.2) / 0.2).powi(2) + 1e-6 };
+                let lambda2 =
+                    if prismatic { 0.0 } else { (0.05 * dist.min(0.2) / 0.2).powi(2) + 1e-6 };
                 let jjt = &jac * jac.transpose() + DMatrix::identity(3, 3) * lambda2;
-                let Some(inv) = jjt.clone().try_inverse().or_else(|| (jjt + DMatrix::identity(3, 3) * 1e-6).try_inverse())
+                let Some(inv) = jjt
+                    .clone()
+                    .try_inverse()
+                    .or_else(|| (jjt + DMatrix::identity(3, 3) * 1e-6).try_inverse())
                 else {
                     break;
                 };
-                let dq: DVector<f64> = jac.transpose() * inv * DVector::from_column_slice(err.as_slice());
+                let dq: DVector<f64> =
+                    jac.transpose() * inv * DVector::from_column_slice(err.as_slice());
                 let scale = if prismatic { 1.0 } else { (0.3 / dq.amax().max(1e-12)).min(1.0) };
                 for (v, d) in q.iter_mut().zip(dq.iter()) {
                     *v += d * scale;

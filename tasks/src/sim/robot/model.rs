@@ -38,7 +38,9 @@ pub enum RobotError {
         kind: String,
     },
     /// A joint type we do not simulate.
-    #[error("joint `{joint}`: unsupported type `{kind}` (use fixed, revolute, continuous or prismatic)")]
+    #[error(
+        "joint `{joint}`: unsupported type `{kind}` (use fixed, revolute, continuous or prismatic)"
+    )]
     UnsupportedJoint {
         /// The joint.
         joint: String,
@@ -120,9 +122,9 @@ fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
 
 fn shape(link: &str, g: &urdf_rs::Geometry) -> Result<Shape, RobotError> {
     let s = match g {
-        urdf_rs::Geometry::Box { size } => {
-            Shape::Box { half: [size.0[0] as f32 / 2.0, size.0[1] as f32 / 2.0, size.0[2] as f32 / 2.0] }
-        }
+        urdf_rs::Geometry::Box { size } => Shape::Box {
+            half: [size.0[0] as f32 / 2.0, size.0[1] as f32 / 2.0, size.0[2] as f32 / 2.0],
+        },
         urdf_rs::Geometry::Cylinder { radius, length } => {
             Shape::Cylinder { radius: *radius as f32, half_length: *length as f32 / 2.0 }
         }
@@ -134,14 +136,18 @@ fn shape(link: &str, g: &urdf_rs::Geometry) -> Result<Shape, RobotError> {
             return Err(RobotError::UnsupportedGeometry { link: link.into(), kind: "mesh".into() })
         }
     };
-    s.validate().map_err(|_| RobotError::UnsupportedGeometry { link: link.into(), kind: format!("{s:?}") })?;
+    s.validate().map_err(|_| RobotError::UnsupportedGeometry {
+        link: link.into(),
+        kind: format!("{s:?}"),
+    })?;
     Ok(s)
 }
 
 impl RobotModel {
     /// Parses and checks a URDF document.
     pub fn from_urdf(text: &str) -> Result<Self, RobotError> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse(e.to_string()))?;
+        let robot =
+            urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse(e.to_string()))?;
         let index: BTreeMap<&str, usize> =
             robot.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
         let mut parent_of: Vec<Option<usize>> = vec![None; robot.links.len()];
@@ -159,9 +165,12 @@ impl RobotModel {
                 return Err(RobotError::NotATree(joint.child.link.clone()));
             }
         }
-        let roots: Vec<usize> = (0..robot.links.len()).filter(|&i| parent_of[i].is_none()).collect();
+        let roots: Vec<usize> =
+            (0..robot.links.len()).filter(|&i| parent_of[i].is_none()).collect();
         if roots.len() != 1 {
-            return Err(RobotError::Roots(roots.iter().map(|&i| robot.links[i].name.clone()).collect()));
+            return Err(RobotError::Roots(
+                roots.iter().map(|&i| robot.links[i].name.clone()).collect(),
+            ));
         }
         // Order links breadth-first from the root; links never reached lie on a cycle.
         let mut order = vec![roots[0]];
@@ -180,7 +189,8 @@ impl RobotModel {
         if let Some(lost) = (0..robot.links.len()).find(|i| !order.contains(i)) {
             return Err(RobotError::NotATree(robot.links[lost].name.clone()));
         }
-        let new_index: BTreeMap<usize, usize> = order.iter().enumerate().map(|(n, &o)| (o, n)).collect();
+        let new_index: BTreeMap<usize, usize> =
+            order.iter().enumerate().map(|(n, &o)| (o, n)).collect();
         let mut links = Vec::with_capacity(order.len());
         for &o in &order {
             let l = &robot.links[o];

@@ -18,7 +18,8 @@ fn the_shipped_robots_load_with_their_degrees_of_freedom() {
     assert_eq!(dofs("locobot"), ["head_pan_joint", "head_tilt_joint"]);
     for n in ["stretch_re1", "sawyer", "locobot"] {
         let m = robot(n).unwrap();
-        let camera = ["wrist_camera", "right_hand_camera", "camera"].iter().find_map(|c| m.link(c).ok());
+        let camera =
+            ["wrist_camera", "right_hand_camera", "camera"].iter().find_map(|c| m.link(c).ok());
         assert!(camera.is_some(), "{n} has a camera frame");
     }
 }
@@ -58,14 +59,24 @@ fn sawyer_ik_reaches_random_reachable_targets_within_a_millimetre() {
     let home = vec![0.0; m.dofs.len()];
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
     for _ in 0..20 {
-        let q: Vec<f64> = limits.iter().map(|&(lo, hi)| rng.random_range(lo.max(-1.2)..hi.min(1.2))).collect();
+        let q: Vec<f64> =
+            limits.iter().map(|&(lo, hi)| rng.random_range(lo.max(-1.2)..hi.min(1.2))).collect();
         let target = m.link_poses(&base, &q)[tip].translation.vector;
         let sol = m.inverse_kinematics(&base, tip, &Point3::origin(), &target, &home).unwrap();
         let reached = m.link_poses(&base, &sol)[tip].translation.vector;
-        assert!((reached - target).norm() < 1e-3, "missed {target} by {}", (reached - target).norm());
-        assert!(sol.iter().zip(&limits).all(|(v, (lo, hi))| v >= lo && v <= hi), "limits respected");
+        assert!(
+            (reached - target).norm() < 1e-3,
+            "missed {target} by {}",
+            (reached - target).norm()
+        );
+        assert!(
+            sol.iter().zip(&limits).all(|(v, (lo, hi))| v >= lo && v <= hi),
+            "limits respected"
+        );
     }
-    let err = m.inverse_kinematics(&base, tip, &Point3::origin(), &Vector3::new(0.0, 3.0, 0.3), &home).unwrap_err();
+    let err = m
+        .inverse_kinematics(&base, tip, &Point3::origin(), &Vector3::new(0.0, 3.0, 0.3), &home)
+        .unwrap_err();
     assert!(err.distance > 1.5, "{err}");
 }
 
@@ -107,8 +118,11 @@ fn robot_links_move_in_the_physics_world_and_push_objects() {
     let body = RobotBody::spawn(&mut p, &m, Isometry3::identity(), &q, 100);
     let gripper = body.links[m.link("gripper").unwrap()].unwrap();
     // A light box right in the path of the extending arm, floating (no gravity needed).
-    let start = to_pose(&m.link_poses(&Isometry3::identity(), &[0.0, 0.5, 0.25, 0.0])[m.link("gripper").unwrap()]);
-    let mut spec = BodySpec::new(BodyKind::Dynamic, Shape::Box { half: [0.03, 0.03, 0.03] }, start, 7);
+    let start = to_pose(
+        &m.link_poses(&Isometry3::identity(), &[0.0, 0.5, 0.25, 0.0])[m.link("gripper").unwrap()],
+    );
+    let mut spec =
+        BodySpec::new(BodyKind::Dynamic, Shape::Box { half: [0.03, 0.03, 0.03] }, start, 7);
     spec.density = 50.0;
     let obj = p.add(&spec);
     p.set_velocity(obj, glam::Vec3::ZERO, glam::Vec3::ZERO);
@@ -118,8 +132,12 @@ fn robot_links_move_in_the_physics_world_and_push_objects() {
         body.drive(&mut p, &m, &q);
         p.step();
     }
-    let want = to_pose(&m.link_poses(&Isometry3::identity(), &q)[m.link("gripper").unwrap()]).translation;
-    assert!((p.pose(gripper).translation - want).length() < 1e-4, "links follow forward kinematics");
+    let want =
+        to_pose(&m.link_poses(&Isometry3::identity(), &q)[m.link("gripper").unwrap()]).translation;
+    assert!(
+        (p.pose(gripper).translation - want).length() < 1e-4,
+        "links follow forward kinematics"
+    );
     let moved = p.pose(obj).translation - before;
     assert!(moved.y < -0.05, "the arm pushed the box along -y: {moved:?}");
 }
