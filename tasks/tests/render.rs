@@ -150,7 +150,10 @@ fn two_renders_on_the_same_adapter_are_identical() {
 /// differs by at most one intensity level on a few edge pixels (deterministic for a fixed batch).
 #[test]
 fn batched_views_match_views_rendered_alone() {
-    let scenes = vec![small_scene(), red_box()];
+    // The second scene's background differs from the first's: its views draw their own.
+    let mut other = red_box();
+    other.background = [0.9, 0.1, 0.6];
+    let scenes = vec![small_scene(), other];
     let views: Vec<View> = (0..10)
         .map(|i| View {
             scene: i % 2,
@@ -180,6 +183,12 @@ fn batched_views_match_views_rendered_alone() {
             .filter(|(a, b)| a != b)
             .count();
         assert!(ids_differ * 200 <= 84 * 84, "view {i}: {ids_differ} ids differ");
+        let corner = f.image.pixel(0, 0);
+        let want = scenes[v.scene].background.map(|c| (c * 255.0) as u8);
+        assert!(
+            corner.iter().zip(want).all(|(a, b)| a.abs_diff(b) <= 1),
+            "view {i} background {corner:?}"
+        );
     }
 }
 

@@ -94,8 +94,15 @@ impl Gpu {
             _ => adapters.remove(0),
         };
         let info = adapter.get_info();
+        if !adapter.features().contains(wgpu::Features::CLIP_DISTANCES) {
+            return Err(RenderError::Device(format!(
+                "adapter `{}` lacks clip distances (Vulkan shaderClipDistance), which batched views need",
+                info.name
+            )));
+        }
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("spp-bench"),
+            required_features: wgpu::Features::CLIP_DISTANCES,
             required_limits: adapter.limits(),
             ..Default::default()
         }))

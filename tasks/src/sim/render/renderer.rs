@@ -62,8 +62,8 @@ impl Renderer {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                 ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: true,
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
                     min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<ViewRaw>() as u64),
                 },
                 count: None,
@@ -77,7 +77,7 @@ impl Renderer {
         let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
         let instance_attrs = wgpu::vertex_attr_array![
             2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
-            6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Uint32
+            6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Uint32, 10 => Uint32
         ];
         let targets = [
             Some(wgpu::ColorTargetState {
@@ -167,8 +167,7 @@ impl Renderer {
             contents: bytemuck::cast_slice(&meshes.indices),
             usage: wgpu::BufferUsages::INDEX,
         });
-        let align = u64::from(gpu.device.limits().min_uniform_buffer_offset_alignment);
-        let uniform_stride = (std::mem::size_of::<ViewRaw>() as u64).div_ceil(align) * align;
+        let uniform_stride = std::mem::size_of::<ViewRaw>() as u64;
         Ok(Self {
             gpu,
             pipeline,
@@ -197,20 +196,13 @@ impl Renderer {
             let buf = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("views"),
                 size,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
             let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("views"),
                 layout: &self.view_layout,
-                entries: &[wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                        buffer: &buf,
-                        offset: 0,
-                        size: wgpu::BufferSize::new(std::mem::size_of::<ViewRaw>() as u64),
-                    }),
-                }],
+                entries: &[wgpu::BindGroupEntry { binding: 0, resource: buf.as_entire_binding() }],
             });
             self.uniforms = Some((buf, bind, size));
         }
@@ -248,35 +240,33 @@ impl Renderer {
             )));
         }
         let Layout { offsets, width, height } = pack(views)?;
-        // Instances grouped by scene, then mesh kind: each (scene, mesh) is one instanced draw.
+        // Every view's instances, grouped by mesh kind: one instanced draw per mesh for the batch.
         let mut raw: Vec<InstanceRaw> = Vec::new();
-        let mut draws: Vec<Vec<(usize, Range<u32>)>> = Vec::with_capacity(scenes.len());
-        for scene in scenes {
-            let mut per_mesh = Vec::new();
-            for kind in MeshKind::ALL {
-                let start = raw.len() as u32;
-                raw.extend(
-                    scene.instances.iter().filter(|i| i.mesh == kind).map(InstanceRaw::from),
-                );
-                if raw.len() as u32 > start {
-                    per_mesh.push((kind.index(), start..raw.len() as u32));
-                }
+        let mut draws: Vec<(usize, Range<u32>)> = Vec::new();
+        for kind in MeshKind::ALL {
+            let start = raw.len() as u32;
+            for (i, v) in views.iter().enumerate() {
+                let of_kind = scenes[v.scene].instances.iter().filter(|inst| inst.mesh == kind);
+                raw.extend(of_kind.map(|inst| InstanceRaw::new(inst, i as u32)));
             }
-            draws.push(per_mesh);
+            if raw.len() as u32 > start {
+                draws.push((kind.index(), start..raw.len() as u32));
+            }
         }
         self.ensure_buffers(views.len(), raw.len(), width, height);
         let (ubuf, bind, _) = self.uniforms.as_ref().expect("allocated above");
         let (ibuf, _) = self.instances.as_ref().expect("allocated above");
         let atlas = self.atlas.as_ref().expect("allocated above");
         let queue = &self.gpu.queue;
-        let mut ubytes = vec![0u8; self.uniform_stride as usize * views.len()];
-        for (i, v) in views.iter().enumerate() {
-            let data = ViewRaw::new(&v.camera, &scenes[v.scene]);
-            let at = i * self.uniform_stride as usize;
-            ubytes[at..at + std::mem::size_of::<ViewRaw>()]
-                .copy_from_slice(bytemuck::bytes_of(&data));
-        }
-        queue.write_buffer(ubuf, 0, &ubytes);
+        let view_data: Vec<ViewRaw> = views
+            .iter()
+            .zip(&offsets)
+            .map(|(v, &(x, y))| {
+                let rect = [x, y, v.camera.width, v.camera.height];
+                ViewRaw::new(&v.camera, &scenes[v.scene], rect, (width, height))
+            })
+            .collect();
+        queue.write_buffer(ubuf, 0, bytemuck::cast_slice(&view_data));
         if !raw.is_empty() {
             queue.write_buffer(ibuf, 0, bytemuck::cast_slice(&raw));
         }
@@ -331,19 +321,16 @@ impl Renderer {
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.set_vertex_buffer(1, ibuf.slice(..));
             pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-            for (i, (v, &(x, y))) in views.iter().zip(&offsets).enumerate() {
-                let (w, h) = (v.camera.width, v.camera.height);
-                pass.set_viewport(x as f32, y as f32, w as f32, h as f32, 0.0, 1.0);
-                pass.set_scissor_rect(x, y, w, h);
-                pass.set_bind_group(0, bind, &[(i as u64 * self.uniform_stride) as u32]);
+            pass.set_bind_group(0, bind, &[]);
+            pass.set_pipeline(&self.clear_pipeline);
+            for (i, v) in views.iter().enumerate() {
                 if scenes[v.scene].background != clear {
-                    pass.set_pipeline(&self.clear_pipeline);
-                    pass.draw(0..3, 0..1);
+                    pass.draw(0..3, i as u32..i as u32 + 1);
                 }
-                pass.set_pipeline(&self.pipeline);
-                for (mesh, inst) in &draws[v.scene] {
-                    pass.draw_indexed(self.ranges[*mesh].clone(), 0, inst.clone());
-                }
+            }
+            pass.set_pipeline(&self.pipeline);
+            for (mesh, inst) in &draws {
+                pass.draw_indexed(self.ranges[*mesh].clone(), 0, inst.clone());
             }
         }
         let copy = |enc: &mut wgpu::CommandEncoder, tex: &wgpu::Texture, buf: &wgpu::Buffer| {

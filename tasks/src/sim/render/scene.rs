@@ -233,11 +233,13 @@ pub(crate) struct InstanceRaw {
     pub params: [f32; 4],
     pub scale: [f32; 4],
     pub id: u32,
-    pub _pad: [u32; 3],
+    pub view: u32,
+    pub _pad: [u32; 2],
 }
 
-impl From<&Instance> for InstanceRaw {
-    fn from(i: &Instance) -> Self {
+impl InstanceRaw {
+    /// The instance as drawn in view `view` of the batch.
+    pub fn new(i: &Instance, view: u32) -> Self {
         let m = &i.material;
         Self {
             model: i.transform.to_cols_array_2d(),
@@ -250,7 +252,8 @@ impl From<&Instance> for InstanceRaw {
             ],
             scale: [i.scale.x, i.scale.y, i.scale.z, 0.0],
             id: i.id,
-            _pad: [0; 3],
+            view,
+            _pad: [0; 2],
         }
     }
 }
@@ -263,12 +266,18 @@ pub(crate) struct ViewRaw {
     pub eye: [f32; 4],
     pub ambient: [f32; 4],
     pub background: [f32; 4],
+    pub region: [f32; 4],
     pub lights: [[f32; 8]; MAX_LIGHTS],
     pub light_count: [u32; 4],
 }
 
 impl ViewRaw {
-    pub fn new(camera: &Camera, scene: &Scene) -> Self {
+    /// The view data of `camera` on `scene`, drawn into atlas rectangle `rect` (x, y, w, h) of
+    /// an atlas of size `atlas`.
+    pub fn new(camera: &Camera, scene: &Scene, rect: [u32; 4], atlas: (u32, u32)) -> Self {
+        let [x, y, w, h] = rect.map(|v| v as f32);
+        let (aw, ah) = (atlas.0 as f32, atlas.1 as f32);
+        let region = [w / aw, (2.0 * x + w) / aw - 1.0, h / ah, 1.0 - (2.0 * y + h) / ah];
         let mut lights = [[0.0; 8]; MAX_LIGHTS];
         for (slot, l) in lights.iter_mut().zip(&scene.lights) {
             *slot = match *l {
@@ -287,6 +296,7 @@ impl ViewRaw {
             eye: [camera.position.x, camera.position.y, camera.position.z, 1.0],
             ambient: [a[0], a[1], a[2], 0.0],
             background: [b[0], b[1], b[2], 1.0],
+            region,
             lights,
             light_count: [scene.lights.len().min(MAX_LIGHTS) as u32, 0, 0, 0],
         }

@@ -1,4 +1,8 @@
 // Instanced primitives with procedural materials, lights, and an instance-ID target.
+// Every view of a batch is drawn by the same instanced draws: each instance carries its view's
+// index, the vertex shader maps the view's clip space into the view's atlas region and clip
+// distances cut everything outside it (lavapipe pays about 1 ms per viewport change).
+enable clip_distances;
 
 struct Light {
     // xyz: direction toward the light (w = 0) or position (w = 1).
@@ -12,11 +16,21 @@ struct ViewData {
     eye: vec4<f32>,
     ambient: vec4<f32>,
     background: vec4<f32>,
+    // Clip-space remap into the atlas: x' = r.x * x + r.y * w, y' = r.z * y + r.w * w.
+    region: vec4<f32>,
     lights: array<Light, 4>,
     light_count: vec4<u32>,
 };
 
-@group(0) @binding(0) var<uniform> view: ViewData;
+@group(0) @binding(0) var<storage, read> views: array<ViewData>;
+
+fn to_atlas(clip: vec4<f32>, r: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(r.x * clip.x + r.y * clip.w, r.z * clip.y + r.w * clip.w, clip.z, clip.w);
+}
+
+fn region_clip(clip: vec4<f32>) -> array<f32, 4> {
+    return array<f32, 4>(clip.w + clip.x, clip.w - clip.x, clip.w + clip.y, clip.w - clip.y);
+}
 
 struct VsIn {
     @location(0) position: vec3<f32>,
@@ -29,10 +43,12 @@ struct VsIn {
     @location(7) params: vec4<f32>,
     @location(8) scale: vec4<f32>,
     @location(9) id: u32,
+    @location(10) view_index: u32,
 };
 
 struct VsOut {
     @builtin(position) clip: vec4<f32>,
+    @builtin(clip_distances) clip_distances: array<f32, 4>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) local: vec3<f32>,
@@ -42,6 +58,20 @@ struct VsOut {
     // Ambient + diffuse light, computed per vertex: lavapipe shades on the CPU, and per-pixel
     // lighting was most of the frame time.
     @location(6) diffuse: vec3<f32>,
+    @location(7) @interpolate(flat) view_index: u32,
+};
+
+// What the fragment stage reads (clip distances stay in the vertex stage).
+struct FsIn {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) local: vec3<f32>,
+    @location(3) color: vec4<f32>,
+    @location(4) params: vec4<f32>,
+    @location(5) @interpolate(flat) id: u32,
+    @location(6) diffuse: vec3<f32>,
+    @location(7) @interpolate(flat) view_index: u32,
 };
 
 fn light_dir(l: Light, p: vec3<f32>) -> vec4<f32> {
@@ -58,8 +88,12 @@ fn vs_main(v: VsIn) -> VsOut {
     let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
     let local = v.position * v.scale.xyz;
     let world = model * vec4<f32>(local, 1.0);
+    let view = views[v.view_index];
+    let clip = view.view_proj * world;
     var out: VsOut;
-    out.clip = view.view_proj * world;
+    out.clip = to_atlas(clip, view.region);
+    out.clip_distances = region_clip(clip);
+    out.view_index = v.view_index;
     out.world = world.xyz;
     out.normal = normalize((model * vec4<f32>(v.normal / v.scale.xyz, 0.0)).xyz);
     out.local = local;
@@ -127,7 +161,8 @@ struct FsOut {
 };
 
 @fragment
-fn fs_main(f: VsOut) -> FsOut {
+fn fs_main(f: FsIn) -> FsOut {
+    let view = views[f.view_index];
     let base = pattern(f.params.x, f.params.y, f.local, f.color.rgb);
     var spec = vec3<f32>(0.0);
     // Specular highlights only for shiny materials (metal): per pixel, as a highlight must be.
@@ -147,24 +182,33 @@ fn fs_main(f: VsOut) -> FsOut {
     return out;
 }
 
-// The background: one full-viewport triangle per view in its scene's clear colour, drawn first.
+// The background of a view whose clear colour differs from the pass's: one triangle covering
+// the view's region (instance index = view index), drawn first.
 struct ClearOut {
     @builtin(position) clip: vec4<f32>,
+    @builtin(clip_distances) clip_distances: array<f32, 4>,
+    @location(0) @interpolate(flat) view_index: u32,
 };
 
 @vertex
-fn vs_clear(@builtin(vertex_index) i: u32) -> ClearOut {
-    let x = f32(i32(i & 1u) * 4 - 1);
-    let y = f32(i32(i >> 1u) * 4 - 1);
+fn vs_clear(@builtin(vertex_index) i: u32, @builtin(instance_index) view_index: u32) -> ClearOut {
+    let clip = vec4<f32>(f32(i32(i & 1u) * 4 - 1), f32(i32(i >> 1u) * 4 - 1), 1.0, 1.0);
     var out: ClearOut;
-    out.clip = vec4<f32>(x, y, 1.0, 1.0);
+    out.clip = to_atlas(clip, views[view_index].region);
+    out.clip_distances = region_clip(clip);
+    out.view_index = view_index;
     return out;
 }
 
+struct ClearIn {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) @interpolate(flat) view_index: u32,
+};
+
 @fragment
-fn fs_clear(f: ClearOut) -> FsOut {
+fn fs_clear(f: ClearIn) -> FsOut {
     var out: FsOut;
-    out.color = vec4<f32>(view.background.rgb, 1.0);
+    out.color = vec4<f32>(views[f.view_index].background.rgb, 1.0);
     out.id = 0u;
     return out;
 }
