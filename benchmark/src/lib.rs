@@ -15,6 +15,7 @@ pub mod agent;
 pub mod checker;
 pub mod goal;
 pub mod harness;
+pub mod measure_config;
 pub mod measure_state;
 pub mod names;
 pub mod observation;
@@ -30,6 +31,7 @@ pub mod task_factory;
 pub use agent::{ActInput, ActMode, Agent, AgentError, Transition};
 pub use checker::{check_task, CheckFailure, CheckReport};
 pub use goal::{Goal, GoalKind};
+pub use measure_config::{EntropyKey, KeyThreshold, MeasureThresholds};
 pub use measure_state::MeasureState;
 pub use names::UnknownName;
 pub use observation::{

@@ -87,6 +87,8 @@ pub struct TaskSpec {
     pub phase_len: u32,
     /// Keys of [`Task::measure_state`].
     pub measure_keys: Vec<MeasureKey>,
+    /// Thresholds and key groups of the near-irreversibility measures.
+    pub measures: crate::measure_config::MeasureThresholds,
     /// Protocol defaults.
     pub defaults: TaskDefaults,
 }

@@ -4,15 +4,21 @@ mod agent_decides;
 mod episodic;
 mod fb_rl_gt;
 pub mod goals;
+mod ours;
 mod periodic;
 pub mod steps;
 
 pub use agent_decides::AgentDecides;
 pub use episodic::Episodic;
 pub use fb_rl_gt::FbRlGt;
+pub use ours::{NTolMode, Ours};
 pub use periodic::Periodic;
 
 use spp_benchmark::{RegimeError, ResetRegime, TaskSpec, UnknownName};
+
+use crate::measures::{
+    DistanceMeasure, DistanceParams, Entropy, NearIrreversibility, PointDistance, StdDev,
+};
 
 use steps::{format_steps, parse_steps};
 
@@ -46,6 +52,11 @@ pub fn regime_catalog() -> Vec<RegimeInfo> {
             params: "optional -N (fb-rl-gt-25k); default: the task's FB interval",
         },
         RegimeInfo {
+            name: "ours-{std,ent,l2,dtw,dtw-window}",
+            description: "random goals; a reset only when the near-irreversibility measure is low in n_tol failed phases",
+            params: "n_tol 2 (since-success; suffix -consecutive counts consecutive phases); l2/dtw: history 600, window 100, gap 100; thresholds: the task's",
+        },
+        RegimeInfo {
             name: "agent",
             description: "random goals; resets only when the agent requests one",
             params: "none",
@@ -63,7 +74,31 @@ fn suggestions(spec: &TaskSpec) -> Vec<String> {
         format!("fb-rl-gt-{}", format_steps(spec.defaults.fb_reset_steps)),
         "fb-rl-gt".into(),
         "agent".into(),
+        "ours-std".into(),
+        "ours-ent".into(),
+        "ours-l2".into(),
+        "ours-dtw".into(),
+        "ours-dtw-window".into(),
     ]
+}
+
+/// The measure called `name` with the task's thresholds.
+fn build_measure(
+    name: &str,
+    spec: &TaskSpec,
+) -> Result<Option<Box<dyn NearIrreversibility>>, RegimeError> {
+    let m = &spec.measures;
+    let distance = |kind, groups| -> Result<Box<dyn NearIrreversibility>, RegimeError> {
+        Ok(Box::new(DistanceMeasure::new(kind, groups, DistanceParams::default())?))
+    };
+    Ok(Some(match name {
+        "std" => Box::new(StdDev::new(&m.std)?),
+        "ent" => Box::new(Entropy::new(&m.ent)?),
+        "l2" => distance(PointDistance::L2, &m.l2)?,
+        "dtw" => distance(PointDistance::DtwCoordinates, &m.dtw)?,
+        "dtw-window" => distance(PointDistance::DtwWindow, &m.dtw_window)?,
+        _ => return Ok(None),
+    }))
 }
 
 /// Builds the regime called `name` for a task with `spec`.
@@ -86,6 +121,19 @@ pub fn build_regime(name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetRegime>,
                 Box::new(Periodic { interval: steps(rest)? })
             } else if let Some(rest) = name.strip_prefix("fb-rl-gt-") {
                 Box::new(FbRlGt { interval: steps(rest)? })
+            } else if let Some(rest) = name.strip_prefix("ours-") {
+                let (measure, mode) = match rest.strip_suffix("-consecutive") {
+                    Some(m) => (m, NTolMode::Consecutive),
+                    None => (rest, NTolMode::SinceSuccess),
+                };
+                match build_measure(measure, spec)? {
+                    Some(m) => Box::new(Ours::new(m, 2, mode)),
+                    None => {
+                        return Err(RegimeError::Config(
+                            UnknownName::new("regime", name, &suggestions(spec)).to_string(),
+                        ))
+                    }
+                }
             } else {
                 return Err(RegimeError::Config(
                     UnknownName::new("regime", name, &suggestions(spec)).to_string(),

@@ -5,9 +5,9 @@ use std::sync::Arc;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 use spp_benchmark::{
-    Action, BoxSpace, CameraSpec, Goal, GoalKind, Image, MeasureKey, MeasureState, ObsMode,
-    Observation, ObservationSpace, Space, StepOutcome, StreamRng, Task, TaskDefaults, TaskError,
-    TaskId, TaskSnapshot, TaskSpec,
+    Action, BoxSpace, CameraSpec, EntropyKey, Goal, GoalKind, Image, KeyThreshold, MeasureKey,
+    MeasureState, MeasureThresholds, ObsMode, Observation, ObservationSpace, Space, StepOutcome,
+    StreamRng, Task, TaskDefaults, TaskError, TaskId, TaskSnapshot, TaskSpec,
 };
 
 /// Number of cells; the last one is the task goal.
@@ -82,6 +82,7 @@ impl LineWorld {
             },
             phase_len: 50,
             measure_keys: vec![MeasureKey { name: "agent".into(), dim: 1 }],
+            measures: line_measures(),
             defaults: TaskDefaults {
                 num_envs: 4,
                 periodic_reset_steps: 200,
@@ -110,6 +111,26 @@ impl LineWorld {
 
     fn distance(&self) -> f32 {
         (self.state.position as f32 - self.state.goal_cell as f32).abs() / SCALE
+    }
+}
+
+/// Measure settings of the line world, in cells: a phase whose position varies by less than
+/// half a cell (std), visits under two cells' worth of entropy, or never gets more than half a
+/// cell away from where it has been (l2, dtw) is "low" (the pit makes all of them 0).
+fn line_measures() -> MeasureThresholds {
+    let agent = |threshold| vec![KeyThreshold { keys: vec!["agent".into()], threshold }];
+    MeasureThresholds {
+        std: agent(0.5),
+        ent: vec![EntropyKey {
+            keys: vec!["agent".into()],
+            low: vec![-0.5],
+            high: vec![CELLS as f32 - 0.5],
+            bins: vec![CELLS],
+            threshold: 1.0,
+        }],
+        l2: agent(0.5),
+        dtw: agent(0.5),
+        dtw_window: agent(0.5),
     }
 }
 

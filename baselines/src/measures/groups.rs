@@ -1,0 +1,52 @@
+//! Reading key groups (one key, or several merged) out of each step's measure states.
+
+use spp_benchmark::{KeyThreshold, MeasureState, RegimeError};
+
+/// The key groups a measure reads, with their thresholds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Groups {
+    /// Keys of each group, concatenated in order.
+    pub keys: Vec<Vec<String>>,
+    /// Threshold of each group.
+    pub thresholds: Vec<f64>,
+}
+
+impl Groups {
+    /// Groups from a task's settings; at least one group, each with at least one key.
+    pub fn new(groups: &[KeyThreshold], measure: &str) -> Result<Self, RegimeError> {
+        if groups.is_empty() || groups.iter().any(|g| g.keys.is_empty()) {
+            return Err(RegimeError::Config(format!(
+                "the task gives no key groups for measure `{measure}`; it cannot be used here"
+            )));
+        }
+        Ok(Self {
+            keys: groups.iter().map(|g| g.keys.clone()).collect(),
+            thresholds: groups.iter().map(|g| g.threshold).collect(),
+        })
+    }
+
+    /// Number of groups.
+    pub fn len(&self) -> usize {
+        self.keys.len()
+    }
+
+    /// Whether there are no groups.
+    pub fn is_empty(&self) -> bool {
+        self.keys.is_empty()
+    }
+
+    /// A group's display name (`hand`, `tcp+peg`).
+    pub fn name(&self, group: usize) -> String {
+        self.keys[group].join("+")
+    }
+
+    /// Group `group`'s vector from `state` (missing keys contribute nothing).
+    pub fn read(&self, group: usize, state: &MeasureState, out: &mut Vec<f32>) {
+        out.clear();
+        for k in &self.keys[group] {
+            if let Some(v) = state.get(k) {
+                out.extend_from_slice(v);
+            }
+        }
+    }
+}

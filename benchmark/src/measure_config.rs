@@ -1,0 +1,45 @@
+//! Per-task settings of the near-irreversibility measures: which measure-state keys each
+//! measure reads (several keys may be merged into one vector) and their thresholds.
+//!
+//! Values come from the task (DESIGN "Measures"); the regimes of spp-baselines read them.
+
+use serde::{Deserialize, Serialize};
+
+/// A group of measure-state keys read as one concatenated vector, with its threshold.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KeyThreshold {
+    /// Keys concatenated in this order (one key, or e.g. `tcp` + `peg` merged).
+    pub keys: Vec<String>,
+    /// The group is "low" when its value is below (std, ent) or at most (l2, dtw) this.
+    pub threshold: f64,
+}
+
+/// An entropy group: keys, the box its occupancy grid covers, bins per dimension, threshold.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EntropyKey {
+    /// Keys concatenated in this order.
+    pub keys: Vec<String>,
+    /// Lower corner of the grid's box (one value per dimension).
+    pub low: Vec<f32>,
+    /// Upper corner.
+    pub high: Vec<f32>,
+    /// Bins per dimension.
+    pub bins: Vec<u32>,
+    /// Entropy threshold in bits.
+    pub threshold: f64,
+}
+
+/// Every measure's groups for one task.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MeasureThresholds {
+    /// `std`: per-axis standard deviation over the failed phase, mean over axes.
+    pub std: Vec<KeyThreshold>,
+    /// `ent`: entropy of the failed phase's occupancy histogram.
+    pub ent: Vec<EntropyKey>,
+    /// `l2`: max over the last window of the min Euclidean distance to the past.
+    pub l2: Vec<KeyThreshold>,
+    /// `dtw`: as `l2` with the reference's DTW between two states' coordinate sequences.
+    pub dtw: Vec<KeyThreshold>,
+    /// `dtw-window`: DTW between the last window and past windows, per step.
+    pub dtw_window: Vec<KeyThreshold>,
+}

@@ -1,0 +1,79 @@
+//! The measure-triggered regimes on the line world with real dynamics: walking into the pit is
+//! detected, staying free is not.
+
+mod common;
+
+use common::{config, line, trainer, Constant};
+use spp_benchmark::harness::ResetCause;
+use spp_benchmark::results::MemoryOutput;
+
+fn run(regime: &str, agent_action: u32, envs: usize, steps: u64) -> MemoryOutput {
+    let f = line();
+    let mut t = trainer(f.as_ref(), config(envs, steps, steps, &[]), 1, regime);
+    let mut out = MemoryOutput { keep_phases: true, ..Default::default() };
+    t.run(&mut Constant(agent_action), &mut out, &mut ()).unwrap();
+    out
+}
+
+#[test]
+fn ours_std_resets_after_two_low_phases_in_the_pit() {
+    // Phase 1 walks into the pit (its positions vary), phases 2 and 3 sit in it (std 0): the
+    // reset comes at the end of phase 3, every 150 steps.
+    let out = run("ours-std", 0, 2, 1200);
+    let env0: Vec<_> = out.phases.iter().filter(|p| p.env == 0).collect();
+    let resets: Vec<u64> = env0.iter().filter(|p| p.reset.is_some()).map(|p| p.env_steps).collect();
+    assert_eq!(resets, [150, 300, 450, 600]);
+    assert!(env0.iter().all(|p| p.reset.is_none() || p.reset == Some(ResetCause::Regime)));
+    assert!(env0[1].measures.iter().any(|m| m.name == "std/agent" && m.value == 0.0));
+    assert!(env0[1].measures.iter().any(|m| m.name == "std/low_phases" && m.value == 1.0));
+}
+
+#[test]
+fn ours_l2_and_dtw_wait_for_a_full_history_then_reset() {
+    for regime in ["ours-l2", "ours-dtw", "ours-dtw-window", "ours-ent"] {
+        let out = run(regime, 0, 1, 1400);
+        let resets: Vec<u64> =
+            out.phases.iter().filter(|p| p.reset.is_some()).map(|p| p.env_steps).collect();
+        assert!(!resets.is_empty(), "{regime} never reset in the pit");
+        if regime != "ours-ent" {
+            assert_eq!(
+                resets[0], 650,
+                "{regime}: first check at 600 states, second low phase at 650"
+            );
+        }
+    }
+}
+
+#[test]
+fn staying_put_is_low_for_std_and_an_oracle_that_succeeds_never_resets() {
+    // Staying put is a near-irreversible behaviour by the measure's definition (nothing moves).
+    let out = run("ours-std", 1, 1, 600);
+    assert!(out.phases.iter().any(|p| p.reset.is_some()));
+    // The oracle reaches every goal: success clears the measure, no reset ever.
+    let f = line();
+    let mut t = trainer(f.as_ref(), config(2, 2000, 2000, &[]), 1, "ours-std");
+    let mut out = MemoryOutput { keep_phases: true, ..Default::default() };
+    let s = t.run(&mut spp_tasks::line::LineOracle, &mut out, &mut ()).unwrap();
+    assert_eq!(s.totals.resets, 2, "only the initial resets");
+}
+
+#[test]
+fn ours_regimes_survive_a_checkpoint_round_trip() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = line();
+    let mut c = config(2, 1000, 500, &[]);
+    c.interrupt_at_step = Some(700);
+    let mut t = trainer(f.as_ref(), c, 1, "ours-l2");
+    let mut out = spp_benchmark::results::RunDir::create(tmp.path()).unwrap();
+    assert!(t.run(&mut Constant(0), &mut out, &mut ()).is_err());
+    let (_, ckpt) =
+        spp_benchmark::harness::checkpoint::latest_checkpoint(tmp.path()).unwrap().unwrap();
+    let mut t2 = trainer(f.as_ref(), config(2, 1000, 500, &[]), 1, "ours-l2");
+    let (a, b) = t2.restore(&ckpt, &mut Constant(0)).unwrap();
+    let mut out2 = spp_benchmark::results::RunDir::resume(tmp.path(), a, b).unwrap();
+    t2.run(&mut Constant(0), &mut out2, &mut ()).unwrap();
+    let full = run("ours-l2", 0, 2, 1000);
+    let resumed: Vec<spp_benchmark::results::PhaseRecord> =
+        spp_benchmark::results::read_jsonl(&tmp.path().join("train.jsonl")).unwrap();
+    assert_eq!(full.phases, resumed);
+}
