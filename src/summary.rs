@@ -30,8 +30,16 @@ pub fn summary_table(evals: &[EvalRecord], totals: &Counters) -> String {
             format!("{:.1}", e.mean_length),
         ]);
     }
+    let d = &totals.detector;
+    let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |x| format!("{:.1} %", 100.0 * x));
+    let detector = format!(
+        "detector vs ground truth: precision {}, recall {}, mean steps in irreversible states before a reset {}",
+        pct(d.precision()),
+        pct(d.recall()),
+        d.mean_steps_before_reset().map_or("n/a".to_string(), |x| format!("{x:.1}"))
+    );
     format!(
-        "{t}\ntraining: {} env steps, {} resets ({} initial, {} regime, {} agent, {} ground-truth, {} fault), \
+        "{t}\n{detector}\ntraining: {} env steps, {} resets ({} initial, {} regime, {} agent, {} ground-truth, {} fault), \
          {} phases, {} successes (task {}, random {}, backward {}), {} repairs",
         totals.env_steps,
         totals.resets,

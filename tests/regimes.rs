@@ -77,3 +77,28 @@ fn ours_regimes_survive_a_checkpoint_round_trip() {
         spp_benchmark::results::read_jsonl(&tmp.path().join("train.jsonl")).unwrap();
     assert_eq!(full.phases, resumed);
 }
+
+#[test]
+fn detector_diagnostics_score_resets_against_the_ground_truth() {
+    let f = line();
+    let totals = |regime: &str, action: u32| {
+        let mut t = trainer(f.as_ref(), config(2, 1200, 1200, &[]), 1, regime);
+        t.run(&mut Constant(action), &mut MemoryOutput::default(), &mut ()).unwrap().totals
+    };
+    // In the pit cycle (walk in, two low phases, reset) every reset is right, one in three
+    // irreversible phase ends is followed by one.
+    let d = totals("ours-std", 0).detector;
+    assert_eq!(d.precision(), Some(1.0));
+    assert!((d.recall().unwrap() - 1.0 / 3.0).abs() < 1e-12, "{d:?}");
+    let mean = d.mean_steps_before_reset().unwrap();
+    assert!(mean > 100.0 && mean <= 150.0, "{mean}");
+    // FB-RL+GT resets the step the agent falls: perfect precision and recall, one step inside.
+    let d = totals("fb-rl-gt-10k", 0).detector;
+    assert_eq!(
+        (d.precision(), d.recall(), d.mean_steps_before_reset()),
+        (Some(1.0), Some(1.0), Some(1.0))
+    );
+    // Episodic resets without anything irreversible happening: precision 0, no recall to score.
+    let d = totals("episodic", 1).detector;
+    assert_eq!((d.precision(), d.recall()), (Some(0.0), None));
+}

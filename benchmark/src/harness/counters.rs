@@ -80,6 +80,55 @@ impl PerGoalKind {
     }
 }
 
+/// How the regime's resets line up with the task's ground-truth irreversibility test
+/// (detector diagnostics: no baseline of the paper reports them).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DetectorCounts {
+    /// Resets the regime decided (at a phase end or at once on the ground truth).
+    pub regime_resets: u64,
+    /// Of those, resets at a phase end in a ground-truth irreversible state.
+    pub regime_resets_in_ground_truth: u64,
+    /// Phases that ended in a ground-truth irreversible state.
+    pub ground_truth_phase_ends: u64,
+    /// Ground-truth irreversible phase ends followed by a reset (any cause).
+    pub ground_truth_phase_ends_reset: u64,
+    /// Env steps spent in ground-truth irreversible states before the reset that ended them.
+    pub ground_truth_steps_before_reset: u64,
+    /// Resets that ended a stay in ground-truth irreversible states.
+    pub ground_truth_stays_reset: u64,
+}
+
+impl DetectorCounts {
+    /// Fraction of the regime's resets that came in a ground-truth irreversible state.
+    pub fn precision(&self) -> Option<f64> {
+        (self.regime_resets > 0)
+            .then(|| self.regime_resets_in_ground_truth as f64 / self.regime_resets as f64)
+    }
+
+    /// Fraction of ground-truth irreversible phase ends that were followed by a reset.
+    pub fn recall(&self) -> Option<f64> {
+        (self.ground_truth_phase_ends > 0).then(|| {
+            self.ground_truth_phase_ends_reset as f64 / self.ground_truth_phase_ends as f64
+        })
+    }
+
+    /// Mean env steps spent in ground-truth irreversible states before a reset ended the stay.
+    pub fn mean_steps_before_reset(&self) -> Option<f64> {
+        (self.ground_truth_stays_reset > 0).then(|| {
+            self.ground_truth_steps_before_reset as f64 / self.ground_truth_stays_reset as f64
+        })
+    }
+
+    fn add(&mut self, o: &DetectorCounts) {
+        self.regime_resets += o.regime_resets;
+        self.regime_resets_in_ground_truth += o.regime_resets_in_ground_truth;
+        self.ground_truth_phase_ends += o.ground_truth_phase_ends;
+        self.ground_truth_phase_ends_reset += o.ground_truth_phase_ends_reset;
+        self.ground_truth_steps_before_reset += o.ground_truth_steps_before_reset;
+        self.ground_truth_stays_reset += o.ground_truth_stays_reset;
+    }
+}
+
 /// The exact counters of one env, or of a whole run (their sum).
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Counters {
@@ -103,6 +152,8 @@ pub struct Counters {
     pub repairs: u64,
     /// Env steps spent in a ground-truth irreversible state.
     pub ground_truth_irreversible_steps: u64,
+    /// Detector diagnostics.
+    pub detector: DetectorCounts,
 }
 
 impl Counters {
@@ -129,6 +180,7 @@ impl Counters {
         self.faults += other.faults;
         self.repairs += other.repairs;
         self.ground_truth_irreversible_steps += other.ground_truth_irreversible_steps;
+        self.detector.add(&other.detector);
     }
 
     /// The sum of `parts`.

@@ -31,6 +31,9 @@ pub struct PhaseState {
     pub steps_since_reset: u64,
     /// Phases since the last reset (this one excluded).
     pub phases_since_reset: u64,
+    /// Env steps in ground-truth irreversible states since the last reset.
+    #[serde(default)]
+    pub ground_truth_steps_since_reset: u64,
 }
 
 /// The RNG streams of one env (checkpointed with it).
@@ -109,6 +112,7 @@ impl EnvSlot {
                 ground_truth_steps: 0,
                 steps_since_reset: 0,
                 phases_since_reset: 0,
+                ground_truth_steps_since_reset: 0,
             },
             measure: MeasureState::default(),
             pending: None,
@@ -127,6 +131,12 @@ impl EnvSlot {
         let seed = self.streams.reset.next_u64();
         self.task.reset(seed).map_err(|e| HarnessError::task(self.index, e))?;
         self.counters.count_reset(cause);
+        if self.phase.ground_truth_steps_since_reset > 0 {
+            self.counters.detector.ground_truth_stays_reset += 1;
+            self.counters.detector.ground_truth_steps_before_reset +=
+                self.phase.ground_truth_steps_since_reset;
+        }
+        self.phase.ground_truth_steps_since_reset = 0;
         self.phase.steps_since_reset = 0;
         self.phase.phases_since_reset = 0;
         self.regime.on_reset();
@@ -162,6 +172,7 @@ impl EnvSlot {
         if ground_truth {
             self.counters.ground_truth_irreversible_steps += 1;
             self.phase.ground_truth_steps += 1;
+            self.phase.ground_truth_steps_since_reset += 1;
         }
         let verdict = self.regime.on_step(&StepView {
             measure: &self.measure,
@@ -221,6 +232,15 @@ impl EnvSlot {
         };
         self.counters.phases += 1;
         self.counters.phases_by_goal_kind.bump(kind);
+        let d = &mut self.counters.detector;
+        if matches!(cause, Some(ResetCause::Regime | ResetCause::GroundTruth)) {
+            d.regime_resets += 1;
+            d.regime_resets_in_ground_truth += u64::from(pending.ground_truth);
+        }
+        if pending.ground_truth {
+            d.ground_truth_phase_ends += 1;
+            d.ground_truth_phase_ends_reset += u64::from(cause.is_some());
+        }
         if pending.success {
             self.counters.successes.bump(kind);
         }

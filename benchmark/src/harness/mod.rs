@@ -18,7 +18,7 @@ use crate::results::ResultsError;
 use crate::space::{ActionError, Space};
 use crate::task::TaskError;
 
-pub use counters::{Counters, PerGoalKind, ResetCause, ResetCounts};
+pub use counters::{Counters, DetectorCounts, PerGoalKind, ResetCause, ResetCounts};
 pub use eval::{evaluate, EpisodeResult, EvalSpec, EvalSummary};
 pub use events::HarnessEvents;
 pub use train::{RunSummary, TrainConfig, Trainer};
