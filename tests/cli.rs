@@ -295,3 +295,53 @@ fn run_folders_load_and_group_for_reports() {
             .all(|evals| evals.iter().map(|e| e.checkpoint).collect::<Vec<_>>() == [1, 2]));
     }
 }
+
+#[test]
+fn calibrate_prints_each_measure_in_normal_play_and_in_irreversible_states() {
+    let o = bench(&["calibrate", "--task", "line", "--steps", "3000", "--envs", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    for word in [
+        "random agent",
+        "oracle agent",
+        "std/agent",
+        "ent/agent",
+        "l2/agent",
+        "dtw/agent",
+        "dtw-window/agent",
+        "ground-truth irreversible",
+    ] {
+        assert!(text.contains(word), "`{word}` missing:\n{text}");
+    }
+}
+
+#[test]
+fn measure_replays_a_trajectory_with_the_decisions_of_ours() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("traj.jsonl");
+    // Moving for 700 steps, then stuck at one place: the second low check resets.
+    let lines: Vec<String> = (0..1000)
+        .map(|i| format!("{{\"agent\": [{}]}}", if i < 700 { (i % 37) as f32 * 0.1 } else { 0.0 }))
+        .collect();
+    fs::write(&file, lines.join("\n")).unwrap();
+    let o = bench(&["measure", file.to_str().unwrap(), "--measure", "std", "--phase-len", "100"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let decisions: Vec<&str> = text.lines().filter_map(|l| l.split('\t').nth(2)).skip(1).collect();
+    assert_eq!(
+        decisions,
+        [
+            "continue", "continue", "continue", "continue", "continue", "continue", "continue",
+            "continue", "reset", "continue"
+        ]
+    );
+    let bad = bench(&["measure", file.to_str().unwrap(), "--measure", "stdd"]);
+    assert!(stderr(&bad).contains("did you mean `std`?"));
+    fs::write(&file, "{\"agent\": \"left\"}\n").unwrap();
+    let bad = bench(&["measure", file.to_str().unwrap(), "--measure", "l2"]);
+    assert!(
+        stderr(&bad).contains("traj.jsonl:1") && stderr(&bad).contains("list of numbers"),
+        "{}",
+        stderr(&bad)
+    );
+}

@@ -18,6 +18,8 @@ pub enum BenchTarget {
     Harness,
     /// The simulation layer: physics step, snapshot/restore, rendering on the current adapter.
     Sim,
+    /// The near-irreversibility measures: per-step feed and per-check cost on 3-d states.
+    Measures,
 }
 
 /// Arguments of `spp-bench bench`.
@@ -48,7 +50,92 @@ pub fn bench(args: BenchArgs) -> Result<()> {
     match args.target {
         BenchTarget::Harness => harness(&args),
         BenchTarget::Sim => sim(&args),
+        BenchTarget::Measures => measures(&args),
     }
+}
+
+fn measures(args: &BenchArgs) -> Result<()> {
+    use spp_baselines::measures::{
+        DistanceMeasure, DistanceParams, Entropy, NearIrreversibility, PointDistance, StdDev,
+    };
+    use spp_benchmark::{EntropyKey, KeyThreshold, MeasureState};
+    let keys = vec![KeyThreshold { keys: vec!["hand".into()], threshold: 0.1 }];
+    let grid = vec![EntropyKey {
+        keys: vec!["hand".into()],
+        low: vec![-1.0; 3],
+        high: vec![1.0; 3],
+        bins: vec![40, 20, 20],
+        threshold: 4.0,
+    }];
+    let make: Vec<(&str, Box<dyn Fn() -> Box<dyn NearIrreversibility>>, usize)> = vec![
+        ("std (300-step phase)", Box::new(|| Box::new(StdDev::new(&keys).unwrap())), 300),
+        (
+            "ent (300-step phase, 40x20x20 grid)",
+            Box::new(|| Box::new(Entropy::new(&grid).unwrap())),
+            300,
+        ),
+        (
+            "l2 (600-step history)",
+            Box::new(|| {
+                Box::new(
+                    DistanceMeasure::new(PointDistance::L2, &keys, DistanceParams::default())
+                        .unwrap(),
+                )
+            }),
+            600,
+        ),
+        (
+            "dtw (600-step history)",
+            Box::new(|| {
+                Box::new(
+                    DistanceMeasure::new(
+                        PointDistance::DtwCoordinates,
+                        &keys,
+                        DistanceParams::default(),
+                    )
+                    .unwrap(),
+                )
+            }),
+            600,
+        ),
+        (
+            "dtw-window (600-step history)",
+            Box::new(|| {
+                Box::new(
+                    DistanceMeasure::new(
+                        PointDistance::DtwWindow,
+                        &keys,
+                        DistanceParams::default(),
+                    )
+                    .unwrap(),
+                )
+            }),
+            600,
+        ),
+    ];
+    println!("near-irreversibility measures on one 3-d key ({} repetitions)", args.repeat);
+    let mut state = MeasureState::default();
+    for (name, build, steps) in make {
+        let mut m = build();
+        let reps = args.repeat.max(1) * 10;
+        let mut feed_ns = 0.0;
+        let mut check_ms = 0.0;
+        for r in 0..reps {
+            let t = Instant::now();
+            for i in 0..steps {
+                let x = ((i as u32 * 7919 + r * 104_729) % 1000) as f32 / 500.0 - 1.0;
+                state.set("hand", &[x, (x * 3.1).sin(), (x * 1.7).cos()]);
+                m.feed(&state);
+            }
+            feed_ns += t.elapsed().as_secs_f64() * 1e9 / steps as f64;
+            let t = Instant::now();
+            std::hint::black_box(m.evaluate());
+            check_ms += t.elapsed().as_secs_f64() * 1e3;
+        }
+        let n = f64::from(reps);
+        println!("  {name:<36} feed {:>7.1} ns/step   check {:>8.3} ms", feed_ns / n, check_ms / n);
+    }
+    Ok(())
 }
 
 fn sim(args: &BenchArgs) -> Result<()> {

@@ -1,7 +1,9 @@
 //! Command-line parsing and dispatch.
 
 mod bench;
+mod calibrate;
 mod list;
+mod measure;
 mod run;
 
 use std::path::PathBuf;
@@ -23,8 +25,12 @@ enum Command {
     List,
     /// Train under a reset regime and evaluate on splits (or only evaluate).
     Run(Box<RunArgs>),
-    /// Measure speed (harness overhead).
+    /// Measure speed (harness, simulation, measures).
     Bench(bench::BenchArgs),
+    /// Print each measure's values in normal play and in irreversible states, to choose thresholds.
+    Calibrate(calibrate::CalibrateArgs),
+    /// Compute a measure on a recorded trajectory (JSONL) with the decisions ours-M would take.
+    Measure(measure::MeasureArgs),
 }
 
 /// Arguments of `spp-bench run`.
@@ -101,5 +107,7 @@ pub fn main() -> Result<()> {
         Command::List => list::list(),
         Command::Run(args) => run::run(*args),
         Command::Bench(args) => bench::bench(args),
+        Command::Calibrate(args) => calibrate::calibrate(args),
+        Command::Measure(args) => measure::measure(args),
     }
 }

@@ -13,7 +13,7 @@ use std::collections::VecDeque;
 use serde_json::json;
 use spp_benchmark::{KeyThreshold, MeasureState, RegimeError};
 
-use super::dtw::{dtw_coordinates, dtw_windows, euclidean};
+use super::dtw::{dtw_coordinates, dtw_windows};
 use super::{Evaluation, GroupValue, Groups, NearIrreversibility};
 
 /// Which distance a [`DistanceMeasure`] uses.
@@ -99,21 +99,27 @@ impl DistanceMeasure {
                 }
                 best
             }
-            kind => {
-                let dist = |a: &[f32], b: &[f32]| match kind {
-                    PointDistance::L2 => euclidean(a, b),
-                    _ => dtw_coordinates(a, b),
-                };
-                (0..window)
-                    .map(|i| {
-                        let p = h[history - window + i];
-                        h[..history - window - gap + i]
-                            .iter()
-                            .map(|q| dist(p, q))
-                            .fold(f64::INFINITY, f64::min)
-                    })
-                    .fold(0.0, f64::max)
-            }
+            PointDistance::L2 => (0..window)
+                .map(|i| {
+                    let p = h[history - window + i];
+                    // Minimise the squared distance; one square root per window point.
+                    let sq = |q: &&Vec<f32>| {
+                        p.iter().zip(q.iter()).map(|(x, y)| (x - y) * (x - y)).sum::<f32>()
+                    };
+                    let min = h[..history - window - gap + i]
+                        .iter()
+                        .map(sq)
+                        .fold(f32::INFINITY, f32::min);
+                    f64::from(min).sqrt()
+                })
+                .fold(0.0, f64::max),
+            PointDistance::DtwCoordinates => (0..window)
+                .map(|i| {
+                    let p = h[history - window + i];
+                    let past = &h[..history - window - gap + i];
+                    past.iter().map(|q| dtw_coordinates(p, q)).fold(f64::INFINITY, f64::min)
+                })
+                .fold(0.0, f64::max),
         }
     }
 }

@@ -28,7 +28,25 @@ pub fn dtw(n: usize, m: usize, cost: impl Fn(usize, usize) -> f64) -> f64 {
 /// The reference's `dtw`: DTW between the coordinate sequences of two single states (a 3-vector
 /// against a 3-vector), cost `|a_i - b_j|`. Its thresholds were tuned on this definition.
 pub fn dtw_coordinates(a: &[f32], b: &[f32]) -> f64 {
-    dtw(a.len(), b.len(), |i, j| f64::from((a[i] - b[j]).abs()))
+    const SMALL: usize = 8;
+    if a.len() > SMALL || b.len() > SMALL || a.is_empty() || b.is_empty() {
+        return dtw(a.len(), b.len(), |i, j| f64::from((a[i] - b[j]).abs()));
+    }
+    // The common case (3-vectors), checked 50,000 times per check: no allocation.
+    let (n, m) = (a.len(), b.len());
+    let mut d = [[f64::INFINITY; SMALL]; SMALL];
+    for i in 0..n {
+        for j in 0..m {
+            let best = match (i, j) {
+                (0, 0) => 0.0,
+                (0, _) => d[0][j - 1],
+                (_, 0) => d[i - 1][0],
+                _ => d[i - 1][j].min(d[i][j - 1]).min(d[i - 1][j - 1]),
+            };
+            d[i][j] = f64::from((a[i] - b[j]).abs()) + best;
+        }
+    }
+    d[n - 1][m - 1]
 }
 
 /// Euclidean distance of two points.

@@ -6,6 +6,7 @@ mod fb_rl_gt;
 pub mod goals;
 mod ours;
 mod periodic;
+mod probe;
 pub mod steps;
 
 pub use agent_decides::AgentDecides;
@@ -13,6 +14,7 @@ pub use episodic::Episodic;
 pub use fb_rl_gt::FbRlGt;
 pub use ours::{NTolMode, Ours};
 pub use periodic::Periodic;
+pub use probe::Probe;
 
 use spp_benchmark::{RegimeError, ResetRegime, TaskSpec, UnknownName};
 
@@ -57,6 +59,11 @@ pub fn regime_catalog() -> Vec<RegimeInfo> {
             params: "n_tol 2 (since-success; suffix -consecutive counts consecutive phases); l2/dtw: history 600, window 100, gap 100; thresholds: the task's",
         },
         RegimeInfo {
+            name: "probe-N",
+            description: "periodic-N resets and random goals; every measure logged at every failed phase (for calibrate)",
+            params: "N: steps",
+        },
+        RegimeInfo {
             name: "agent",
             description: "random goals; resets only when the agent requests one",
             params: "none",
@@ -82,8 +89,11 @@ fn suggestions(spec: &TaskSpec) -> Vec<String> {
     ]
 }
 
+/// Every measure's name.
+pub const MEASURES: [&str; 5] = ["std", "ent", "l2", "dtw", "dtw-window"];
+
 /// The measure called `name` with the task's thresholds.
-fn build_measure(
+pub fn build_measure(
     name: &str,
     spec: &TaskSpec,
 ) -> Result<Option<Box<dyn NearIrreversibility>>, RegimeError> {
@@ -121,6 +131,12 @@ pub fn build_regime(name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetRegime>,
                 Box::new(Periodic { interval: steps(rest)? })
             } else if let Some(rest) = name.strip_prefix("fb-rl-gt-") {
                 Box::new(FbRlGt { interval: steps(rest)? })
+            } else if let Some(rest) = name.strip_prefix("probe-") {
+                let measures = MEASURES
+                    .iter()
+                    .filter_map(|m| build_measure(m, spec).transpose())
+                    .collect::<Result<Vec<_>, _>>()?;
+                Box::new(Probe::new(measures, steps(rest)?))
             } else if let Some(rest) = name.strip_prefix("ours-") {
                 let (measure, mode) = match rest.strip_suffix("-consecutive") {
                     Some(m) => (m, NTolMode::Consecutive),
