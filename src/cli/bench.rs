@@ -67,56 +67,19 @@ fn measures(args: &BenchArgs) -> Result<()> {
         bins: vec![40, 20, 20],
         threshold: 4.0,
     }];
-    let make: Vec<(&str, Box<dyn Fn() -> Box<dyn NearIrreversibility>>, usize)> = vec![
-        ("std (300-step phase)", Box::new(|| Box::new(StdDev::new(&keys).unwrap())), 300),
-        (
-            "ent (300-step phase, 40x20x20 grid)",
-            Box::new(|| Box::new(Entropy::new(&grid).unwrap())),
-            300,
-        ),
-        (
-            "l2 (600-step history)",
-            Box::new(|| {
-                Box::new(
-                    DistanceMeasure::new(PointDistance::L2, &keys, DistanceParams::default())
-                        .unwrap(),
-                )
-            }),
-            600,
-        ),
-        (
-            "dtw (600-step history)",
-            Box::new(|| {
-                Box::new(
-                    DistanceMeasure::new(
-                        PointDistance::DtwCoordinates,
-                        &keys,
-                        DistanceParams::default(),
-                    )
-                    .unwrap(),
-                )
-            }),
-            600,
-        ),
-        (
-            "dtw-window (600-step history)",
-            Box::new(|| {
-                Box::new(
-                    DistanceMeasure::new(
-                        PointDistance::DtwWindow,
-                        &keys,
-                        DistanceParams::default(),
-                    )
-                    .unwrap(),
-                )
-            }),
-            600,
-        ),
+    let distance = |kind| -> Box<dyn NearIrreversibility> {
+        Box::new(DistanceMeasure::new(kind, &keys, DistanceParams::default()).expect("valid"))
+    };
+    let measures: Vec<(&str, Box<dyn NearIrreversibility>, usize)> = vec![
+        ("std (300-step phase)", Box::new(StdDev::new(&keys)?), 300),
+        ("ent (300-step phase, 40x20x20 grid)", Box::new(Entropy::new(&grid)?), 300),
+        ("l2 (600-step history)", distance(PointDistance::L2), 600),
+        ("dtw (600-step history)", distance(PointDistance::DtwCoordinates), 600),
+        ("dtw-window (600-step history)", distance(PointDistance::DtwWindow), 600),
     ];
     println!("near-irreversibility measures on one 3-d key ({} repetitions)", args.repeat);
     let mut state = MeasureState::default();
-    for (name, build, steps) in make {
-        let mut m = build();
+    for (name, mut m, steps) in measures {
         let reps = args.repeat.max(1) * 10;
         let mut feed_ns = 0.0;
         let mut check_ms = 0.0;
