@@ -7,7 +7,6 @@ use clap::{Args, ValueEnum};
 use spp_baselines::RandomAgent;
 use spp_benchmark::harness::{TrainConfig, Trainer};
 use spp_benchmark::results::MemoryOutput;
-use spp_benchmark::ObsMode;
 
 use crate::registry::Registry;
 
@@ -120,19 +119,7 @@ fn harness(args: &BenchArgs) -> Result<()> {
     for &threads in &args.threads {
         let mut rates = Vec::new();
         for rep in 0..args.repeat {
-            let config = TrainConfig {
-                seed: u64::from(rep),
-                num_envs: args.envs as usize,
-                train_steps: args.steps,
-                eval_every: args.steps,
-                eval_splits: Vec::new(),
-                eval_episodes: None,
-                eval_batch: 1,
-                greedy: false,
-                obs_mode: ObsMode::State,
-                options: Default::default(),
-                interrupt_at_step: None,
-            };
+            let config = TrainConfig::training_only(u64::from(rep), args.envs as usize, args.steps);
             let mut trainer = Trainer::new(factory, config, threads, &|spec| {
                 registry.regime(&args.regime, spec)
             })?;

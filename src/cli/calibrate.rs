@@ -57,19 +57,7 @@ pub fn calibrate(args: CalibrateArgs) -> Result<()> {
     let registry = Registry::load()?;
     let factory = registry.task(&args.task)?;
     for agent_name in ["random", "oracle"] {
-        let config = TrainConfig {
-            seed: args.seed,
-            num_envs: args.envs as usize,
-            train_steps: args.steps,
-            eval_every: args.steps,
-            eval_splits: Vec::new(),
-            eval_episodes: None,
-            eval_batch: 1,
-            greedy: false,
-            obs_mode: ObsMode::State,
-            options: Default::default(),
-            interrupt_at_step: None,
-        };
+        let config = TrainConfig::training_only(args.seed, args.envs as usize, args.steps);
         let interval = args.interval;
         let mut trainer = Trainer::new(factory, config, 1, &|spec| {
             let n = interval.unwrap_or(spec.defaults.periodic_reset_steps.max(1200));

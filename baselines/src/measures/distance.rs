@@ -14,7 +14,7 @@ use serde_json::json;
 use spp_benchmark::{KeyThreshold, MeasureState, RegimeError};
 
 use super::dtw::{dtw_coordinates, dtw_windows};
-use super::{Evaluation, GroupValue, Groups, NearIrreversibility};
+use super::{Evaluation, Groups, NearIrreversibility};
 
 /// Which distance a [`DistanceMeasure`] uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -148,15 +148,7 @@ impl NearIrreversibility for DistanceMeasure {
         if self.history.iter().any(|h| h.len() < self.params.history) {
             return None;
         }
-        let values: Vec<GroupValue> = (0..self.groups.len())
-            .map(|g| GroupValue {
-                group: self.groups.name(g),
-                value: self.value(&self.history[g]),
-                threshold: self.groups.thresholds[g],
-            })
-            .collect();
-        let low = values.iter().all(|v| v.value <= v.threshold);
-        Some(Evaluation { values, low })
+        Some(self.groups.evaluation(|g| self.value(&self.history[g]), false))
     }
 
     fn clear(&mut self) {

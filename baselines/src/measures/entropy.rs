@@ -4,7 +4,7 @@
 use serde_json::json;
 use spp_benchmark::{EntropyKey, KeyThreshold, MeasureState, RegimeError};
 
-use super::{Evaluation, GroupValue, Groups, NearIrreversibility};
+use super::{Evaluation, Groups, NearIrreversibility};
 
 /// The `ent` measure.
 pub struct Entropy {
@@ -85,16 +85,9 @@ impl NearIrreversibility for Entropy {
         if self.cells.iter().any(Vec::is_empty) {
             return None;
         }
-        let values: Vec<GroupValue> = (0..self.groups.len())
-            .map(|g| GroupValue {
-                group: self.groups.name(g),
-                value: entropy_bits(&self.cells[g]),
-                threshold: self.groups.thresholds[g],
-            })
-            .collect();
+        let e = self.groups.evaluation(|g| entropy_bits(&self.cells[g]), true);
         self.clear();
-        let low = values.iter().all(|v| v.value < v.threshold);
-        Some(Evaluation { values, low })
+        Some(e)
     }
 
     fn clear(&mut self) {

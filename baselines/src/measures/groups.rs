@@ -2,6 +2,8 @@
 
 use spp_benchmark::{KeyThreshold, MeasureState, RegimeError};
 
+use super::{Evaluation, GroupValue};
+
 /// The key groups a measure reads, with their thresholds.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Groups {
@@ -48,5 +50,25 @@ impl Groups {
                 out.extend_from_slice(v);
             }
         }
+    }
+
+    /// Each group's value from `value(group)`, and whether all are low: strictly below their
+    /// thresholds (dispersion measures) or at most them (distance measures).
+    pub fn evaluation(&self, value: impl Fn(usize) -> f64, strictly_below: bool) -> Evaluation {
+        let values: Vec<GroupValue> = (0..self.len())
+            .map(|g| GroupValue {
+                group: self.name(g),
+                value: value(g),
+                threshold: self.thresholds[g],
+            })
+            .collect();
+        let low = values.iter().all(|v| {
+            if strictly_below {
+                v.value < v.threshold
+            } else {
+                v.value <= v.threshold
+            }
+        });
+        Evaluation { values, low }
     }
 }

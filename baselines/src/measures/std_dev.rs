@@ -4,7 +4,7 @@
 use serde_json::json;
 use spp_benchmark::{KeyThreshold, MeasureState, RegimeError};
 
-use super::{Evaluation, GroupValue, Groups, NearIrreversibility};
+use super::{Evaluation, Groups, NearIrreversibility};
 
 /// The `std` measure.
 pub struct StdDev {
@@ -55,16 +55,9 @@ impl NearIrreversibility for StdDev {
             self.clear();
             return None;
         }
-        let values: Vec<GroupValue> = (0..self.groups.len())
-            .map(|g| GroupValue {
-                group: self.groups.name(g),
-                value: mean_axis_std(&self.phase[g]),
-                threshold: self.groups.thresholds[g],
-            })
-            .collect();
+        let e = self.groups.evaluation(|g| mean_axis_std(&self.phase[g]), true);
         self.clear();
-        let low = values.iter().all(|v| v.value < v.threshold);
-        Some(Evaluation { values, low })
+        Some(e)
     }
 
     fn clear(&mut self) {

@@ -53,6 +53,26 @@ pub struct TrainConfig {
     pub interrupt_at_step: Option<u64>,
 }
 
+impl TrainConfig {
+    /// Training only (no evaluation, no interruption), state observations, default options:
+    /// for benchmarks and calibration.
+    pub fn training_only(seed: u64, num_envs: usize, train_steps: u64) -> Self {
+        Self {
+            seed,
+            num_envs,
+            train_steps,
+            eval_every: train_steps.max(1),
+            eval_splits: Vec::new(),
+            eval_episodes: None,
+            eval_batch: 1,
+            greedy: false,
+            obs_mode: ObsMode::State,
+            options: TaskOptions::new(),
+            interrupt_at_step: None,
+        }
+    }
+}
+
 /// What a `run` call did.
 #[derive(Clone, Debug)]
 pub struct RunSummary {
