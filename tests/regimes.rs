@@ -102,3 +102,37 @@ fn detector_diagnostics_score_resets_against_the_ground_truth() {
     let d = totals("episodic", 1).detector;
     assert_eq!((d.precision(), d.recall()), (Some(0.0), None));
 }
+
+#[test]
+fn ours_parameters_in_the_regime_name_change_n_tol_and_thresholds() {
+    let resets = |regime: &str| -> Vec<u64> {
+        run(regime, 0, 1, 800)
+            .phases
+            .iter()
+            .filter(|p| p.reset.is_some())
+            .map(|p| p.env_steps)
+            .collect()
+    };
+    assert_eq!(resets("ours-std:n_tol=3"), [200, 400, 600, 800]);
+    // A threshold of 2 cells makes the walk into the pit (std about 1.4) low as well.
+    assert_eq!(resets("ours-std:threshold.agent=2")[0], 100);
+    let f = line();
+    let spec = spp_benchmark::TaskSpec::clone(t_spec(f.as_ref()).as_ref());
+    let err =
+        spp_baselines::build_regime("ours-std:threshold.agnt=1", &spec).err().unwrap().to_string();
+    assert!(err.contains("no key group `agnt`; its groups: agent"), "{err}");
+    let err = spp_baselines::build_regime("episodic:n_tol=1", &spec).err().unwrap().to_string();
+    assert!(err.contains("takes no"), "{err}");
+}
+
+fn t_spec(f: &dyn spp_benchmark::TaskFactory) -> Box<spp_benchmark::TaskSpec> {
+    let task = f
+        .make(&spp_benchmark::TaskRequest {
+            split: f.train_split(),
+            mode: spp_benchmark::TaskMode::Train,
+            obs_mode: spp_benchmark::ObsMode::State,
+            options: &Default::default(),
+        })
+        .unwrap();
+    Box::new(task.spec().clone())
+}

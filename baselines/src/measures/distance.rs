@@ -151,6 +151,11 @@ impl NearIrreversibility for DistanceMeasure {
         Some(self.groups.evaluation(|g| self.value(&self.history[g]), false))
     }
 
+    fn params(&self) -> serde_json::Value {
+        let p = self.params;
+        json!({ "thresholds": self.groups.params(), "history": p.history, "window": p.window, "gap": p.gap })
+    }
+
     fn clear(&mut self) {
         self.history.iter_mut().for_each(VecDeque::clear);
     }

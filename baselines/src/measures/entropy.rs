@@ -90,6 +90,10 @@ impl NearIrreversibility for Entropy {
         Some(e)
     }
 
+    fn params(&self) -> serde_json::Value {
+        json!({ "thresholds": self.groups.params() })
+    }
+
     fn clear(&mut self) {
         self.cells.iter_mut().for_each(Vec::clear);
     }

@@ -71,4 +71,12 @@ impl Groups {
         });
         Evaluation { values, low }
     }
+
+    /// Group names and thresholds, for records.
+    pub fn params(&self) -> serde_json::Value {
+        (0..self.len())
+            .map(|g| (self.name(g), serde_json::json!(self.thresholds[g])))
+            .collect::<serde_json::Map<_, _>>()
+            .into()
+    }
 }

@@ -54,6 +54,11 @@ pub trait NearIrreversibility: Send {
     /// Forgets everything (after a success or a reset).
     fn clear(&mut self);
 
+    /// Groups, thresholds and windows, recorded in `run.json`.
+    fn params(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+
     /// The buffered states, for checkpoints.
     fn save_state(&self) -> serde_json::Value;
 

@@ -60,6 +60,10 @@ impl NearIrreversibility for StdDev {
         Some(e)
     }
 
+    fn params(&self) -> serde_json::Value {
+        json!({ "thresholds": self.groups.params() })
+    }
+
     fn clear(&mut self) {
         self.phase.iter_mut().for_each(Vec::clear);
     }

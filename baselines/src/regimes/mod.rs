@@ -5,6 +5,7 @@ mod episodic;
 mod fb_rl_gt;
 pub mod goals;
 mod ours;
+pub mod params;
 mod periodic;
 mod probe;
 pub mod steps;
@@ -56,7 +57,7 @@ pub fn regime_catalog() -> Vec<RegimeInfo> {
         RegimeInfo {
             name: "ours-{std,ent,l2,dtw,dtw-window}",
             description: "random goals; a reset only when the near-irreversibility measure is low in n_tol failed phases",
-            params: "n_tol 2 (since-success; suffix -consecutive counts consecutive phases); l2/dtw: history 600, window 100, gap 100; thresholds: the task's",
+            params: "suffix -consecutive counts consecutive low phases; `:n_tol=2,history=600,window=100,gap=100,threshold.<group>=x` override the defaults and the task's thresholds",
         },
         RegimeInfo {
             name: "probe-N",
@@ -97,9 +98,17 @@ pub fn build_measure(
     name: &str,
     spec: &TaskSpec,
 ) -> Result<Option<Box<dyn NearIrreversibility>>, RegimeError> {
-    let m = &spec.measures;
+    build_measure_with(name, &spec.measures, DistanceParams::default())
+}
+
+/// The measure called `name` with thresholds `m` and distance parameters `params`.
+fn build_measure_with(
+    name: &str,
+    m: &spp_benchmark::MeasureThresholds,
+    params: DistanceParams,
+) -> Result<Option<Box<dyn NearIrreversibility>>, RegimeError> {
     let distance = |kind, groups| -> Result<Box<dyn NearIrreversibility>, RegimeError> {
-        Ok(Box::new(DistanceMeasure::new(kind, groups, DistanceParams::default())?))
+        Ok(Box::new(DistanceMeasure::new(kind, groups, params)?))
     };
     Ok(Some(match name {
         "std" => Box::new(StdDev::new(&m.std)?),
@@ -112,7 +121,13 @@ pub fn build_measure(
 }
 
 /// Builds the regime called `name` for a task with `spec`.
-pub fn build_regime(name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetRegime>, RegimeError> {
+pub fn build_regime(full_name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetRegime>, RegimeError> {
+    let (name, pairs) = params::split_params(full_name)?;
+    if !pairs.is_empty() && !name.starts_with("ours-") {
+        return Err(RegimeError::Config(format!(
+            "regime `{name}` takes no `:key=value` parameters (only ours-* do)"
+        )));
+    }
     let steps = |rest: &str| {
         parse_steps(rest).ok_or_else(|| {
             RegimeError::Config(format!(
@@ -142,8 +157,12 @@ pub fn build_regime(name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetRegime>,
                     Some(m) => (m, NTolMode::Consecutive),
                     None => (rest, NTolMode::SinceSuccess),
                 };
-                match build_measure(measure, spec)? {
-                    Some(m) => Box::new(Ours::new(m, 2, mode)),
+                let p = params::OursParams::parse(name, &pairs)?;
+                let known = MEASURES.contains(&measure);
+                let thresholds =
+                    if known { p.apply(measure, &spec.measures)? } else { spec.measures.clone() };
+                match build_measure_with(measure, &thresholds, p.distance)? {
+                    Some(m) => Box::new(Ours::new(m, p.n_tol, mode)),
                     None => {
                         return Err(RegimeError::Config(
                             UnknownName::new("regime", name, &suggestions(spec)).to_string(),

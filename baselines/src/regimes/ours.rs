@@ -108,7 +108,7 @@ impl ResetRegime for Ours {
             NTolMode::SinceSuccess => "since-success",
             NTolMode::Consecutive => "consecutive",
         };
-        json!({ "measure": self.measure.name(), "n_tol": self.n_tol, "n_tol_mode": mode, "task_goal_probability": super::goals::TASK_GOAL_PROBABILITY })
+        json!({ "measure": self.measure.name(), "n_tol": self.n_tol, "n_tol_mode": mode, "task_goal_probability": super::goals::TASK_GOAL_PROBABILITY, "measure_params": self.measure.params() })
     }
 
     fn save_state(&self) -> serde_json::Value {
