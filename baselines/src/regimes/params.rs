@@ -23,8 +23,11 @@ impl Default for OursParams {
     }
 }
 
+/// `key=value` pairs of a regime name.
+pub type ParamPairs = Vec<(String, String)>;
+
 /// Splits `name:params` into the base name and `key=value` pairs.
-pub fn split_params(name: &str) -> Result<(&str, Vec<(String, String)>), RegimeError> {
+pub fn split_params(name: &str) -> Result<(&str, ParamPairs), RegimeError> {
     let Some((base, rest)) = name.split_once(':') else { return Ok((name, Vec::new())) };
     let pairs = rest
         .split(',')
