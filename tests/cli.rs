@@ -345,3 +345,56 @@ fn measure_replays_a_trajectory_with_the_decisions_of_ours() {
         stderr(&bad)
     );
 }
+
+#[test]
+fn report_writes_plots_tables_and_an_index_and_refuses_corrupt_folders() {
+    let tmp = tempfile::tempdir().unwrap();
+    let runs = tmp.path().join("runs");
+    for (regime, seed) in [("episodic", "1"), ("episodic", "2"), ("ours-std", "1")] {
+        let o = bench(&[
+            "run",
+            "--split",
+            "far",
+            "--regime",
+            regime,
+            "--train-steps",
+            "800",
+            "--eval-every",
+            "400",
+            "--episodes",
+            "6",
+            "--seed",
+            seed,
+            "--out",
+            runs.to_str().unwrap(),
+            "--run-id",
+            &format!("{regime}-{seed}"),
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let out = tmp.path().join("report");
+    let o = bench(&["report", runs.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = fs::read_to_string(out.join("table.md")).unwrap();
+    assert!(
+        table.contains("| line-v1 | far | episodic | random | 2 |") && table.contains("ours-std"),
+        "{table}"
+    );
+    assert!(fs::read_to_string(out.join("table.csv"))
+        .unwrap()
+        .starts_with("task,split,regime,agent,seeds,success_at_4"));
+    let svg = fs::read_to_string(out.join("success_vs_resets.svg")).unwrap();
+    assert!(svg.contains("Success versus resets") && svg.contains("<svg"));
+    let png = fs::read(out.join("success_vs_steps.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let index = fs::read_to_string(out.join("index.md")).unwrap();
+    assert!(index.contains("success_vs_resets.png") && index.contains("Detector diagnostics"));
+    // A corrupt record is refused with its file and line.
+    fs::write(runs.join("episodic-1/eval.jsonl"), "{ broken\n").unwrap();
+    let bad = bench(&["report", runs.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(!bad.status.success());
+    assert!(stderr(&bad).contains("eval.jsonl:1"), "{}", stderr(&bad));
+    let missing = bench(&["report", tmp.path().join("nothing").to_str().unwrap()]);
+    assert!(stderr(&missing).contains("no such run folder"), "{}", stderr(&missing));
+}

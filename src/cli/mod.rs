@@ -4,6 +4,7 @@ mod bench;
 mod calibrate;
 mod list;
 mod measure;
+mod report;
 mod run;
 
 use std::path::PathBuf;
@@ -25,6 +26,8 @@ enum Command {
     List,
     /// Train under a reset regime and evaluate on splits (or only evaluate).
     Run(Box<RunArgs>),
+    /// Plots and tables of success versus resets and steps from result folders.
+    Report(report::ReportArgs),
     /// Measure speed (harness, simulation, measures).
     Bench(bench::BenchArgs),
     /// Print each measure's values in normal play and in irreversible states, to choose thresholds.
@@ -106,6 +109,7 @@ pub fn main() -> Result<()> {
     match cli.command {
         Command::List => list::list(),
         Command::Run(args) => run::run(*args),
+        Command::Report(args) => report::report(args),
         Command::Bench(args) => bench::bench(args),
         Command::Calibrate(args) => calibrate::calibrate(args),
         Command::Measure(args) => measure::measure(args),

@@ -1,0 +1,172 @@
+//! Success-versus-resets (log x) and success-versus-steps plots, PNG and SVG, with plotters.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use spp_benchmark::results::{write_atomic, EvalRecord};
+
+use crate::stats::estimate;
+use crate::GroupKey;
+
+const SIZE: (u32, u32) = (900, 560);
+static FONT: Once = Once::new();
+
+fn register_font() {
+    FONT.call_once(|| {
+        // DejaVu Sans ships with the crate (its licence is beside it) so plots render the same
+        // on every machine, with or without system fonts.
+        let bytes: &'static [u8] = include_bytes!("../assets/DejaVuSans.ttf");
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, bytes);
+    });
+}
+
+/// One line of a plot: x, and the success estimate with its band, per checkpoint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// (x, value, low, high) per checkpoint.
+    pub points: Vec<(f64, f64, f64, f64)>,
+}
+
+/// Which x axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axis {
+    /// Resets spent (log scale).
+    Resets,
+    /// Env steps.
+    Steps,
+}
+
+/// One series per group: at each checkpoint index, x is the mean over seeds, y the estimate.
+pub fn series(groups: &BTreeMap<GroupKey, Vec<Vec<EvalRecord>>>, axis: Axis) -> Vec<Series> {
+    groups
+        .iter()
+        .map(|(key, runs)| {
+            let n = runs.iter().map(Vec::len).min().unwrap_or(0);
+            let points = (0..n)
+                .filter_map(|c| {
+                    let xs: Vec<f64> = runs
+                        .iter()
+                        .map(|r| match axis {
+                            Axis::Resets => r[c].total_resets as f64,
+                            Axis::Steps => r[c].total_steps as f64,
+                        })
+                        .collect();
+                    let ys: Vec<f64> = runs.iter().map(|r| r[c].success_rate).collect();
+                    let e = estimate(&ys, c as u64)?;
+                    Some((xs.iter().sum::<f64>() / xs.len() as f64, e.value, e.low, e.high))
+                })
+                .collect();
+            Series {
+                label: format!("{} {} · {} · {}", key.task, key.split, key.regime, key.agent),
+                points,
+            }
+        })
+        .collect()
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    series: &[Series],
+    axis: Axis,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
+    let (mut lo, mut hi) =
+        xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    if !lo.is_finite() {
+        (lo, hi) = (1.0, 10.0);
+    }
+    lo = lo.max(if axis == Axis::Resets { 1.0 } else { 0.0 });
+    if hi <= lo {
+        hi = lo * 10.0 + 1.0;
+    }
+    let mut chart = ChartBuilder::on(root);
+    chart.caption(title, ("sans-serif", 22)).margin(14).x_label_area_size(44).y_label_area_size(56);
+    let palette = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+    ];
+    macro_rules! body {
+        ($chart:expr) => {{
+            let mut c = $chart;
+            c.configure_mesh()
+                .x_desc(if axis == Axis::Resets { "resets (log scale)" } else { "env steps" })
+                .y_desc("success rate")
+                .label_style(("sans-serif", 14))
+                .draw()
+                .map_err(err)?;
+            for (i, s) in series.iter().enumerate() {
+                let color = palette[i % palette.len()];
+                let band: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .map(|p| (p.0, p.2))
+                    .chain(s.points.iter().rev().map(|p| (p.0, p.3)))
+                    .collect();
+                c.draw_series(std::iter::once(Polygon::new(band, color.mix(0.18)))).map_err(err)?;
+                c.draw_series(LineSeries::new(
+                    s.points.iter().map(|p| (p.0, p.1)),
+                    color.stroke_width(2),
+                ))
+                .map_err(err)?
+                .label(s.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+                c.draw_series(s.points.iter().map(|p| Circle::new((p.0, p.1), 3, color.filled())))
+                    .map_err(err)?;
+            }
+            c.configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .position(SeriesLabelPosition::LowerRight)
+                .draw()
+                .map_err(err)?;
+        }};
+    }
+    match axis {
+        Axis::Resets => {
+            body!(chart.build_cartesian_2d((lo..hi).log_scale(), 0.0..1.0).map_err(err)?)
+        }
+        Axis::Steps => body!(chart.build_cartesian_2d(lo..hi, 0.0..1.0).map_err(err)?),
+    }
+    root.present().map_err(err)
+}
+
+/// Writes `stem.png` and `stem.svg` (each atomically).
+pub fn write_plot(stem: &Path, title: &str, series: &[Series], axis: Axis) -> Result<(), String> {
+    register_font();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw(&root, title, series, axis)?;
+    }
+    write_atomic(&stem.with_extension("svg"), svg.as_bytes()).map_err(|e| e.to_string())?;
+    let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+        draw(&root, title, series, axis)?;
+    }
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&rgb, SIZE.0, SIZE.1, image::ExtendedColorType::Rgb8)
+        .map_err(|e| e.to_string())?;
+    write_atomic(&stem.with_extension("png"), &png).map_err(|e| e.to_string())
+}
+
+use image::ImageEncoder;

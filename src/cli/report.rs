@@ -1,0 +1,142 @@
+//! `spp-bench report RESULTS...`: success-versus-resets and -steps plots, tables and an index.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
+use spp_benchmark::results::{names, write_atomic};
+use spp_leaderboard::plots::{series, write_plot, Axis};
+use spp_leaderboard::report::{budgets, cell, csv, markdown, rows};
+use spp_leaderboard::{group_evals, load_run, LoadedRun};
+
+use super::run::CRATE_VERSION;
+
+/// Arguments of `spp-bench report`.
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// Run folders, or folders holding run folders.
+    #[arg(required = true)]
+    results: Vec<PathBuf>,
+    /// Folder the report is written to.
+    #[arg(long, default_value = "report")]
+    out: PathBuf,
+}
+
+fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.join(names::RUN).exists() {
+            out.push(p.clone());
+        } else if p.is_dir() {
+            let mut inner: Vec<PathBuf> = std::fs::read_dir(p)?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|q| q.join(names::RUN).exists())
+                .collect();
+            if inner.is_empty() {
+                bail!(
+                    "{}: neither a run folder (no run.json) nor a folder of run folders",
+                    p.display()
+                );
+            }
+            inner.sort();
+            out.extend(inner);
+        } else {
+            bail!("{}: no such run folder", p.display());
+        }
+    }
+    Ok(out)
+}
+
+fn diagnostics(runs: &[LoadedRun]) -> String {
+    let pct = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{:.1} %", 100.0 * x));
+    let mut s = String::from("| run | regime | agent | resets | precision | recall | mean steps stuck before a reset |\n|---|---|---|---|---|---|---|\n");
+    for r in runs {
+        let d = &r.run.counters.detector;
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} |\n",
+            r.run.run_id,
+            r.run.regime.name,
+            r.run.agent.name,
+            r.run.counters.resets,
+            pct(d.precision()),
+            pct(d.recall()),
+            d.mean_steps_before_reset().map_or("-".into(), |x| format!("{x:.1}"))
+        ));
+    }
+    s
+}
+
+/// Writes the report.
+pub fn report(args: ReportArgs) -> Result<()> {
+    let dirs = collect(&args.results)?;
+    let runs: Vec<LoadedRun> = dirs
+        .iter()
+        .map(|d| {
+            load_run(d, CRATE_VERSION).with_context(|| format!("cannot report {}", d.display()))
+        })
+        .collect::<Result<_>>()?;
+    let groups = group_evals(&runs);
+    if groups.is_empty() {
+        bail!("the runs hold no evaluation records yet");
+    }
+    let k = runs.iter().map(|r| r.run.settings.num_envs as u64).min().unwrap_or(1);
+    let max_resets =
+        runs.iter().flat_map(|r| r.evals.iter().map(|e| e.total_resets)).max().unwrap_or(k);
+    let budgets = budgets(k, max_resets);
+    let rows = rows(&groups, &budgets);
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let out = |name: &str| args.out.join(name);
+    write_atomic(&out("table.md"), markdown(&rows, &budgets).as_bytes())?;
+    write_atomic(&out("table.csv"), csv(&rows, &budgets).as_bytes())?;
+    write_plot(
+        &out("success_vs_resets"),
+        "Success versus resets",
+        &series(&groups, Axis::Resets),
+        Axis::Resets,
+    )
+    .map_err(anyhow::Error::msg)?;
+    write_plot(
+        &out("success_vs_steps"),
+        "Success versus env steps",
+        &series(&groups, Axis::Steps),
+        Axis::Steps,
+    )
+    .map_err(anyhow::Error::msg)?;
+    let index = format!(
+        "# spp-bench report\n\n{} runs in {} groups (task, split, regime, agent); spp-bench {CRATE_VERSION}.\n\n\
+         ![success versus resets](success_vs_resets.png)\n\n![success versus steps](success_vs_steps.png)\n\n\
+         ## Success at reset budgets\n\n{}\n[CSV](table.csv) · plots as [SVG](success_vs_resets.svg), [SVG](success_vs_steps.svg)\n\n\
+         ## Detector diagnostics\n\nPrecision: share of the regime's resets made in a ground-truth irreversible state. \
+         Recall: share of ground-truth irreversible phase ends followed by a reset.\n\n{}\n## Runs\n\n{}\n",
+        runs.len(),
+        groups.len(),
+        markdown(&rows, &budgets),
+        diagnostics(&runs),
+        dirs.iter().map(|d| format!("- {}\n", display(d))).collect::<String>()
+    );
+    write_atomic(&out("index.md"), index.as_bytes())?;
+    let mut t = Table::new();
+    let mut header = vec!["split".to_string(), "regime".into(), "agent".into(), "seeds".into()];
+    header.extend(budgets.iter().map(|b| format!("@ {b} resets")));
+    header.push("final".into());
+    t.load_preset(UTF8_FULL_CONDENSED).set_header(header);
+    for r in &rows {
+        let mut cells = vec![
+            r.key.split.clone(),
+            r.key.regime.clone(),
+            r.key.agent.clone(),
+            r.final_success.map_or(0, |e| e.n).to_string(),
+        ];
+        cells.extend(r.at_budget.iter().map(|e| cell(e, 3)));
+        cells.push(cell(&r.final_success, 3));
+        t.add_row(cells);
+    }
+    println!("{t}\nreport: {}", display(&out("index.md")));
+    Ok(())
+}
+
+fn display(p: &Path) -> String {
+    p.display().to_string()
+}
