@@ -34,6 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         obs_mode: ObsMode::State,
         options: Default::default(),
         interrupt_at_step: None,
+        parallelism: Default::default(),
     };
     let mut trainer =
         Trainer::new(&line, config, 1, &|spec| spp_baselines::build_regime("periodic-500", spec))?;

@@ -17,6 +17,8 @@ fn run(
     let mut c = config(6, 3000, 1000, &["train", "far"]);
     c.seed = seed;
     c.options.insert("slip".into(), "0.2".into());
+    // Force the pool: the line world is too cheap for the adaptive policy to use it.
+    c.parallelism = spp_benchmark::harness::Parallelism::Always;
     let mut t = trainer(f.as_ref(), c, threads, regime);
     let mut out = MemoryOutput { keep_phases: true, ..Default::default() };
     let s = t.run(&mut Tally::default(), &mut out, &mut ()).unwrap();

@@ -101,6 +101,7 @@ fn train_config(s: &RunSettings, interrupt_at_step: Option<u64>) -> TrainConfig 
         obs_mode: s.obs_mode,
         options: s.options.clone(),
         interrupt_at_step,
+        parallelism: Default::default(),
     }
 }
 

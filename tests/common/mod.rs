@@ -135,6 +135,7 @@ pub fn config(
         obs_mode: ObsMode::State,
         options: [("slip".to_string(), "0".to_string())].into(),
         interrupt_at_step: None,
+        parallelism: Default::default(),
     }
 }
 

@@ -22,7 +22,7 @@ pub use counters::{Counters, DetectorCounts, PerGoalKind, ResetCause, ResetCount
 pub use eval::{evaluate, EpisodeResult, EvalSpec, EvalSummary};
 pub use events::HarnessEvents;
 pub use train::{RunSummary, TrainConfig, Trainer};
-pub use workers::Workers;
+pub use workers::{Parallelism, Workers};
 
 /// Errors of a training or evaluation run.
 #[derive(Debug, Error)]

@@ -15,7 +15,7 @@ use crate::harness::counters::Counters;
 use crate::harness::env_slot::EnvSlot;
 use crate::harness::eval::{evaluate, EvalSpec};
 use crate::harness::events::HarnessEvents;
-use crate::harness::workers::Workers;
+use crate::harness::workers::{Parallelism, Workers};
 use crate::harness::HarnessError;
 use crate::observation::{ObsMode, Observation};
 use crate::regime::{RegimeError, ResetRegime};
@@ -51,6 +51,8 @@ pub struct TrainConfig {
     pub options: TaskOptions,
     /// Stop with [`HarnessError::Interrupted`] at this many steps (tests of resuming).
     pub interrupt_at_step: Option<u64>,
+    /// When the worker pool is used (results never depend on it).
+    pub parallelism: Parallelism,
 }
 
 impl TrainConfig {
@@ -69,6 +71,7 @@ impl TrainConfig {
             obs_mode: ObsMode::State,
             options: TaskOptions::new(),
             interrupt_at_step: None,
+            parallelism: Parallelism::Adaptive,
         }
     }
 }
@@ -121,8 +124,8 @@ impl<'f> Trainer<'f> {
         if config.train_steps > 0 && config.eval_every == 0 {
             return Err(HarnessError::Config("eval_every must be at least 1".into()));
         }
-        let workers =
-            Workers::new(threads).map_err(|e| HarnessError::Config(format!("threads: {e}")))?;
+        let workers = Workers::with_policy(threads, config.parallelism)
+            .map_err(|e| HarnessError::Config(format!("threads: {e}")))?;
         let make = |split: &SplitDef, mode| {
             factory
                 .make(&TaskRequest {

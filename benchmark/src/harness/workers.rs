@@ -1,31 +1,70 @@
 //! Worker threads: the same per-env work on one thread or on a rayon pool, in env order.
 
+use std::cell::Cell;
+use std::time::Instant;
+
 use rayon::prelude::*;
 
-/// Runs per-env closures sequentially (one thread) or on a private rayon pool.
+/// Below this much work per call, handing envs to other threads costs more than it saves.
+const MIN_PARALLEL_NANOS: u128 = 40_000;
+/// Calls timed on one thread before deciding whether the pool pays.
+const PROBE_CALLS: u32 = 16;
+
+/// When the pool is used.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Parallelism {
+    /// Time the first calls inline and use the pool only if they are slow enough to gain.
+    #[default]
+    Adaptive,
+    /// Always use the pool when there is more than one thread (tests of thread independence).
+    Always,
+}
+
+/// Runs per-env closures sequentially or on a private rayon pool.
 ///
 /// Results come back in env order and each env's work depends only on that env's state, so
-/// every thread count gives bit-identical results.
+/// every thread count gives bit-identical results. With more than one thread, the first calls
+/// run inline and are timed; the pool is used from then on only if a call takes long enough
+/// for threads to pay (cheap toy tasks stay on one thread). Which path runs never changes a
+/// result, only the speed.
 pub struct Workers {
     pool: Option<rayon::ThreadPool>,
     threads: usize,
+    policy: Parallelism,
+    probe: Cell<(u32, u128)>,
 }
 
 impl Workers {
-    /// `threads` worker threads (1 runs inline, without a pool).
+    /// `threads` worker threads (1 runs inline, without a pool), adaptive use of the pool.
     pub fn new(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
+        Self::with_policy(threads, Parallelism::Adaptive)
+    }
+
+    /// `threads` worker threads with the given pool policy.
+    pub fn with_policy(
+        threads: usize,
+        policy: Parallelism,
+    ) -> Result<Self, rayon::ThreadPoolBuildError> {
         let threads = threads.max(1);
         let pool = if threads == 1 {
             None
         } else {
             Some(rayon::ThreadPoolBuilder::new().num_threads(threads).build()?)
         };
-        Ok(Self { pool, threads })
+        Ok(Self { pool, threads, policy, probe: Cell::new((0, 0)) })
     }
 
     /// Number of threads.
     pub fn threads(&self) -> usize {
         self.threads
+    }
+
+    fn use_pool(&self) -> bool {
+        if self.policy == Parallelism::Always {
+            return true;
+        }
+        let (calls, nanos) = self.probe.get();
+        calls >= PROBE_CALLS && nanos / u128::from(PROBE_CALLS) >= MIN_PARALLEL_NANOS
     }
 
     /// Calls `f(i, &mut a[i], &mut b[i], &c[i])` for every `i` and collects the results in order.
@@ -39,14 +78,7 @@ impl Workers {
     {
         assert!(a.len() == b.len() && b.len() == c.len(), "per-env slices differ in length");
         match &self.pool {
-            None => a
-                .iter_mut()
-                .zip(b.iter_mut())
-                .zip(c.iter())
-                .enumerate()
-                .map(|(i, ((a, b), c))| f(i, a, b, c))
-                .collect(),
-            Some(pool) => pool.install(|| {
+            Some(pool) if self.use_pool() => pool.install(|| {
                 a.par_iter_mut()
                     .zip(b.par_iter_mut())
                     .zip(c.par_iter())
@@ -54,6 +86,56 @@ impl Workers {
                     .map(|(i, ((a, b), c))| f(i, a, b, c))
                     .collect()
             }),
+            _ => {
+                let start = self.pool.as_ref().map(|_| Instant::now());
+                let out = a
+                    .iter_mut()
+                    .zip(b.iter_mut())
+                    .zip(c.iter())
+                    .enumerate()
+                    .map(|(i, ((a, b), c))| f(i, a, b, c))
+                    .collect();
+                if let Some(t) = start {
+                    let (calls, nanos) = self.probe.get();
+                    if calls < PROBE_CALLS {
+                        self.probe.set((calls + 1, nanos + t.elapsed().as_nanos()));
+                    }
+                }
+                out
+            }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn heavy_work_moves_to_the_pool_and_results_stay_in_order() {
+        let w = Workers::new(2).unwrap();
+        let mut a: Vec<u64> = (0..8).collect();
+        let mut b = vec![0u64; 8];
+        let c = vec![(); 8];
+        for _ in 0..PROBE_CALLS + 2 {
+            let out = w.map3(&mut a, &mut b, &c, |i, x, y, _| {
+                std::thread::sleep(std::time::Duration::from_micros(10));
+                *y += *x;
+                i
+            });
+            assert_eq!(out, (0..8).collect::<Vec<_>>());
+        }
+        assert!(w.use_pool());
+        assert_eq!(b, (0..8).map(|x| x * (u64::from(PROBE_CALLS) + 2)).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn cheap_work_stays_inline() {
+        let w = Workers::new(2).unwrap();
+        let (mut a, mut b, c) = (vec![1u8; 4], vec![0u8; 4], vec![(); 4]);
+        for _ in 0..PROBE_CALLS + 2 {
+            w.map3(&mut a, &mut b, &c, |_, x, y, _| *y = *x);
+        }
+        assert!(!w.use_pool());
     }
 }
