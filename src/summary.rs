@@ -30,6 +30,9 @@ pub fn summary_table(evals: &[EvalRecord], totals: &Counters) -> String {
             format!("{:.1}", e.mean_length),
         ]);
     }
+    if totals.env_steps == 0 {
+        return format!("{t}\nevaluation only (no training)");
+    }
     let d = &totals.detector;
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |x| format!("{:.1} %", 100.0 * x));
     let detector = format!(
