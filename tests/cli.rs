@@ -398,3 +398,37 @@ fn report_writes_plots_tables_and_an_index_and_refuses_corrupt_folders() {
     let missing = bench(&["report", tmp.path().join("nothing").to_str().unwrap()]);
     assert!(stderr(&missing).contains("no such run folder"), "{}", stderr(&missing));
 }
+
+#[test]
+fn run_records_evaluation_episodes_to_mcap() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("eval.mcap");
+    let o = bench(&[
+        "run",
+        "--split",
+        "far",
+        "--obs-mode",
+        "rgb",
+        "--episodes",
+        "4",
+        "--record-mcap",
+        file.to_str().unwrap(),
+        "--record-episodes",
+        "1,3",
+        "--out",
+        tmp.path().to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = fs::read(&file).unwrap();
+    let topics: Vec<String> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap().channel.topic.clone())
+        .collect();
+    assert_eq!(
+        topics.iter().filter(|t| *t == "/episode").count(),
+        4,
+        "begin and end of two episodes"
+    );
+    assert!(topics.iter().any(|t| t == "/camera/strip") && topics.iter().any(|t| t == "/step"));
+}

@@ -19,6 +19,7 @@ pub mod measure_config;
 pub mod measure_state;
 pub mod names;
 pub mod observation;
+pub mod record;
 pub mod regime;
 pub mod results;
 pub mod rng;

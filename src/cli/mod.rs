@@ -91,6 +91,12 @@ pub struct RunArgs {
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
+    /// Record evaluation episodes of the final evaluation to this MCAP file.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record_mcap: Option<PathBuf>,
+    /// Task indices to record (in every evaluated split).
+    #[arg(long, value_delimiter = ',', default_value = "0")]
+    pub record_episodes: Vec<u32>,
     /// Stop abruptly at this many env steps (to test resuming).
     #[arg(long, hide = true)]
     pub interrupt_at_step: Option<u64>,

@@ -140,11 +140,18 @@ pub fn run(args: RunArgs) -> Result<()> {
         settings = new_settings(&args, factory, &spec, agent.learns());
     }
     let regime_probe = registry.regime(&settings.regime, &spec)?;
+    let recorder = match &args.record_mcap {
+        Some(path) => Some(spp_benchmark::record::mcap::McapRecorder::create(path, false)?),
+        None => None,
+    };
     let mut trainer =
         Trainer::new(factory, train_config(&settings, args.interrupt_at_step), threads, &|spec| {
             registry.regime(&settings.regime, spec)
         })?;
 
+    if let Some(r) = recorder {
+        trainer.record(args.record_episodes.clone(), Box::new(r));
+    }
     let (run_dir, mut record) = match resume_from {
         Some((dir, mut record)) => {
             let (train_bytes, eval_bytes) = match latest_checkpoint(&dir)? {

@@ -12,7 +12,9 @@ use crate::harness::events::HarnessEvents;
 use crate::harness::workers::Workers;
 use crate::harness::HarnessError;
 use crate::observation::Observation;
+use crate::record::{RecordError, RecordedStep, Recording};
 use crate::rng::{eval_task_seed, stream, StreamRng};
+use crate::space::Action;
 use crate::stats::wilson_interval;
 use crate::task::{Task, TaskId};
 
@@ -111,7 +113,9 @@ pub fn evaluate(
     spec: &EvalSpec,
     workers: &Workers,
     events: &mut dyn HarnessEvents,
+    mut recording: Option<&mut Recording<'_>>,
 ) -> Result<EvalSummary, HarnessError> {
+    let record_err = |e: RecordError| HarnessError::Config(e.to_string());
     assert!(!pool.is_empty(), "evaluation needs at least one task instance");
     let privileged_agent = agent.uses_privileged_state();
     let action_space = pool[0].spec().action_space.clone();
@@ -147,6 +151,13 @@ pub fn evaluate(
             });
         }
         let mut active: Vec<usize> = (0..n).collect();
+        // Recorded episodes are buffered and handed over whole, in task order, at the chunk's
+        // end, so a recorder sees one episode at a time.
+        let recorded: Vec<bool> = running
+            .iter()
+            .map(|r| recording.as_ref().is_some_and(|rec| rec.episodes.contains(&r.index)))
+            .collect();
+        let mut buffers: Vec<Vec<(Observation, Action, f32, bool)>> = vec![Vec::new(); n];
         while !active.is_empty() {
             let act_obs: Vec<Observation> =
                 active.iter().map(|&j| std::mem::take(&mut obs[j])).collect();
@@ -185,6 +196,9 @@ pub fn evaluate(
                     .map_err(|error| HarnessError::invalid_action(j, error, &action_space))?;
                 per_slot[j] = Some(a);
             }
+            let before: Vec<Option<Observation>> = (0..n)
+                .map(|j| (recorded[j] && per_slot[j].is_some()).then(|| obs[j].clone()))
+                .collect();
             let outcomes = workers.map3(tasks, &mut obs, &per_slot, |_, task, o, a| match a {
                 None => Ok(None),
                 Some(a) => {
@@ -195,6 +209,9 @@ pub fn evaluate(
             });
             for (j, out) in outcomes.into_iter().enumerate() {
                 let Some(out) = out.map_err(|e| HarnessError::task(j, e))? else { continue };
+                if let (Some(o), Some(a)) = (&before[j], &per_slot[j]) {
+                    buffers[j].push((o.clone(), a.clone(), out.reward, out.success));
+                }
                 let r = &mut running[j];
                 r.return_ += f64::from(out.reward);
                 r.length += 1;
@@ -208,6 +225,23 @@ pub fn evaluate(
                 }
             }
             active.retain(|&j| !running[j].done);
+        }
+        if let Some(rec) = recording.as_mut() {
+            for j in (0..n).filter(|&j| recorded[j]) {
+                let r = &running[j];
+                rec.recorder.begin_episode(&spec.split, r.index, seeds[j]).map_err(record_err)?;
+                for (k, (o, a, reward, success)) in buffers[j].iter().enumerate() {
+                    let step = RecordedStep {
+                        step: k as u32,
+                        observation: o,
+                        action: a,
+                        reward: *reward,
+                        success: *success,
+                    };
+                    rec.recorder.step(&step).map_err(record_err)?;
+                }
+                rec.recorder.end_episode(r.success, r.return_, r.length).map_err(record_err)?;
+            }
         }
         for (j, r) in running.into_iter().enumerate() {
             results.push(EpisodeResult {

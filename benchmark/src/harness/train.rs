@@ -18,6 +18,7 @@ use crate::harness::events::HarnessEvents;
 use crate::harness::workers::{Parallelism, Workers};
 use crate::harness::HarnessError;
 use crate::observation::{ObsMode, Observation};
+use crate::record::{Recorder, Recording};
 use crate::regime::{RegimeError, ResetRegime};
 use crate::results::{EvalRecord, RunOutput};
 use crate::rng::{stream, StreamRng};
@@ -105,6 +106,7 @@ pub struct Trainer<'f> {
     lockstep: u64,
     checkpoints_done: u64,
     next_checkpoint: u64,
+    recording: Option<(Vec<u32>, Box<dyn Recorder>)>,
 }
 
 /// Builds one regime instance per env.
@@ -176,7 +178,21 @@ impl<'f> Trainer<'f> {
             eval_pools,
             lockstep: 0,
             checkpoints_done: 0,
+            recording: None,
         })
+    }
+
+    /// Records evaluation episodes `episodes` (task indices) of every split at the final
+    /// evaluation into `recorder`, and finishes it when the run ends.
+    pub fn record(&mut self, episodes: Vec<u32>, recorder: Box<dyn Recorder>) {
+        self.recording = Some((episodes, recorder));
+    }
+
+    fn finish_recording(&mut self) -> Result<(), HarnessError> {
+        if let Some((_, r)) = self.recording.as_mut() {
+            r.finish().map_err(|e| HarnessError::Config(e.to_string()))?;
+        }
+        Ok(())
     }
 
     /// The task's spec.
@@ -248,7 +264,8 @@ impl<'f> Trainer<'f> {
     ) -> Result<RunSummary, HarnessError> {
         let mut evals = Vec::new();
         if self.config.train_steps == 0 {
-            evals.extend(self.evaluate_all(agent, out, events)?);
+            evals.extend(self.evaluate_all(agent, out, events, true)?);
+            self.finish_recording()?;
             return Ok(RunSummary { totals: self.totals(), evals });
         }
         events.train_started(self.config.train_steps, self.total_steps());
@@ -269,12 +286,14 @@ impl<'f> Trainer<'f> {
                 while self.next_checkpoint <= steps {
                     self.next_checkpoint += self.config.eval_every;
                 }
-                evals.extend(self.evaluate_all(agent, out, events)?);
+                let last = steps >= self.config.train_steps;
+                evals.extend(self.evaluate_all(agent, out, events, last)?);
                 self.save_checkpoint(agent, out, events)?;
             }
         }
         events.train_progress(&self.totals());
         events.train_finished();
+        self.finish_recording()?;
         Ok(RunSummary { totals: self.totals(), evals })
     }
 
@@ -378,6 +397,7 @@ impl<'f> Trainer<'f> {
         agent: &mut dyn Agent,
         out: &mut dyn RunOutput,
         events: &mut dyn HarnessEvents,
+        last: bool,
     ) -> Result<Vec<EvalRecord>, HarnessError> {
         let totals = self.totals();
         let mut records = Vec::new();
@@ -389,7 +409,14 @@ impl<'f> Trainer<'f> {
                 episode_len: self.spec.defaults.eval_episode_len,
                 greedy: self.config.greedy,
             };
-            let summary = evaluate(&mut pool.tasks, agent, &spec, &self.workers, events)?;
+            let mut recording = match (&mut self.recording, last) {
+                (Some((episodes, recorder)), true) => {
+                    Some(Recording { episodes: episodes.clone(), recorder: recorder.as_mut() })
+                }
+                _ => None,
+            };
+            let summary =
+                evaluate(&mut pool.tasks, agent, &spec, &self.workers, events, recording.as_mut())?;
             let record = EvalRecord {
                 checkpoint: self.checkpoints_done,
                 total_steps: self.lockstep * self.envs.len() as u64,

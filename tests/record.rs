@@ -1,0 +1,62 @@
+//! MCAP recording of evaluation episodes: the file reads back with the `mcap` crate's own
+//! reader, message for message.
+
+mod common;
+
+use spp_benchmark::harness::{evaluate, EvalSpec, Workers};
+use spp_benchmark::record::mcap::McapRecorder;
+use spp_benchmark::record::Recording;
+use spp_benchmark::{ObsMode, TaskMode, TaskRequest};
+
+#[test]
+fn recorded_episodes_read_back_message_for_message() {
+    let f = common::line();
+    let split = f.split("far").unwrap().clone();
+    let options = [("slip".to_string(), "0.2".to_string())].into();
+    let request = TaskRequest {
+        split: &split,
+        mode: TaskMode::Eval,
+        obs_mode: ObsMode::Rgb,
+        options: &options,
+    };
+    let mut pool: Vec<_> = (0..3).map(|_| f.make(&request).unwrap()).collect();
+    let spec =
+        EvalSpec { task: f.id(), split: "far".into(), episodes: 5, episode_len: 50, greedy: false };
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("eval.mcap");
+    let mut recorder = McapRecorder::create(&path, true).unwrap();
+    let mut agent = spp_baselines::RandomAgent::new(spp_benchmark::Space::Discrete { n: 3 });
+    let summary = {
+        let mut rec = Recording { episodes: vec![0, 4], recorder: &mut recorder };
+        evaluate(&mut pool, &mut agent, &spec, &Workers::new(1).unwrap(), &mut (), Some(&mut rec))
+            .unwrap()
+    };
+    spp_benchmark::record::Recorder::finish(&mut recorder).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let read: Vec<(String, Vec<u8>)> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            (m.channel.topic.clone(), m.data.into_owned())
+        })
+        .collect();
+    assert_eq!(read, recorder.written, "every message reads back unchanged");
+    let steps = read.iter().filter(|(t, _)| t == "/step").count() as u32;
+    assert_eq!(steps, summary.episodes[0].length + summary.episodes[4].length);
+    assert_eq!(
+        read.iter().filter(|(t, _)| t == "/camera/strip").count() as u32,
+        steps,
+        "one image per step"
+    );
+    let first: serde_json::Value = serde_json::from_slice(&read[0].1).unwrap();
+    assert_eq!((first["event"].as_str(), first["index"].as_u64()), (Some("begin"), Some(0)));
+    let image: serde_json::Value =
+        serde_json::from_slice(&read.iter().find(|(t, _)| t == "/camera/strip").unwrap().1)
+            .unwrap();
+    assert_eq!(image["format"], "png");
+    assert!(!tmp.path().read_dir().unwrap().any(|e| e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains(".tmp-")));
+}
