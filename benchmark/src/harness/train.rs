@@ -5,12 +5,7 @@
 //! up to K - 1 steps past it), and a checkpoint falls at the first lockstep at or past each
 //! multiple of `eval_every`, and at the end.
 
-use std::path::Path;
-
 use crate::agent::{ActInput, ActMode, Agent, Transition};
-use crate::harness::checkpoint::{
-    read_checkpoint, write_checkpoint, CheckpointState, EnvCheckpoint, CHECKPOINT_VERSION,
-};
 use crate::harness::counters::Counters;
 use crate::harness::env_slot::EnvSlot;
 use crate::harness::eval::{evaluate, EvalSpec};
@@ -215,46 +210,6 @@ impl<'f> Trainer<'f> {
         self.envs.iter().map(|e| e.counters.clone()).collect()
     }
 
-    /// Restores the state of checkpoint folder `dir` into the envs and `agent`; returns the
-    /// (train, eval) log sizes the checkpoint covers.
-    pub fn restore(
-        &mut self,
-        dir: &Path,
-        agent: &mut dyn Agent,
-    ) -> Result<(u64, u64), HarnessError> {
-        let (state, snaps) = read_checkpoint(dir)?;
-        let mismatch =
-            |what: String| HarnessError::Checkpoint { path: dir.to_path_buf(), message: what };
-        if state.task != self.spec.id {
-            return Err(mismatch(format!(
-                "is for task {}, this run is {}",
-                state.task, self.spec.id
-            )));
-        }
-        if state.envs.len() != self.envs.len() {
-            return Err(mismatch(format!(
-                "has {} envs, this run has {}",
-                state.envs.len(),
-                self.envs.len()
-            )));
-        }
-        for (i, (env, saved)) in self.envs.iter_mut().zip(state.envs).enumerate() {
-            env.task.restore(&snaps[i]).map_err(|e| HarnessError::task(i, e))?;
-            env.regime.load_state(&saved.regime)?;
-            env.counters = saved.counters;
-            env.phase = saved.phase;
-            env.streams = saved.streams;
-            self.agent_rngs[i] = saved.agent_rng;
-            self.phase_start[i] = saved.phase_start;
-            env.task.observe(&mut self.observations[i]);
-        }
-        agent.load(&dir.join("agent")).map_err(HarnessError::Agent)?;
-        self.lockstep = state.lockstep;
-        self.checkpoints_done = state.checkpoints_done;
-        self.next_checkpoint = state.next_checkpoint;
-        Ok((state.train_log_bytes, state.eval_log_bytes))
-    }
-
     /// Trains to `train_steps` (evaluating at every checkpoint), or evaluates once if it is 0.
     pub fn run(
         &mut self,
@@ -438,44 +393,6 @@ impl<'f> Trainer<'f> {
         Ok(records)
     }
 
-    fn save_checkpoint(
-        &mut self,
-        agent: &mut dyn Agent,
-        out: &mut dyn RunOutput,
-        events: &mut dyn HarnessEvents,
-    ) -> Result<(), HarnessError> {
-        let Some(root) = out.checkpoint_dir() else { return Ok(()) };
-        let (train_log_bytes, eval_log_bytes) = out.log_sizes();
-        let mut snapshots = Vec::with_capacity(self.envs.len());
-        let mut envs = Vec::with_capacity(self.envs.len());
-        for (i, env) in self.envs.iter().enumerate() {
-            snapshots.push(env.task.snapshot().map_err(|e| HarnessError::task(i, e))?);
-            envs.push(EnvCheckpoint {
-                counters: env.counters.clone(),
-                phase: env.phase.clone(),
-                streams: env.streams.clone(),
-                agent_rng: self.agent_rngs[i].clone(),
-                phase_start: self.phase_start[i],
-                regime: env.regime.save_state(),
-            });
-        }
-        let state = CheckpointState {
-            version: CHECKPOINT_VERSION,
-            task: self.spec.id.clone(),
-            lockstep: self.lockstep,
-            checkpoints_done: self.checkpoints_done,
-            next_checkpoint: self.next_checkpoint,
-            train_log_bytes,
-            eval_log_bytes,
-            envs,
-        };
-        let path = write_checkpoint(&root, self.total_steps(), &state, &snapshots, |dir| {
-            agent.save(dir).map_err(HarnessError::Agent)
-        })?;
-        events.checkpoint_saved(&path, &self.totals());
-        Ok(())
-    }
-
     /// Simulator provenance reported by the first task instance.
     pub fn simulator_provenance(&self) -> std::collections::BTreeMap<String, String> {
         match (self.envs.first(), self.eval_pools.first()) {
@@ -495,3 +412,6 @@ impl<'f> Trainer<'f> {
         &self.spec.id
     }
 }
+
+#[path = "train_persist.rs"]
+mod persist;
