@@ -390,6 +390,11 @@ fn report_writes_plots_tables_and_an_index_and_refuses_corrupt_folders() {
     assert_eq!(&png[1..4], b"PNG");
     let index = fs::read_to_string(out.join("index.md")).unwrap();
     assert!(index.contains("success_vs_resets.png") && index.contains("Detector diagnostics"));
+    assert!(
+        index.contains("trace_ours-std-1.png") && out.join("trace_ours-std-1.svg").exists(),
+        "{index}"
+    );
+    assert!(!out.join("trace_episodic-1.png").exists(), "episodic logs no measures");
     // A corrupt record is refused with its file and line.
     fs::write(runs.join("episodic-1/eval.jsonl"), "{ broken\n").unwrap();
     let bad = bench(&["report", runs.to_str().unwrap(), "--out", out.to_str().unwrap()]);

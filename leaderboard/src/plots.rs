@@ -170,3 +170,116 @@ pub fn write_plot(stem: &Path, title: &str, series: &[Series], axis: Axis) -> Re
 }
 
 use image::ImageEncoder;
+
+/// A measure trace: each measure's value at the failed phase ends of one env over training,
+/// with the env's resets as vertical lines (the paper's figure of measures during training).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trace {
+    /// (measure name, (env step, value) points).
+    pub measures: Vec<(String, Vec<(f64, f64)>)>,
+    /// Env steps at which a reset followed.
+    pub resets: Vec<f64>,
+}
+
+fn draw_trace<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    trace: &Trace,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let pts = trace.measures.iter().flat_map(|(_, p)| p.iter());
+    let (x_hi, y_hi) = pts.fold((1.0f64, 0.0f64), |(x, y), p| (x.max(p.0), y.max(p.1)));
+    let x_hi = trace.resets.iter().fold(x_hi, |x, &r| x.max(r)) * 1.02;
+    let y_hi = if y_hi > 0.0 { y_hi * 1.1 } else { 1.0 };
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 20))
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..x_hi, 0.0..y_hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("env steps (this env)")
+        .y_desc("measure value")
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    let reset_color = RGBColor(200, 30, 30).mix(0.6);
+    for &r in &trace.resets {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(r, 0.0), (r, y_hi)],
+                reset_color.stroke_width(2),
+            )))
+            .map_err(err)?;
+    }
+    let palette = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+    ];
+    for (i, (name, points)) in trace.measures.iter().enumerate() {
+        let color = palette[i % palette.len()];
+        chart
+            .draw_series(LineSeries::new(points.iter().copied(), color.stroke_width(2)))
+            .map_err(err)?
+            .label(name.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+/// Writes a measure trace as `stem.png` and `stem.svg`.
+pub fn write_trace(stem: &Path, title: &str, trace: &Trace) -> Result<(), String> {
+    register_font();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw_trace(&root, title, trace)?;
+    }
+    write_atomic(&stem.with_extension("svg"), svg.as_bytes()).map_err(|e| e.to_string())?;
+    let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+        draw_trace(&root, title, trace)?;
+    }
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&rgb, SIZE.0, SIZE.1, image::ExtendedColorType::Rgb8)
+        .map_err(|e| e.to_string())?;
+    write_atomic(&stem.with_extension("png"), &png).map_err(|e| e.to_string())
+}
+
+/// Env 0's measure trace from a run's phase records (measure counts such as `low_phases` left out).
+pub fn trace_of(phases: &[spp_benchmark::results::PhaseRecord]) -> Trace {
+    let mut measures: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    let mut resets = Vec::new();
+    for p in phases.iter().filter(|p| p.env == 0) {
+        for m in p.measures.iter().filter(|m| !m.name.ends_with("/low_phases")) {
+            match measures.iter_mut().find(|(n, _)| *n == m.name) {
+                Some((_, v)) => v.push((p.env_steps as f64, m.value)),
+                None => measures.push((m.name.clone(), vec![(p.env_steps as f64, m.value)])),
+            }
+        }
+        if p.reset.is_some() {
+            resets.push(p.env_steps as f64);
+        }
+    }
+    Trace { measures, resets }
+}

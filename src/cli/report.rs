@@ -6,7 +6,8 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
 use spp_benchmark::results::{names, write_atomic};
-use spp_leaderboard::plots::{series, write_plot, Axis};
+use spp_benchmark::results::{read_jsonl, PhaseRecord};
+use spp_leaderboard::plots::{series, trace_of, write_plot, write_trace, Axis};
 use spp_leaderboard::report::{budgets, cell, csv, markdown, rows};
 use spp_leaderboard::{group_evals, load_run, LoadedRun};
 
@@ -104,16 +105,40 @@ pub fn report(args: ReportArgs) -> Result<()> {
         Axis::Steps,
     )
     .map_err(anyhow::Error::msg)?;
+    let mut traces = String::new();
+    for (dir, run) in dirs.iter().zip(&runs) {
+        let phases: Vec<PhaseRecord> = read_jsonl(&dir.join(names::TRAIN))?;
+        let trace = trace_of(&phases);
+        if trace.measures.is_empty() {
+            continue;
+        }
+        let stem = format!("trace_{}", run.run.run_id);
+        let title = format!("{} · {} (env 0)", run.run.regime.name, run.run.agent.name);
+        write_trace(&out(&stem), &title, &trace).map_err(anyhow::Error::msg)?;
+        traces.push_str(&format!(
+            "### {}
+
+![measure trace]({stem}.png)
+
+",
+            run.run.run_id
+        ));
+    }
+    if traces.is_empty() {
+        traces = "No run logged measure values (only ours-* and probe-N regimes do).\n".into();
+    }
     let index = format!(
         "# spp-bench report\n\n{} runs in {} groups (task, split, regime, agent); spp-bench {CRATE_VERSION}.\n\n\
          ![success versus resets](success_vs_resets.png)\n\n![success versus steps](success_vs_steps.png)\n\n\
          ## Success at reset budgets\n\n{}\n[CSV](table.csv) · plots as [SVG](success_vs_resets.svg), [SVG](success_vs_steps.svg)\n\n\
          ## Detector diagnostics\n\nPrecision: share of the regime's resets made in a ground-truth irreversible state. \
-         Recall: share of ground-truth irreversible phase ends followed by a reset.\n\n{}\n## Runs\n\n{}\n",
+         Recall: share of ground-truth irreversible phase ends followed by a reset.\n\n{}\n\
+         ## Measure traces\n\nEach measure at env 0's failed phase ends; red lines are its resets.\n\n{}\n## Runs\n\n{}\n",
         runs.len(),
         groups.len(),
         markdown(&rows, &budgets),
         diagnostics(&runs),
+        traces,
         dirs.iter().map(|d| format!("- {}\n", display(d))).collect::<String>()
     );
     write_atomic(&out("index.md"), index.as_bytes())?;
