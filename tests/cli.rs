@@ -437,3 +437,61 @@ fn run_records_evaluation_episodes_to_mcap() {
     );
     assert!(topics.iter().any(|t| t == "/camera/strip") && topics.iter().any(|t| t == "/step"));
 }
+
+#[test]
+fn submit_validates_runs_and_leaderboard_ranks_the_entries() {
+    let tmp = tempfile::tempdir().unwrap();
+    let runs = tmp.path().join("runs");
+    let entries = tmp.path().join("entries");
+    let run = |agent: &str, regime: &str, seed: &str, episodes: Option<&str>| {
+        let id = format!("{agent}-{regime}-{seed}");
+        let mut args = vec![
+            "run",
+            "--split",
+            "far",
+            "--agent",
+            agent,
+            "--regime",
+            regime,
+            "--train-steps",
+            "400",
+            "--eval-every",
+            "200",
+            "--seed",
+            seed,
+            "--out",
+            runs.to_str().unwrap(),
+            "--run-id",
+            &id,
+            "--quiet",
+        ];
+        if let Some(n) = episodes {
+            args.extend(["--episodes", n]);
+        }
+        let o = bench(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        runs.join(&id).to_str().unwrap().to_string()
+    };
+    let (a1, a2) = (run("oracle", "episodic", "1", None), run("oracle", "episodic", "2", None));
+    let b1 = run("random", "episodic", "1", None);
+    let short = run("random", "episodic", "9", Some("5"));
+    let e = entries.to_str().unwrap();
+    let ok = bench(&["submit", &a1, &a2, "--name", "oracle", "--entries", e]);
+    assert!(ok.status.success(), "{}", stderr(&ok));
+    assert!(bench(&["submit", &b1, "--name", "random", "--entries", e]).status.success());
+    let mixed = bench(&["submit", &a1, &b1, "--name", "mixed", "--entries", e]);
+    assert!(stderr(&mixed).contains("must match the other runs"), "{}", stderr(&mixed));
+    let unofficial = bench(&["submit", &short, "--name", "short", "--entries", e]);
+    assert!(
+        stderr(&unofficial).contains("used 5 episodes; the official evaluation uses 50"),
+        "{}",
+        stderr(&unofficial)
+    );
+    let board = bench(&["leaderboard", "--entries", e]);
+    assert!(board.status.success(), "{}", stderr(&board));
+    let text = stdout(&board);
+    let oracle_at = text.find("| oracle | oracle (privileged) |").expect("oracle row");
+    let random_at = text.find("| random | random |").expect("random row");
+    assert!(oracle_at < random_at, "the oracle scores higher and comes first:\n{text}");
+    assert!(text.contains("| yes |"));
+}

@@ -1,6 +1,7 @@
 //! Command-line parsing and dispatch.
 
 mod bench;
+mod board;
 mod calibrate;
 mod list;
 mod measure;
@@ -28,6 +29,10 @@ enum Command {
     Run(Box<RunArgs>),
     /// Plots and tables of success versus resets and steps from result folders.
     Report(report::ReportArgs),
+    /// Validate result folders of one configuration and write a leaderboard entry.
+    Submit(board::SubmitArgs),
+    /// Render the leaderboard from its entries.
+    Leaderboard(board::LeaderboardArgs),
     /// Measure speed (harness, simulation, measures).
     Bench(bench::BenchArgs),
     /// Print each measure's values in normal play and in irreversible states, to choose thresholds.
@@ -116,6 +121,8 @@ pub fn main() -> Result<()> {
         Command::List => list::list(),
         Command::Run(args) => run::run(*args),
         Command::Report(args) => report::report(args),
+        Command::Submit(args) => board::submit(args),
+        Command::Leaderboard(args) => board::leaderboard(args),
         Command::Bench(args) => bench::bench(args),
         Command::Calibrate(args) => calibrate::calibrate(args),
         Command::Measure(args) => measure::measure(args),

@@ -1,0 +1,246 @@
+//! Leaderboard entries: validated summaries of result folders, and the board computed from them.
+//!
+//! The reset-efficiency score of a curve is the area under success-at-budget versus log10 of the
+//! budget between `K` and `10^4 K` resets (K = the protocol's envs), divided by that width: 1
+//! means full success from the very first resets, 0 never any success within `10^4 K`.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::report::success_at_budget;
+use crate::LoadedRun;
+
+/// Version of the entry format.
+pub const ENTRY_SCHEMA_VERSION: u32 = 1;
+/// The score's budget range spans this many decades above K.
+pub const SCORE_DECADES: f64 = 4.0;
+
+/// One split of an entry: the seeds' mean curve and final numbers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SplitResult {
+    /// Seeds.
+    pub seeds: usize,
+    /// (mean resets, mean success) per checkpoint.
+    pub curve: Vec<(f64, f64)>,
+    /// Mean success at the final checkpoint.
+    pub final_success: f64,
+    /// Mean resets at the final checkpoint.
+    pub final_resets: f64,
+    /// Reset-efficiency score (see the module docs).
+    pub score: f64,
+}
+
+/// A leaderboard entry.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Entry {
+    /// [`ENTRY_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// Entry name.
+    pub name: String,
+    /// Task ID with version.
+    pub task: String,
+    /// Track (`state/lite`, `rgb/custom`, ...).
+    pub track: String,
+    /// Agent name.
+    pub agent: String,
+    /// Regime name.
+    pub regime: String,
+    /// The agent read privileged state.
+    pub privileged: bool,
+    /// Training envs K.
+    pub num_envs: usize,
+    /// spp-bench version and git commit of the runs.
+    pub produced_by: String,
+    /// The command lines that produced the runs.
+    pub commands: Vec<String>,
+    /// Results per split.
+    pub splits: BTreeMap<String, SplitResult>,
+}
+
+/// The reset-efficiency score of runs' eval records of one split.
+pub fn score(runs: &[Vec<spp_benchmark::results::EvalRecord>], k: u64) -> f64 {
+    let samples = 200;
+    let lo = (k.max(1) as f64).log10();
+    let total: f64 = (0..samples)
+        .map(|i| {
+            let b = 10f64.powf(lo + SCORE_DECADES * (i as f64 + 0.5) / samples as f64);
+            let v: Vec<f64> =
+                runs.iter().map(|r| success_at_budget(r, b as u64).unwrap_or(0.0)).collect();
+            v.iter().sum::<f64>() / v.len().max(1) as f64
+        })
+        .sum();
+    total / samples as f64
+}
+
+/// Checks that runs may form one entry and builds it; the error names the run and the field.
+pub fn entry_of(
+    name: &str,
+    runs: &[LoadedRun],
+    official_episodes: &dyn Fn(&str) -> Option<u32>,
+) -> Result<Entry, String> {
+    let first = runs.first().ok_or("no runs given")?;
+    let key = |r: &LoadedRun| {
+        (
+            r.run.settings.task.to_string(),
+            r.run.track.clone(),
+            r.run.agent.name.clone(),
+            r.run.regime.name.clone(),
+        )
+    };
+    for r in runs {
+        let id = &r.run.run_id;
+        if key(r) != key(first) {
+            return Err(format!(
+                "run {id}: task, track, agent and regime must match the other runs ({:?} vs {:?})",
+                key(r),
+                key(first)
+            ));
+        }
+        if r.run.status != spp_benchmark::results::RunStatus::Complete {
+            return Err(format!("run {id}: status is not complete (resume or finish it first)"));
+        }
+        for e in &r.evals {
+            match official_episodes(&e.split) {
+                Some(n) if n == e.episodes => {}
+                Some(n) => return Err(format!("run {id}: eval.jsonl split {} used {} episodes; the official evaluation uses {n}", e.split, e.episodes)),
+                None => return Err(format!("run {id}: eval.jsonl names unknown split {}", e.split)),
+            }
+        }
+        let resets: Vec<u64> = r.evals.iter().map(|e| e.total_resets).collect();
+        if resets.windows(2).any(|w| w[1] < w[0])
+            || resets.last().is_some_and(|&l| l > r.run.counters.resets)
+        {
+            return Err(format!(
+                "run {id}: eval.jsonl total_resets are inconsistent with run.json counters.resets"
+            ));
+        }
+        if r.run.settings.train_steps > 0
+            && r.run.counters.resets_by_cause.initial != r.run.settings.num_envs as u64
+        {
+            return Err(format!(
+                "run {id}: counters.resets_by_cause.initial differs from the envs K"
+            ));
+        }
+    }
+    let mut splits = BTreeMap::new();
+    let by_split = crate::group_evals(runs);
+    for (gk, per_run) in by_split {
+        let n = per_run.iter().map(Vec::len).min().unwrap_or(0);
+        let mean = |f: &dyn Fn(&spp_benchmark::results::EvalRecord) -> f64, c: usize| {
+            per_run.iter().map(|r| f(&r[c])).sum::<f64>() / per_run.len() as f64
+        };
+        let curve: Vec<(f64, f64)> = (0..n)
+            .map(|c| (mean(&|e| e.total_resets as f64, c), mean(&|e| e.success_rate, c)))
+            .collect();
+        let (final_resets, final_success) = curve.last().copied().unwrap_or((0.0, 0.0));
+        let score = score(&per_run, first.run.settings.num_envs as u64);
+        splits.insert(
+            gk.split,
+            SplitResult { seeds: per_run.len(), curve, final_success, final_resets, score },
+        );
+    }
+    Ok(Entry {
+        schema_version: ENTRY_SCHEMA_VERSION,
+        name: name.to_string(),
+        task: first.run.settings.task.to_string(),
+        track: first.run.track.clone(),
+        agent: first.run.agent.name.clone(),
+        regime: first.run.regime.name.clone(),
+        privileged: first.run.privileged_agent,
+        num_envs: first.run.settings.num_envs,
+        produced_by: format!(
+            "spp-bench {} ({})",
+            first.run.provenance.crate_version, first.run.provenance.git_commit
+        ),
+        commands: runs
+            .iter()
+            .flat_map(|r| r.run.command_lines.iter().map(|c| c.join(" ")))
+            .collect(),
+        splits,
+    })
+}
+
+/// Entries on the success-versus-resets Pareto front of one (task, track, split): no other entry
+/// has at most as many final resets and at least as much final success, one of them strictly.
+pub fn pareto(points: &[(f64, f64)]) -> Vec<bool> {
+    points
+        .iter()
+        .map(|&(r, s)| !points.iter().any(|&(r2, s2)| r2 <= r && s2 >= s && (r2 < r || s2 > s)))
+        .collect()
+}
+
+/// (task, track, split): one table of the board.
+type BoardKey = (String, String, String);
+
+/// The board as Markdown: one table per (task, track, split), best score first.
+pub fn board(entries: &[Entry]) -> String {
+    let mut tables: BTreeMap<BoardKey, Vec<(&Entry, &SplitResult)>> = BTreeMap::new();
+    for e in entries {
+        for (split, r) in &e.splits {
+            tables
+                .entry((e.task.clone(), e.track.clone(), split.clone()))
+                .or_default()
+                .push((e, r));
+        }
+    }
+    let mut s = String::from("# spp-bench leaderboard\n\nGenerated by `spp-bench leaderboard` from `leaderboard/entries/*.json`. Score: area under success versus log10 resets from K to 10^4 K resets, normalised to [0, 1]. Pareto: best at its reset budget (no entry has fewer resets and more success).\n");
+    for ((task, track, split), mut rows) in tables {
+        rows.sort_by(|a, b| b.1.score.total_cmp(&a.1.score).then(a.0.name.cmp(&b.0.name)));
+        let front = pareto(
+            &rows.iter().map(|(_, r)| (r.final_resets, r.final_success)).collect::<Vec<_>>(),
+        );
+        s.push_str(&format!("\n## {task} · {split} · {track}\n\n| entry | agent | regime | seeds | score | final success | final resets | Pareto |\n|---|---|---|---|---|---|---|---|\n"));
+        for ((e, r), on_front) in rows.iter().zip(front) {
+            let agent =
+                if e.privileged { format!("{} (privileged)", e.agent) } else { e.agent.clone() };
+            s.push_str(&format!(
+                "| {} | {agent} | {} | {} | {:.3} | {:.3} | {:.0} | {} |\n",
+                e.name,
+                e.regime,
+                r.seeds,
+                r.score,
+                r.final_success,
+                r.final_resets,
+                if on_front { "yes" } else { "" }
+            ));
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eval(resets: u64, success: f64) -> spp_benchmark::results::EvalRecord {
+        spp_benchmark::results::EvalRecord {
+            checkpoint: 1,
+            total_steps: resets * 10,
+            total_resets: resets,
+            split: "far".into(),
+            episodes: 1,
+            successes: 0,
+            success_rate: success,
+            success_ci95: (0.0, 1.0),
+            mean_return: 0.0,
+            mean_length: 0.0,
+            metrics: Default::default(),
+            episode_success: String::new(),
+        }
+    }
+
+    #[test]
+    fn the_score_is_the_normalised_area_under_success_versus_log_resets() {
+        assert!((score(&[vec![eval(4, 1.0)]], 4) - 1.0).abs() < 1e-9);
+        // Success 1 only from 400 resets: two of the four decades above K = 4.
+        assert!((score(&[vec![eval(400, 1.0)]], 4) - 0.5).abs() < 0.01);
+        assert_eq!(score(&[vec![eval(400_000, 1.0)]], 4), 0.0);
+    }
+
+    #[test]
+    fn the_pareto_front_keeps_entries_no_other_beats_on_both_axes() {
+        let pts = [(10.0, 0.5), (100.0, 0.6), (100.0, 0.4), (5.0, 0.5), (1000.0, 0.9)];
+        assert_eq!(pareto(&pts), [false, true, false, true, true]);
+    }
+}

@@ -1,0 +1,95 @@
+//! `spp-bench submit` (result folders -> a validated entry) and `spp-bench leaderboard`
+//! (entries -> the Markdown board).
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use spp_benchmark::results::{read_json, write_atomic, write_json_atomic};
+use spp_leaderboard::entry::{board, entry_of, Entry, ENTRY_SCHEMA_VERSION};
+use spp_leaderboard::{load_run, LoadedRun};
+
+use super::run::CRATE_VERSION;
+use crate::registry::Registry;
+
+/// Arguments of `spp-bench submit`.
+#[derive(Args, Debug)]
+pub struct SubmitArgs {
+    /// Run folders of one configuration (several seeds).
+    #[arg(required = true)]
+    results: Vec<PathBuf>,
+    /// Entry name (the file is `<entries>/<name>.json`).
+    #[arg(long)]
+    name: String,
+    /// Entries folder.
+    #[arg(long, default_value = "leaderboard/entries")]
+    entries: PathBuf,
+}
+
+/// Arguments of `spp-bench leaderboard`.
+#[derive(Args, Debug)]
+pub struct LeaderboardArgs {
+    /// Entries folder.
+    #[arg(long, default_value = "leaderboard/entries")]
+    entries: PathBuf,
+    /// Write the board here (Markdown) instead of printing it.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// Validates the runs and writes the entry.
+pub fn submit(args: SubmitArgs) -> Result<()> {
+    if args.name.is_empty()
+        || !args.name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+    {
+        anyhow::bail!("entry name `{}` must be letters, digits, `-`, `_` or `.`", args.name);
+    }
+    let registry = Registry::load()?;
+    let runs: Vec<LoadedRun> = args
+        .results
+        .iter()
+        .map(|d| {
+            load_run(d, CRATE_VERSION).with_context(|| format!("cannot submit {}", d.display()))
+        })
+        .collect::<Result<_>>()?;
+    let task = &runs[0].run.settings.task.name;
+    let factory = registry.task(task)?;
+    let official = |split: &str| factory.split(split).ok().map(|s| s.episodes);
+    let entry = entry_of(&args.name, &runs, &official).map_err(anyhow::Error::msg)?;
+    std::fs::create_dir_all(&args.entries)?;
+    let path = args.entries.join(format!("{}.json", args.name));
+    write_json_atomic(&path, &entry)?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// Renders the board from the entries.
+pub fn leaderboard(args: LeaderboardArgs) -> Result<()> {
+    let mut entries: Vec<Entry> = Vec::new();
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&args.entries)
+        .with_context(|| format!("cannot read {}", args.entries.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    paths.sort();
+    for p in paths {
+        let e: Entry = read_json(&p)?;
+        if e.schema_version != ENTRY_SCHEMA_VERSION {
+            anyhow::bail!(
+                "{}: entry schema {}, this spp-bench reads {ENTRY_SCHEMA_VERSION}",
+                p.display(),
+                e.schema_version
+            );
+        }
+        entries.push(e);
+    }
+    let md = board(&entries);
+    match args.out {
+        Some(path) => {
+            write_atomic(&path, md.as_bytes())?;
+            println!("wrote {}", path.display());
+        }
+        None => print!("{md}"),
+    }
+    Ok(())
+}
