@@ -1,7 +1,9 @@
 //! Helpers shared by the integration tests: scripted agents and a line-world trainer builder.
 #![allow(dead_code)]
 
+use std::fs;
 use std::path::Path;
+use std::process::{Command, Output};
 
 use spp_benchmark::harness::{TrainConfig, Trainer};
 use spp_benchmark::{
@@ -149,4 +151,37 @@ pub fn trainer<'f>(
     let regime = regime.to_string();
     Trainer::new(factory, config, threads, &move |spec| spp_baselines::build_regime(&regime, spec))
         .unwrap()
+}
+
+/// Runs the `spp-bench` binary with `args`.
+pub fn bench(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spp-bench")).args(args).output().expect("spp-bench runs")
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+pub fn read_all(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<_> =
+        walk(dir).into_iter().map(|p| (p.display().to_string(), fs::read(&p).unwrap())).collect();
+    files.sort();
+    files
+}
+
+pub fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
 }
