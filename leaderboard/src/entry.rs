@@ -214,20 +214,7 @@ mod tests {
     use super::*;
 
     fn eval(resets: u64, success: f64) -> spp_benchmark::results::EvalRecord {
-        spp_benchmark::results::EvalRecord {
-            checkpoint: 1,
-            total_steps: resets * 10,
-            total_resets: resets,
-            split: "far".into(),
-            episodes: 1,
-            successes: 0,
-            success_rate: success,
-            success_ci95: (0.0, 1.0),
-            mean_return: 0.0,
-            mean_length: 0.0,
-            metrics: Default::default(),
-            episode_success: String::new(),
-        }
+        crate::test_eval(resets * 10, resets, success)
     }
 
     #[test]

@@ -64,3 +64,22 @@ pub fn group_evals(runs: &[LoadedRun]) -> BTreeMap<GroupKey, Vec<Vec<EvalRecord>
     }
     groups
 }
+
+/// An evaluation record with only the fields the report and board read (unit tests).
+#[cfg(test)]
+pub(crate) fn test_eval(steps: u64, resets: u64, success: f64) -> EvalRecord {
+    EvalRecord {
+        checkpoint: 1,
+        total_steps: steps,
+        total_resets: resets,
+        split: "far".into(),
+        episodes: 10,
+        successes: (success * 10.0) as u32,
+        success_rate: success,
+        success_ci95: (0.0, 1.0),
+        mean_return: 0.0,
+        mean_length: 0.0,
+        metrics: Default::default(),
+        episode_success: String::new(),
+    }
+}

@@ -148,25 +148,52 @@ where
     root.present().map_err(err)
 }
 
-/// Writes `stem.png` and `stem.svg` (each atomically).
-pub fn write_plot(stem: &Path, title: &str, series: &[Series], axis: Axis) -> Result<(), String> {
+/// A figure that can draw itself on any plotters backend.
+trait Figure {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Writes a figure as `stem.svg` and `stem.png`, each atomically.
+fn write_figure(stem: &Path, figure: &impl Figure) -> Result<(), String> {
     register_font();
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        draw(&root, title, series, axis)?;
+        figure.draw_on(&root)?;
     }
     write_atomic(&stem.with_extension("svg"), svg.as_bytes()).map_err(|e| e.to_string())?;
     let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-        draw(&root, title, series, axis)?;
+        figure.draw_on(&root)?;
     }
     let mut png = Vec::new();
     image::codecs::png::PngEncoder::new(&mut png)
         .write_image(&rgb, SIZE.0, SIZE.1, image::ExtendedColorType::Rgb8)
         .map_err(|e| e.to_string())?;
     write_atomic(&stem.with_extension("png"), &png).map_err(|e| e.to_string())
+}
+
+struct Curves<'a> {
+    title: &'a str,
+    series: &'a [Series],
+    axis: Axis,
+}
+
+impl Figure for Curves<'_> {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(root, self.title, self.series, self.axis)
+    }
+}
+
+/// Writes success curves as `stem.png` and `stem.svg`.
+pub fn write_plot(stem: &Path, title: &str, series: &[Series], axis: Axis) -> Result<(), String> {
+    write_figure(stem, &Curves { title, series, axis })
 }
 
 use image::ImageEncoder;
@@ -245,25 +272,23 @@ where
     root.present().map_err(err)
 }
 
+struct TraceFigure<'a> {
+    title: &'a str,
+    trace: &'a Trace,
+}
+
+impl Figure for TraceFigure<'_> {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_trace(root, self.title, self.trace)
+    }
+}
+
 /// Writes a measure trace as `stem.png` and `stem.svg`.
 pub fn write_trace(stem: &Path, title: &str, trace: &Trace) -> Result<(), String> {
-    register_font();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        draw_trace(&root, title, trace)?;
-    }
-    write_atomic(&stem.with_extension("svg"), svg.as_bytes()).map_err(|e| e.to_string())?;
-    let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-        draw_trace(&root, title, trace)?;
-    }
-    let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png)
-        .write_image(&rgb, SIZE.0, SIZE.1, image::ExtendedColorType::Rgb8)
-        .map_err(|e| e.to_string())?;
-    write_atomic(&stem.with_extension("png"), &png).map_err(|e| e.to_string())
+    write_figure(stem, &TraceFigure { title, trace })
 }
 
 /// Env 0's measure trace from a run's phase records (measure counts such as `low_phases` left out).

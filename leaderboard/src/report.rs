@@ -154,20 +154,7 @@ mod tests {
     use super::*;
 
     fn eval(steps: u64, resets: u64, success: f64) -> EvalRecord {
-        EvalRecord {
-            checkpoint: 0,
-            total_steps: steps,
-            total_resets: resets,
-            split: "far".into(),
-            episodes: 10,
-            successes: (success * 10.0) as u32,
-            success_rate: success,
-            success_ci95: (0.0, 1.0),
-            mean_return: 0.0,
-            mean_length: 0.0,
-            metrics: Default::default(),
-            episode_success: String::new(),
-        }
+        crate::test_eval(steps, resets, success)
     }
 
     #[test]
