@@ -4,13 +4,15 @@
 //! success test and split files (`splits/<task>/*.toml`, embedded in the binary).
 //!
 //! - [`line`]: a 1-D world with an irreversible pit, for harness tests and tutorials.
+//! - [`spp`]: Stretch pick-and-place at a table, the paper's flagship benchmark.
 
 pub mod line;
 pub mod sim;
+pub mod spp;
 
 use spp_benchmark::{SplitError, TaskFactory};
 
 /// Every registered task's factory, in a stable order.
 pub fn task_factories() -> Result<Vec<Box<dyn TaskFactory>>, SplitError> {
-    Ok(vec![Box::new(line::LineWorldFactory::new()?)])
+    Ok(vec![Box::new(spp::SppFactory::new()?), Box::new(line::LineWorldFactory::new()?)])
 }

@@ -3,6 +3,8 @@
      Figures from the Stretch RE1 hardware guide / data sheet: base footprint 34 cm x 33 cm,
      lift travel 1.1 m on a 1.1 m mast, telescoping arm extension 0.52 m perpendicular to the
      driving direction, wrist yaw range about 300 deg (-1.75 .. 4.0 rad), gripper about 0.1 m.
+     The fingers are modelled closed (PickUp is a magic grasp), so no object
+     can be wedged between them.
      The body never rotates in SPP, so the base is one prismatic joint along x from `world`. -->
 <robot name="stretch_re1">
   <link name="world"/>
@@ -47,16 +49,16 @@
     <collision><origin xyz="0 0.03 0"/><geometry><box size="0.08 0.06 0.04"/></geometry></collision>
   </link>
   <joint name="joint_finger_left" type="fixed">
-    <parent link="gripper"/><child link="finger_left"/><origin xyz="0.03 -0.04 0"/>
+    <parent link="gripper"/><child link="finger_left"/><origin xyz="0.014 -0.04 0"/>
   </joint>
   <link name="finger_left">
-    <collision><geometry><box size="0.012 0.08 0.02"/></geometry></collision>
+    <collision><geometry><box size="0.028 0.08 0.02"/></geometry></collision>
   </link>
   <joint name="joint_finger_right" type="fixed">
-    <parent link="gripper"/><child link="finger_right"/><origin xyz="-0.03 -0.04 0"/>
+    <parent link="gripper"/><child link="finger_right"/><origin xyz="-0.014 -0.04 0"/>
   </joint>
   <link name="finger_right">
-    <collision><geometry><box size="0.012 0.08 0.02"/></geometry></collision>
+    <collision><geometry><box size="0.028 0.08 0.02"/></geometry></collision>
   </link>
   <joint name="joint_grasp_center" type="fixed">
     <parent link="gripper"/><child link="grasp_center"/><origin xyz="0 -0.07 0"/>

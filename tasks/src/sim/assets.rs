@@ -7,6 +7,9 @@ use serde::{Deserialize, Serialize};
 use spp_benchmark::UnknownName;
 use thiserror::Error;
 
+use rapier3d::math::Pose;
+
+use super::body_spec::{BodyKind, BodySpec};
 use super::render::Material;
 use super::shapes::Shape;
 
@@ -57,6 +60,61 @@ pub struct Prop {
     pub material: Material,
     /// Primitive parts (a compound for containers with walls).
     pub parts: Vec<Part>,
+}
+
+impl Prop {
+    /// Half extents of the prop's bounding box (x, y, z), about its centre.
+    pub fn half_extents(&self) -> [f32; 3] {
+        let mut lo = [f32::INFINITY; 3];
+        let mut hi = [f32::NEG_INFINITY; 3];
+        for part in &self.parts {
+            let (c, h) = (part.centre(), part.shape.half_extents());
+            for i in 0..3 {
+                lo[i] = lo[i].min(c[i] - h[i]);
+                hi[i] = hi[i].max(c[i] + h[i]);
+            }
+        }
+        [0, 1, 2].map(|i| (hi[i] - lo[i]) / 2.0)
+    }
+
+    /// Centre of the bounding box relative to the prop's origin (its bottom centre).
+    pub fn centre(&self) -> [f32; 3] {
+        let mut lo = [f32::INFINITY; 3];
+        let mut hi = [f32::NEG_INFINITY; 3];
+        for part in &self.parts {
+            let (c, h) = (part.centre(), part.shape.half_extents());
+            for i in 0..3 {
+                lo[i] = lo[i].min(c[i] - h[i]);
+                hi[i] = hi[i].max(c[i] + h[i]);
+            }
+        }
+        [0, 1, 2].map(|i| (hi[i] + lo[i]) / 2.0)
+    }
+
+    /// Radius of the prop's footprint: the circle around its centre that covers it from above.
+    pub fn footprint_radius(&self) -> f32 {
+        let h = self.half_extents();
+        h[0].hypot(h[1])
+    }
+
+    /// A physics body of the prop whose origin is the prop's bounding-box centre, placed at
+    /// `pose`, with its mass spread uniformly over its parts.
+    pub fn body_spec(&self, kind: BodyKind, pose: Pose, tag: u32) -> BodySpec {
+        let centre = self.centre();
+        let volume: f32 = self.parts.iter().map(|p| p.shape.volume()).sum();
+        let mut spec = BodySpec::new(kind, self.parts[0].shape, pose, tag);
+        spec.shapes = self
+            .parts
+            .iter()
+            .map(|p| {
+                let c = p.centre();
+                let local = glam::Vec3::new(c[0] - centre[0], c[1] - centre[1], c[2] - centre[2]);
+                (p.shape, Pose::from_translation(local))
+            })
+            .collect();
+        spec.density = self.mass / volume.max(1e-9);
+        spec
+    }
 }
 
 /// A malformed catalogue entry.

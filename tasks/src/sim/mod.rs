@@ -6,6 +6,7 @@ pub mod bench;
 pub mod body_spec;
 pub mod guard;
 pub mod physics;
+mod queries;
 pub mod render;
 pub mod robot;
 pub mod shapes;

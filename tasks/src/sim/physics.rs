@@ -44,11 +44,11 @@ impl Default for PhysicsConfig {
 /// The complete simulation state: everything stepping reads, so cloning it is a snapshot.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct PhysicsState {
-    islands: IslandManager,
-    broad_phase: DefaultBroadPhase,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
+    pub(super) islands: IslandManager,
+    pub(super) broad_phase: DefaultBroadPhase,
+    pub(super) narrow_phase: NarrowPhase,
+    pub(super) bodies: RigidBodySet,
+    pub(super) colliders: ColliderSet,
     impulse_joints: ImpulseJointSet,
     multibody_joints: MultibodyJointSet,
     soft_bodies: SoftBodySet,
@@ -65,7 +65,7 @@ pub struct SnapshotError(String);
 
 /// A rapier world with a fixed control step.
 pub struct Physics {
-    state: PhysicsState,
+    pub(super) state: PhysicsState,
     pipeline: PhysicsPipeline,
     config: PhysicsConfig,
     /// Every body's shapes as added (bodies are never removed), for rendering.
@@ -284,58 +284,6 @@ impl Physics {
         self.state.bodies.iter().filter(|(_, b)| b.is_dynamic()).all(|(_, b)| {
             b.is_sleeping() || (b.linvel().length() < speed && b.angvel().length() < speed * 4.0)
         })
-    }
-
-    /// Bodies touching `body` with at least one active contact.
-    pub fn touching(&self, body: BodyId) -> Vec<BodyId> {
-        let s = &self.state;
-        let mut out = Vec::new();
-        for &c in s.bodies[body].colliders() {
-            for pair in s.narrow_phase.contact_pairs_with(c) {
-                if !pair.has_any_active_contact() {
-                    continue;
-                }
-                let other = if pair.collider1 == c { pair.collider2 } else { pair.collider1 };
-                if let Some(p) = s.colliders[other].parent() {
-                    if !out.contains(&p) {
-                        out.push(p);
-                    }
-                }
-            }
-        }
-        out
-    }
-
-    /// Bodies overlapping the sensor shapes of `sensor`.
-    pub fn in_sensor(&self, sensor: BodyId) -> Vec<BodyId> {
-        let s = &self.state;
-        let mut out = Vec::new();
-        for &c in s.bodies[sensor].colliders() {
-            for (c1, c2, intersecting) in s.narrow_phase.intersection_pairs_with(c) {
-                let other = if c1 == c { c2 } else { c1 };
-                if let (true, Some(p)) = (intersecting, s.colliders[other].parent()) {
-                    if !out.contains(&p) {
-                        out.push(p);
-                    }
-                }
-            }
-        }
-        out
-    }
-
-    /// The first body hit by the ray from `origin` along `dir` within `max_dist` (solid shapes,
-    /// sensors ignored), with the distance.
-    pub fn cast_ray(&self, origin: Vec3, dir: Vec3, max_dist: f32) -> Option<(BodyId, f32)> {
-        let s = &self.state;
-        let dir = dir.normalize_or_zero();
-        let pipeline = s.broad_phase.as_query_pipeline(
-            s.narrow_phase.query_dispatcher(),
-            &s.bodies,
-            &s.colliders,
-            QueryFilter::default().exclude_sensors(),
-        );
-        let (c, toi) = pipeline.cast_ray(&Ray::new(origin, dir), max_dist, true)?;
-        Some((s.colliders[c].parent()?, toi))
     }
 
     /// The complete state (a clone: a few microseconds for a table scene).

@@ -59,6 +59,19 @@ impl Shape {
         }
     }
 
+    /// The shape's volume in m^3.
+    pub fn volume(self) -> f32 {
+        use std::f32::consts::PI;
+        match self {
+            Shape::Box { half } => 8.0 * half[0] * half[1] * half[2],
+            Shape::Sphere { radius } => 4.0 / 3.0 * PI * radius.powi(3),
+            Shape::Cylinder { radius, half_length } => PI * radius * radius * 2.0 * half_length,
+            Shape::Capsule { radius, half_length } => {
+                PI * radius * radius * 2.0 * half_length + 4.0 / 3.0 * PI * radius.powi(3)
+            }
+        }
+    }
+
     /// Checks that every dimension is finite and positive.
     pub fn validate(self) -> Result<(), String> {
         let dims: Vec<f32> = match self {

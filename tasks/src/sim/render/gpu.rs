@@ -28,6 +28,9 @@ pub enum RenderError {
     /// Reading the rendered image back failed.
     #[error("reading the frame back failed: {0}")]
     Readback(String),
+    /// The process's shared renderer failed to open (the first error, repeated).
+    #[error("{0}")]
+    Shared(String),
     /// A view or scene is unusable.
     #[error("invalid render request: {0}")]
     Request(String),

@@ -21,10 +21,13 @@ pub enum Pattern {
     Metal,
     /// A fine woven texture with noise.
     Fabric,
+    /// Parallel dark bands across the local x axis (a striped plate); not one of the five
+    /// Vis-OoD materials.
+    Stripes,
 }
 
 impl Pattern {
-    /// Every pattern.
+    /// The five materials Vis-OoD draws from.
     pub const ALL: [Pattern; 5] =
         [Pattern::Plain, Pattern::Wood, Pattern::Checker, Pattern::Metal, Pattern::Fabric];
 
@@ -35,6 +38,7 @@ impl Pattern {
             Pattern::Checker => 2.0,
             Pattern::Metal => 3.0,
             Pattern::Fabric => 4.0,
+            Pattern::Stripes => 5.0,
         }
     }
 }

@@ -150,6 +150,10 @@ fn pattern(kind: f32, s: f32, p: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
         // Brushed metal: streaks along x.
         return base * (0.82 + 0.18 * noise3(vec3<f32>(q.x * 0.5, q.y * 40.0, q.z * 40.0)));
     }
+    if (kind > 4.5) {
+        // Stripes: bands of 1/(2s) metres across x, a dark band every other one.
+        return select(base, base * 0.35, fract(q.x) > 0.5);
+    }
     // Fabric: a fine weave with some noise.
     let weave = 0.5 + 0.5 * sin(q.x * 40.0) * sin(q.y * 40.0 + q.z * 40.0);
     return base * (0.78 + 0.16 * weave + 0.12 * noise3(q * 6.0));

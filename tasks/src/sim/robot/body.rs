@@ -52,7 +52,7 @@ impl RobotBody {
                     tag0 + i as u32,
                 );
                 spec.shapes = link.collisions.iter().map(|(s, p)| (*s, to_pose(p))).collect();
-                spec.friction = 1.0;
+                spec.friction = 0.5;
                 Some(physics.add(&spec))
             })
             .collect();

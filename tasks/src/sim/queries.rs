@@ -1,0 +1,104 @@
+//! Geometric queries on a physics world: contacts, sensors, rays, distances and
+//! would-be overlaps (how a task tells a blocked move before making it).
+
+use glam::Vec3;
+use rapier3d::parry::query;
+use rapier3d::prelude::*;
+
+use super::physics::{BodyId, Physics};
+
+impl Physics {
+    /// Bodies touching `body` with at least one active contact.
+    pub fn touching(&self, body: BodyId) -> Vec<BodyId> {
+        let s = &self.state;
+        let mut out = Vec::new();
+        for &c in s.bodies[body].colliders() {
+            for pair in s.narrow_phase.contact_pairs_with(c) {
+                if !pair.has_any_active_contact() {
+                    continue;
+                }
+                let other = if pair.collider1 == c { pair.collider2 } else { pair.collider1 };
+                if let Some(p) = s.colliders[other].parent() {
+                    if !out.contains(&p) {
+                        out.push(p);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Bodies overlapping the sensor shapes of `sensor`.
+    pub fn in_sensor(&self, sensor: BodyId) -> Vec<BodyId> {
+        let s = &self.state;
+        let mut out = Vec::new();
+        for &c in s.bodies[sensor].colliders() {
+            for (c1, c2, intersecting) in s.narrow_phase.intersection_pairs_with(c) {
+                let other = if c1 == c { c2 } else { c1 };
+                if let (true, Some(p)) = (intersecting, s.colliders[other].parent()) {
+                    if !out.contains(&p) {
+                        out.push(p);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The first body hit by the ray from `origin` along `dir` within `max_dist` (solid shapes,
+    /// sensors ignored), with the distance.
+    pub fn cast_ray(&self, origin: Vec3, dir: Vec3, max_dist: f32) -> Option<(BodyId, f32)> {
+        let s = &self.state;
+        let dir = dir.normalize_or_zero();
+        let pipeline = s.broad_phase.as_query_pipeline(
+            s.narrow_phase.query_dispatcher(),
+            &s.bodies,
+            &s.colliders,
+            QueryFilter::default().exclude_sensors(),
+        );
+        let (c, toi) = pipeline.cast_ray(&Ray::new(origin, dir), max_dist, true)?;
+        Some((s.colliders[c].parent()?, toi))
+    }
+
+    /// The smallest distance between the solid shapes of bodies `a` and `b` (0 when they touch
+    /// or overlap).
+    pub fn distance_between(&self, a: BodyId, b: BodyId) -> f32 {
+        let s = &self.state;
+        let mut best = f32::INFINITY;
+        for &ca in s.bodies[a].colliders() {
+            let ca = &s.colliders[ca];
+            if ca.is_sensor() {
+                continue;
+            }
+            for &cb in s.bodies[b].colliders() {
+                let cb = &s.colliders[cb];
+                if cb.is_sensor() {
+                    continue;
+                }
+                if let Ok(d) = query::distance(ca.position(), ca.shape(), cb.position(), cb.shape())
+                {
+                    best = best.min(d.distance);
+                }
+            }
+        }
+        best
+    }
+
+    /// Whether the solid shapes of `body`, were the body at `pose`, would overlap a solid shape
+    /// of any of `others` at their current poses.
+    pub fn would_overlap(&self, body: BodyId, pose: Pose, others: &[BodyId]) -> bool {
+        let s = &self.state;
+        s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]).filter(|c| !c.is_sensor()).any(
+            |c| {
+                let local = c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
+                let world = pose * local;
+                others.iter().flat_map(|&o| s.bodies[o].colliders()).any(|&oc| {
+                    let oc = &s.colliders[oc];
+                    !oc.is_sensor()
+                        && query::intersection_test(&world, c.shape(), oc.position(), oc.shape())
+                            .is_ok_and(|r| r.intersecting)
+                })
+            },
+        )
+    }
+}

@@ -1,0 +1,103 @@
+//! The SPP factory: split files, the `budget` option, observation modes and the oracle.
+
+use std::sync::Arc;
+
+use spp_benchmark::{
+    check_option_names, Agent, ObsMode, SplitDef, SplitError, Task, TaskError, TaskFactory, TaskId,
+    TaskOptionSpec, TaskRequest, TaskSpec,
+};
+
+use super::config::{parse_budget, SppConfig};
+use super::oracle::SppOracle;
+use super::spec::spp_id;
+use super::world::SppTask;
+use crate::sim::assets::Catalogue;
+use crate::sim::render::shared_renderer;
+
+const SPLIT_FILES: [(&str, &str); 5] = [
+    ("splits/spp/train.toml", include_str!("../../../splits/spp/train.toml")),
+    ("splits/spp/pos-ood.toml", include_str!("../../../splits/spp/pos-ood.toml")),
+    ("splits/spp/vis-ood.toml", include_str!("../../../splits/spp/vis-ood.toml")),
+    ("splits/spp/obj-ood.toml", include_str!("../../../splits/spp/obj-ood.toml")),
+    ("splits/spp/all-ood.toml", include_str!("../../../splits/spp/all-ood.toml")),
+];
+
+/// A split file whose config does not fit the catalogue.
+fn bad_split(file: &str, e: TaskError) -> SplitError {
+    SplitError { file: file.into(), message: e.to_string() }
+}
+
+/// Builds SPP envs for the five splits.
+pub struct SppFactory {
+    splits: Vec<SplitDef>,
+    catalogue: Arc<Catalogue>,
+}
+
+impl SppFactory {
+    /// Loads the split files (embedded in the binary) and checks them against the catalogue.
+    pub fn new() -> Result<Self, SplitError> {
+        Self::with_splits(&SPLIT_FILES)
+    }
+
+    /// A factory for split files given as (file name, text); used by tests of bad splits.
+    pub fn with_splits(files: &[(&str, &str)]) -> Result<Self, SplitError> {
+        let catalogue = Arc::new(Catalogue::builtin());
+        let splits = files
+            .iter()
+            .map(|(file, text)| {
+                let s = SplitDef::parse(file, text)?;
+                let config = s.config::<SppConfig>()?;
+                config.validate(&catalogue).map_err(|e| bad_split(file, e))?;
+                Ok(s)
+            })
+            .collect::<Result<_, SplitError>>()?;
+        Ok(Self { splits, catalogue })
+    }
+}
+
+impl TaskFactory for SppFactory {
+    fn id(&self) -> TaskId {
+        spp_id()
+    }
+
+    fn description(&self) -> String {
+        "Stretch RE1 pick-and-place at a table (the paper's SPP): 10 discrete actions, \
+         224x224 wrist camera"
+            .into()
+    }
+
+    fn splits(&self) -> &[SplitDef] {
+        &self.splits
+    }
+
+    fn options(&self) -> Vec<TaskOptionSpec> {
+        vec![TaskOptionSpec {
+            name: "budget".into(),
+            description: "object budget: how many objects and containers training sees".into(),
+            accepted: "1, 2, 4".into(),
+            default: "1".into(),
+        }]
+    }
+
+    fn oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
+        SppOracle::new().ok().map(|o| Box::new(o) as Box<dyn Agent>)
+    }
+
+    fn make(&self, request: &TaskRequest<'_>) -> Result<Box<dyn Task>, TaskError> {
+        check_option_names(request.options, &self.options())?;
+        let budget = parse_budget(request.options.get("budget"))?;
+        let config =
+            request.split.config::<SppConfig>().map_err(|e| TaskError::Config(e.to_string()))?;
+        let renderer = match request.obs_mode {
+            ObsMode::Rgb => Some(shared_renderer().map_err(|e| TaskError::Other(e.to_string()))?),
+            ObsMode::State => None,
+        };
+        Ok(Box::new(SppTask::new(
+            config,
+            budget,
+            self.catalogue.clone(),
+            request.obs_mode,
+            renderer,
+        )?))
+    }
+}

@@ -1,0 +1,117 @@
+//! SPP observations: the wrist image (rgb mode), the goal vector, proprioception, the prompt
+//! and (state mode) the object and container poses.
+
+use std::sync::Arc;
+
+use glam::{Quat, Vec3};
+use spp_benchmark::{ObsMode, Observation};
+
+use super::spec::WRIST_CAMERA;
+use super::world::SppTask;
+use crate::sim::render::{Camera, View};
+use crate::sim::robot::to_pose;
+
+/// Horizontal polar coordinates (r, theta) and height of `p` in the robot's base frame
+/// (origin at the base's floor point, x along the driving direction).
+pub fn polar(base_x: f32, p: Vec3) -> [f32; 3] {
+    let (dx, dy) = (p.x - base_x, p.y);
+    [dx.hypot(dy), dy.atan2(dx), p.z]
+}
+
+fn pose7(t: Vec3, r: Quat) -> [f32; 7] {
+    [t.x, t.y, t.z, r.x, r.y, r.z, r.w]
+}
+
+impl SppTask {
+    /// The goal vector: the 4-d polar (hand, goal) vector of the paper, each point extended by
+    /// its height so that a point goal's height is observable: (r_hand, theta_hand, z_hand,
+    /// r_goal, theta_goal, z_goal).
+    pub fn goal_vector(&self) -> [f32; 6] {
+        let bx = self.state.q[0] as f32;
+        let [a, b, c] = polar(bx, self.hand());
+        let [d, e, f] = polar(bx, self.goal_position());
+        [a, b, c, d, e, f]
+    }
+
+    /// The prompt: the goal's (`Put {obj} into {container}.`, `Put {obj} into (r, theta).`),
+    /// or `Pick {obj}.` while the object is not in the hand and the goal needs it moved.
+    fn current_prompt(&self) -> Arc<str> {
+        if self.holding() {
+            self.prompt.clone()
+        } else {
+            self.pick_prompt.clone()
+        }
+    }
+
+    /// The wrist camera of the current configuration.
+    pub fn wrist_camera(&self) -> Camera {
+        let (_, side, fov) = WRIST_CAMERA;
+        let pose = to_pose(&self.links[self.kin.camera]);
+        Camera {
+            position: pose.translation,
+            rotation: pose.rotation,
+            fov_y_deg: fov,
+            width: side,
+            height: side,
+            near: 0.01,
+            far: 12.0,
+        }
+    }
+
+    /// Renders the wrist image into `out` (rgb mode).
+    fn render_wrist(&mut self, out: &mut Observation) {
+        let Some(renderer) = self.renderer else { return };
+        let scene = self.room.scene(&self.recipe.looks);
+        let view = View { scene: 0, camera: self.wrist_camera() };
+        let frame = {
+            let mut r = renderer.lock().unwrap_or_else(|p| p.into_inner());
+            r.render(std::slice::from_ref(&scene), &[view], false)
+        };
+        let image = out.images.entry(WRIST_CAMERA.0.into()).or_default();
+        match frame {
+            Ok(mut frames) if !frames.is_empty() => *image = frames.swap_remove(0).image,
+            // A device loss mid-run: keep the frame shape so the observation stays in its
+            // space; the next step returns the error, so no number is computed on it.
+            other => {
+                self.render_error = Some(
+                    other.err().map_or("the renderer returned no frame".into(), |e| e.to_string()),
+                );
+                let side = WRIST_CAMERA.1;
+                image.width = side;
+                image.height = side;
+                image.rgb.clear();
+                image.rgb.resize((side * side * 3) as usize, 0);
+            }
+        }
+    }
+
+    /// Writes the current observation into `out`.
+    pub(super) fn write_observation(&mut self, out: &mut Observation) {
+        let q = self.state.q;
+        out.proprio.clear();
+        out.proprio.extend(q.iter().map(|v| *v as f32));
+        out.proprio.push(if self.holding() { 1.0 } else { 0.0 });
+        out.goal.clear();
+        out.goal.extend_from_slice(&self.goal_vector());
+        out.goal_kind = Some(self.state.goal.kind);
+        let prompt = self.current_prompt();
+        if !Arc::ptr_eq(&out.prompt, &prompt) {
+            out.prompt = prompt;
+        }
+        match self.spec.obs_mode {
+            ObsMode::State => {
+                out.images.clear();
+                let o = self.room.physics.pose(self.room.object);
+                let c = self.container_pose();
+                let p = out.privileged.get_or_insert_with(Vec::new);
+                p.clear();
+                p.extend_from_slice(&pose7(o.translation, o.rotation));
+                p.extend_from_slice(&pose7(c.translation, c.rotation));
+            }
+            ObsMode::Rgb => {
+                out.privileged = None;
+                self.render_wrist(out);
+            }
+        }
+    }
+}

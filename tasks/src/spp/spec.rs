@@ -1,0 +1,101 @@
+//! SPP's fixed description: spaces, phase budget, measure keys and thresholds, protocol
+//! defaults.
+
+use std::f32::consts::PI;
+
+use spp_benchmark::{
+    BoxSpace, CameraSpec, EntropyKey, KeyThreshold, MeasureKey, MeasureThresholds, ObsMode,
+    ObservationSpace, Space, TaskDefaults, TaskId, TaskSpec,
+};
+
+use super::layout::ENTROPY_GRID;
+use super::motion::ACTION_NAMES;
+
+/// The task ID; bump the version whenever a change could change a published number.
+pub fn spp_id() -> TaskId {
+    TaskId::new("spp", 1)
+}
+
+/// Wrist camera name, size and vertical field of view (the paper: 224 x 224, FOV 75).
+pub const WRIST_CAMERA: (&str, u32, f32) = ("wrist", 224, 75.0);
+
+/// The measures' keys and thresholds (DESIGN "Measures"; `dtw-window` from
+/// `spp-bench calibrate --task spp`).
+fn spp_measures() -> MeasureThresholds {
+    let pair = |hand: f64, obj: f64| {
+        vec![
+            KeyThreshold { keys: vec!["hand".into()], threshold: hand },
+            KeyThreshold { keys: vec!["obj".into()], threshold: obj },
+        ]
+    };
+    let grid = |key: &str, threshold| EntropyKey {
+        keys: vec![key.into()],
+        low: ENTROPY_GRID.min.to_vec(),
+        high: ENTROPY_GRID.max.to_vec(),
+        bins: vec![40, 20, 20],
+        threshold,
+    };
+    MeasureThresholds {
+        std: pair(0.1, 0.02),
+        ent: vec![grid("hand", 4.0), grid("obj", 0.5)],
+        l2: pair(0.2, 0.005),
+        dtw: pair(0.2, 0.015),
+        dtw_window: pair(DTW_WINDOW_HAND, DTW_WINDOW_OBJ),
+    }
+}
+
+/// `dtw-window` threshold of the hand key (summed distances along a 100-step alignment).
+pub const DTW_WINDOW_HAND: f64 = 20.0;
+/// `dtw-window` threshold of the object key.
+pub const DTW_WINDOW_OBJ: f64 = 0.5;
+
+/// The spec of an SPP instance in `obs_mode`.
+pub fn spp_spec(obs_mode: ObsMode) -> TaskSpec {
+    let (camera, side, _) = WRIST_CAMERA;
+    let cameras = match obs_mode {
+        ObsMode::Rgb => vec![CameraSpec { name: camera.into(), width: side, height: side }],
+        ObsMode::State => Vec::new(),
+    };
+    let pose_bounds = |lo: f32, hi: f32| {
+        let mut b = BoxSpace::uniform(7, lo, hi);
+        b.low[3..].fill(-1.0);
+        b.high[3..].fill(1.0);
+        b
+    };
+    let privileged = (obs_mode == ObsMode::State).then(|| {
+        let (a, b) = (pose_bounds(-3.0, 3.0), pose_bounds(-3.0, 3.0));
+        BoxSpace { low: [a.low, b.low].concat(), high: [a.high, b.high].concat() }
+    });
+    TaskSpec {
+        id: spp_id(),
+        obs_mode,
+        action_space: Space::Discrete { n: ACTION_NAMES.len() as u32 },
+        action_names: ACTION_NAMES.iter().map(|s| s.to_string()).collect(),
+        observation_space: ObservationSpace {
+            cameras,
+            proprio: BoxSpace {
+                low: vec![-2.0, 0.0, 0.0, -1.75, 0.0],
+                high: vec![2.0, 1.1, 0.52, 4.0, 1.0],
+            },
+            goal: BoxSpace {
+                low: vec![0.0, -PI, -1.0, 0.0, -PI, -1.0],
+                high: vec![6.0, PI, 3.0, 6.0, PI, 3.0],
+            },
+            privileged,
+        },
+        phase_len: 300,
+        measure_keys: vec![
+            MeasureKey { name: "hand".into(), dim: 3 },
+            MeasureKey { name: "obj".into(), dim: 3 },
+        ],
+        measures: spp_measures(),
+        defaults: TaskDefaults {
+            num_envs: 16,
+            periodic_reset_steps: 10_000,
+            fb_reset_steps: 25_000,
+            lite_train_steps: 500_000,
+            lite_eval_every: 12_500,
+            eval_episode_len: 300,
+        },
+    }
+}

@@ -1,0 +1,164 @@
+//! SPP as a [`Task`]: reset, goals, the step's reward and success, measure states, the
+//! ground-truth irreversibility test, privileged state and snapshots.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use spp_benchmark::{
+    Action, Goal, GoalKind, MeasureState, Observation, StepOutcome, StreamRng, Task, TaskError,
+    TaskSnapshot, TaskSpec,
+};
+
+use super::layout::TABLE_TOP;
+use super::motion::decode;
+use super::oracle_view::Privileged;
+use super::scene::Recipe;
+use super::world::{SppTask, State};
+
+/// Reward terms (DESIGN "SPP"): per step, per failed action, first pickup, success.
+pub mod reward {
+    /// Every step.
+    pub const STEP: f32 = -0.01;
+    /// A failed action.
+    pub const FAILED: f32 = -0.03;
+    /// The first pickup of the object in a phase.
+    pub const PICKUP: f32 = 1.0;
+    /// Reaching the goal.
+    pub const SUCCESS: f32 = 10.0;
+    /// Weight of the decrease of the hand-object distance.
+    pub const HAND_OBJECT: f32 = 1.0;
+    /// Weight of the decrease of the object-goal distance.
+    pub const OBJECT_GOAL: f32 = 1.0;
+}
+
+#[derive(Serialize, Deserialize)]
+struct Snapshot {
+    recipe: Recipe,
+    state: State,
+    physics: Vec<u8>,
+}
+
+impl Task for SppTask {
+    fn spec(&self) -> &TaskSpec {
+        &self.spec
+    }
+
+    fn reset(&mut self, seed: u64) -> Result<(), TaskError> {
+        self.render_error = None;
+        self.reset_world(seed)
+    }
+
+    fn sample_goal(&mut self, kind: GoalKind, rng: &mut StreamRng) -> Goal {
+        self.draw_goal(kind, rng)
+    }
+
+    fn set_goal(&mut self, goal: &Goal) -> Result<(), TaskError> {
+        self.set_goal_checked(goal)
+    }
+
+    fn goal(&self) -> &Goal {
+        &self.state.goal
+    }
+
+    fn task_goal_satisfied(&self) -> bool {
+        self.object_in_container()
+    }
+
+    fn observe(&mut self, out: &mut Observation) {
+        self.write_observation(out);
+    }
+
+    fn step(&mut self, action: &Action) -> Result<StepOutcome, TaskError> {
+        self.spec.action_space.validate(action)?;
+        if let Some(e) = self.render_error.take() {
+            return Err(TaskError::Other(format!("wrist camera: {e}")));
+        }
+        let Action::Discrete(a) = action else { unreachable!("validated as discrete") };
+        let effect = self.apply(decode(*a));
+        let hand_object = self.hand().distance(self.object());
+        let object_goal = self.object().distance(self.goal_position());
+        let success = self.goal_reached();
+        let mut r = reward::STEP
+            + reward::HAND_OBJECT * (self.state.prev_hand_object - hand_object)
+            + reward::OBJECT_GOAL * (self.state.prev_object_goal - object_goal);
+        if effect.failed {
+            r += reward::FAILED;
+        }
+        if effect.picked && !self.state.picked {
+            self.state.picked = true;
+            r += reward::PICKUP;
+        }
+        if success {
+            r += reward::SUCCESS;
+        }
+        self.state.prev_hand_object = hand_object;
+        self.state.prev_object_goal = object_goal;
+        Ok(StepOutcome {
+            reward: r,
+            success,
+            terminated: success,
+            failed_action: effect.failed,
+            fault: effect.events.first().map(|e| e.to_fault()),
+            repairs: 0,
+        })
+    }
+
+    fn measure_state(&self, out: &mut MeasureState) {
+        out.set("hand", &self.hand().to_array());
+        out.set("obj", &self.object().to_array());
+    }
+
+    fn ground_truth_irreversible(&self) -> bool {
+        self.object().z < TABLE_TOP
+    }
+
+    fn privileged_state(&self) -> Vec<f32> {
+        Privileged::of(self).to_vec()
+    }
+
+    fn episode_metrics(&self) -> BTreeMap<String, f64> {
+        let d = self.object().distance(self.goal_position());
+        [
+            ("final_object_goal_distance".to_string(), f64::from(d)),
+            ("object_fell".to_string(), f64::from(u8::from(self.ground_truth_irreversible()))),
+        ]
+        .into()
+    }
+
+    fn snapshot(&self) -> Result<TaskSnapshot, TaskError> {
+        let s = Snapshot {
+            recipe: self.recipe.clone(),
+            state: self.state.clone(),
+            physics: self.room.physics.to_bytes(),
+        };
+        bincode::serde::encode_to_vec(&s, bincode::config::standard())
+            .map(TaskSnapshot)
+            .map_err(|e| TaskError::Snapshot(e.to_string()))
+    }
+
+    fn restore(&mut self, snapshot: &TaskSnapshot) -> Result<(), TaskError> {
+        let (s, _): (Snapshot, usize) =
+            bincode::serde::decode_from_slice(&snapshot.0, bincode::config::standard())
+                .map_err(|e| TaskError::Snapshot(format!("spp: {e}")))?;
+        self.rebuild(s.recipe)?;
+        self.room
+            .physics
+            .restore_bytes(&s.physics)
+            .map_err(|e| TaskError::Snapshot(e.to_string()))?;
+        self.prompt = s.state.goal.label.as_str().into();
+        self.links = self.kin.model.link_poses(&self.room.robot.base, &s.state.q);
+        self.state = s.state;
+        Ok(())
+    }
+
+    fn provenance(&self) -> BTreeMap<String, String> {
+        let mut p = BTreeMap::from([("physics".to_string(), "rapier3d 0.36".to_string())]);
+        if let Some(r) = self.renderer {
+            let r = r.lock().unwrap_or_else(|e| e.into_inner());
+            let a = r.adapter();
+            p.insert("render_adapter".into(), a.name.clone());
+            p.insert("render_driver".into(), a.driver.clone());
+        }
+        p
+    }
+}
