@@ -53,8 +53,8 @@ impl Registry {
             })
     }
 
-    /// Resolves `--split` names (and an optional `--task`) to one task. A split name unique to
-    /// one task selects it; a name several tasks share needs `--task`.
+    /// Resolves `--split` names (and an optional `--task`) to one task: the one task that has
+    /// every named split; names several tasks share (`train`) need `--task`.
     pub fn resolve(&self, task: Option<&str>, splits: &[String]) -> Result<&dyn TaskFactory> {
         if let Some(name) = task {
             let factory = self.task(name)?;
@@ -63,42 +63,42 @@ impl Registry {
             }
             return Ok(factory);
         }
-        let mut chosen: Option<&dyn TaskFactory> = None;
-        for s in splits {
-            let owners: Vec<&dyn TaskFactory> = self
-                .tasks
-                .iter()
-                .filter(|t| t.splits().iter().any(|sp| &sp.name == s))
-                .map(|t| t.as_ref())
-                .collect();
-            let factory = match owners.as_slice() {
-                [] => {
-                    let mut all: Vec<String> = self
-                        .tasks
-                        .iter()
-                        .flat_map(|t| t.splits().iter().map(|sp| sp.name.clone()))
-                        .collect();
-                    all.sort();
-                    all.dedup();
-                    return Err(UnknownName::new("split", s, &all).into());
-                }
-                [one] => *one,
-                many => {
-                    let names: Vec<String> = many.iter().map(|t| t.id().name.clone()).collect();
-                    bail!(
-                        "split `{s}` belongs to several tasks ({}); choose one with --task",
-                        names.join(", ")
-                    );
-                }
-            };
-            if let Some(c) = chosen {
-                if c.id() != factory.id() {
-                    bail!("splits {splits:?} belong to different tasks; evaluate one task per run");
-                }
-            }
-            chosen = Some(factory);
+        if splits.is_empty() {
+            bail!("give at least one --split");
         }
-        chosen.context("give at least one --split")
+        let has = |t: &dyn TaskFactory, s: &str| t.splits().iter().any(|sp| sp.name == s);
+        for s in splits {
+            if !self.tasks.iter().any(|t| has(t.as_ref(), s)) {
+                let mut all: Vec<String> = self
+                    .tasks
+                    .iter()
+                    .flat_map(|t| t.splits().iter().map(|sp| sp.name.clone()))
+                    .collect();
+                all.sort();
+                all.dedup();
+                return Err(UnknownName::new("split", s, &all).into());
+            }
+        }
+        let owners: Vec<&dyn TaskFactory> = self
+            .tasks
+            .iter()
+            .map(|t| t.as_ref())
+            .filter(|t| splits.iter().all(|s| has(*t, s)))
+            .collect();
+        match owners.as_slice() {
+            [one] => Ok(*one),
+            [] => bail!("splits {splits:?} belong to different tasks; evaluate one task per run"),
+            many => {
+                let names: Vec<String> = many.iter().map(|t| t.id().name.clone()).collect();
+                bail!(
+                    "split{} {} belong{} to several tasks ({}); choose one with --task",
+                    if splits.len() > 1 { "s" } else { "" },
+                    splits.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", "),
+                    if splits.len() > 1 { "" } else { "s" },
+                    names.join(", ")
+                )
+            }
+        }
     }
 
     /// Builds the agent called `name` for `factory`'s task with `spec`.

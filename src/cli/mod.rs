@@ -50,9 +50,9 @@ pub struct RunArgs {
     /// Task name (needed when a split name is shared by several tasks).
     #[arg(long)]
     pub task: Option<String>,
-    /// Agent name.
-    #[arg(long, default_value = "random")]
-    pub agent: String,
+    /// Agent name (default: the task's scripted oracle where it has one, else `random`).
+    #[arg(long)]
+    pub agent: Option<String>,
     /// Reset regime (episodic, periodic-10k, fb-rl-gt, agent, ...).
     #[arg(long, default_value = "episodic")]
     pub regime: String,

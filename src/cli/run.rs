@@ -31,6 +31,11 @@ fn default_threads() -> usize {
     std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
 }
 
+/// The agent of a run without `--agent`: the task's scripted oracle, else `random`.
+fn default_agent(factory: &dyn TaskFactory, spec: &TaskSpec) -> String {
+    if factory.oracle(spec).is_some() { "oracle" } else { "random" }.to_string()
+}
+
 /// Builds the settings of a new run from the arguments, with the task's protocol defaults.
 fn new_settings(
     args: &RunArgs,
@@ -46,7 +51,7 @@ fn new_settings(
         eval_splits: args.split.clone(),
         options: args.options.iter().cloned().collect(),
         obs_mode: args.obs_mode.parse().expect("clap restricts the values"),
-        agent: args.agent.clone(),
+        agent: args.agent.clone().unwrap_or_else(|| default_agent(factory, spec)),
         agent_config: None,
         regime: args.regime.clone(),
         seed: args.seed,

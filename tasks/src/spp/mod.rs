@@ -45,3 +45,5 @@ pub use world::SppTask;
 mod tests;
 #[cfg(test)]
 mod tests_physics;
+#[cfg(test)]
+mod tests_splits;

@@ -188,6 +188,11 @@ impl SppTask {
         (&self.recipe.object.name, &self.recipe.container.name)
     }
 
+    /// The render scene of the room as it is now (for third-person pictures).
+    pub fn room_scene(&self) -> crate::sim::render::Scene {
+        self.room.scene(&self.recipe.looks)
+    }
+
     /// The kind of the current goal.
     pub fn goal_kind(&self) -> GoalKind {
         self.state.goal.kind

@@ -1,0 +1,197 @@
+//! SPP's goal sampling, split contents, bad split files and options, and bit-identical
+//! determinism in both observation modes.
+
+use std::collections::BTreeSet;
+
+use glam::Vec3;
+use rand::{Rng, SeedableRng};
+use spp_benchmark::{
+    Action, GoalKind, ObsMode, Observation, StreamRng, Task, TaskFactory, TaskMode, TaskOptions,
+    TaskRequest,
+};
+
+use super::layout::{MIN_SEPARATION, RANDOM_TARGET_BOX};
+use super::tests::{factory, task};
+use super::*;
+use crate::sim::assets::Catalogue;
+
+#[test]
+fn random_goals_respect_the_box_the_separation_and_the_container() {
+    let mut t = task("pos-ood", 1);
+    for seed in 0..20 {
+        t.reset(seed).unwrap();
+        let mut rng = StreamRng::seed_from_u64(seed);
+        for _ in 0..25 {
+            let g = t.sample_goal(GoalKind::Random, &mut rng);
+            let p = Vec3::from_slice(&g.target);
+            assert_eq!(g.kind, GoalKind::Random);
+            assert!(RANDOM_TARGET_BOX.contains(p.to_array()), "{p:?} outside the box");
+            assert!(p.distance(t.object()) >= MIN_SEPARATION, "{p:?} too near the object");
+            assert!(!t.in_container_volume(p), "{p:?} inside the container");
+        }
+        let task_goal = t.sample_goal(GoalKind::Task, &mut rng);
+        let (obj, container) = t.props();
+        assert_eq!(task_goal.label, format!("Put {obj} into {container}."));
+    }
+}
+
+#[test]
+fn budgets_and_splits_draw_their_own_objects() {
+    let seen = |split: &str, budget: usize| {
+        let mut t = task(split, budget);
+        let mut pairs = BTreeSet::new();
+        for seed in 0..120 {
+            t.reset(seed).unwrap();
+            let (o, c) = t.props();
+            pairs.insert((o.to_string(), c.to_string()));
+        }
+        pairs
+    };
+    let one = seen("train", 1);
+    assert_eq!(one.len(), 1);
+    assert!(one.contains(&("red apple".into(), "striped plate".into())));
+    let two = seen("train", 2);
+    let objects: BTreeSet<_> = two.iter().map(|p| p.0.as_str()).collect();
+    let containers: BTreeSet<_> = two.iter().map(|p| p.1.as_str()).collect();
+    assert_eq!(objects, ["bread", "red apple"].into());
+    assert_eq!(containers, ["baking pan", "striped plate"].into());
+    assert_eq!(seen("train", 4).len(), 16);
+    let unseen = seen("obj-ood", 1);
+    assert_eq!(unseen.len(), 16, "obj-ood uses every unseen pair, whatever the budget");
+    let trained: BTreeSet<String> =
+        seen("train", 4).into_iter().flat_map(|(o, c)| [o, c]).collect();
+    assert!(unseen.iter().all(|(o, c)| !trained.contains(o) && !trained.contains(c)));
+}
+
+#[test]
+fn looks_positions_and_furniture_follow_the_split() {
+    let mut train = task("train", 1);
+    let mut vis = task("vis-ood", 1);
+    let mut pos = task("pos-ood", 1);
+    let mut all = task("all-ood", 1);
+    let mut looks = BTreeSet::new();
+    let mut containers = BTreeSet::new();
+    for seed in 0..10 {
+        train.reset(seed).unwrap();
+        assert_eq!(train.recipe.looks, Looks::training());
+        assert!(train.recipe.distractors.is_empty());
+        let c = train.container_pose().translation;
+        assert!((c.x - 0.0).abs() < 0.01 && (c.y + 0.4).abs() < 0.01, "train container at {c:?}");
+        vis.reset(seed).unwrap();
+        looks.insert(format!("{:?}", vis.recipe.looks));
+        pos.reset(seed).unwrap();
+        let c = pos.container_pose().translation;
+        containers.insert(((c.x * 100.0) as i32, (c.y * 100.0) as i32));
+        all.reset(seed).unwrap();
+        assert_eq!(all.recipe.distractors.len(), 3);
+        assert_ne!(all.recipe.looks, Looks::training());
+    }
+    assert_eq!(looks.len(), 10, "Vis-OoD draws new looks per task");
+    assert!(containers.len() >= 8, "Pos-OoD moves the container: {containers:?}");
+    let l = vis.recipe.looks;
+    assert!((0.5..=2.0).contains(&l.light_intensity));
+}
+
+#[test]
+fn bad_split_files_and_options_are_named_errors() {
+    let good = include_str!("../../../splits/spp/train.toml");
+    let cases = [
+        (good.replace("\"bread\"", "\"breadd\""), "did you mean `bread`?"),
+        (good.replace("\"sponge\"", "\"fridge\""), "`fridge` in `objects`"),
+        (
+            good.replace(
+                "objects = [\"red apple\", \"bread\", \"sponge\", \"blue cube\"]",
+                "objects = []",
+            ),
+            "`objects` list is empty",
+        ),
+        (good.replace("placement = \"train\"", "placement = \"everywhere\""), "everywhere"),
+    ];
+    for (text, word) in cases {
+        let e = SppFactory::with_splits(&[("bad.toml", &text)]).err().expect(word).to_string();
+        assert!(e.contains("bad.toml") && e.contains(word), "`{e}` lacks `{word}`");
+    }
+    let f = factory();
+    for (value, word) in [("-1", "`-1`"), ("3", "`3`"), ("two", "`two`")] {
+        let options: TaskOptions = [("budget".to_string(), value.to_string())].into();
+        let request = TaskRequest {
+            split: f.train_split(),
+            mode: TaskMode::Train,
+            obs_mode: ObsMode::State,
+            options: &options,
+        };
+        let e = f.make(&request).err().expect(value).to_string();
+        assert!(e.contains(word) && e.contains("1, 2, 4"), "{e}");
+    }
+}
+
+#[test]
+fn an_unplaceable_object_is_a_typed_error_with_the_seed() {
+    let text = include_str!("../../assets/objects.toml").to_string()
+        + "\n[[prop]]\nname = \"giant ball\"\ncategory = \"ball\"\nrole = \"pickable\"\n\
+           mass = 1.0\nmaterial = { color = [0.5, 0.5, 0.5] }\n\
+           parts = [{ shape = \"sphere\", radius = 0.5 }]\n";
+    let catalogue = Catalogue::parse("big.toml", &text).unwrap();
+    let mut config: SppConfig = factory().split("obj-ood").unwrap().config().unwrap();
+    config.objects = vec!["giant ball".into()];
+    let mut rng = StreamRng::seed_from_u64(0);
+    let e = draw_recipe(&config, 1, &catalogue, &mut rng, 77).unwrap_err();
+    assert_eq!(e.seed, 77);
+    assert!(e.to_string().contains("giant ball") && e.to_string().contains("1000 tries"), "{e}");
+}
+
+fn rollout(obs_mode: ObsMode, steps: usize) -> (Vec<Observation>, Vec<f32>, Vec<u8>) {
+    let f = factory();
+    let options = TaskOptions::new();
+    let split = f.split("all-ood").unwrap();
+    let request = TaskRequest { split, mode: TaskMode::Train, obs_mode, options: &options };
+    let mut t = f.make(&request).unwrap();
+    t.reset(1234).unwrap();
+    let mut rng = StreamRng::seed_from_u64(5);
+    let mut obs = Vec::new();
+    let mut rewards = Vec::new();
+    for _ in 0..steps {
+        let mut o = Observation::default();
+        t.observe(&mut o);
+        obs.push(o);
+        let out = t.step(&Action::Discrete(rng.random_range(0..10))).unwrap();
+        rewards.push(out.reward);
+    }
+    (obs, rewards, t.snapshot().unwrap().0)
+}
+
+#[test]
+fn the_same_seed_gives_bit_identical_rollouts_in_state_mode() {
+    let (a, ra, sa) = rollout(ObsMode::State, 200);
+    let (b, rb, sb) = rollout(ObsMode::State, 200);
+    assert!(a.iter().zip(&b).all(|(x, y)| x.bit_eq(y)));
+    assert_eq!(
+        ra.iter().map(|r| r.to_bits()).collect::<Vec<_>>(),
+        rb.iter().map(|r| r.to_bits()).collect::<Vec<_>>()
+    );
+    assert_eq!(sa, sb);
+}
+
+#[test]
+fn the_same_seed_gives_bit_identical_rollouts_in_rgb_mode() {
+    let (a, ra, _) = rollout(ObsMode::Rgb, 12);
+    let (b, rb, _) = rollout(ObsMode::Rgb, 12);
+    assert!(a.iter().zip(&b).all(|(x, y)| x.bit_eq(y)));
+    assert_eq!(ra, rb);
+    let img = &a[0].images["wrist"];
+    assert_eq!((img.width, img.height), (224, 224));
+    let distinct: BTreeSet<[u8; 3]> = img.rgb.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    assert!(distinct.len() > 50, "the wrist image shows a scene ({} colours)", distinct.len());
+    let (s, _, _) = rollout(ObsMode::State, 12);
+    assert!(
+        a.iter().zip(&s).all(|(x, y)| x.proprio == y.proprio && x.goal == y.goal),
+        "one simulation for both modes"
+    );
+}
+
+#[test]
+fn the_checker_passes_spp() {
+    let report = spp_benchmark::check_task(&factory(), &Default::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(report.combinations, 5 * 2 * 2);
+}
