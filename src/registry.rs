@@ -144,7 +144,10 @@ mod tests {
     fn unknown_task_and_agent_list_the_accepted_names() {
         let r = Registry::load().unwrap();
         let err = r.task("lin").err().unwrap().to_string();
-        assert!(err.contains("did you mean `line`?") && err.contains("accepted: line"), "{err}");
+        assert!(
+            err.contains("did you mean `line`?") && err.contains("accepted: spp, line"),
+            "{err}"
+        );
         let f = r.task("line-v1").unwrap();
         let spec = spp_benchmark::TaskSpec::clone(
             f.make(&spp_benchmark::TaskRequest {

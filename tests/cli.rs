@@ -34,7 +34,7 @@ fn unknown_names_fail_with_did_you_mean_and_the_accepted_names() {
     let cases: [(&[&str], &str); 4] = [
         (
             &["run", "--split", "fra", "--out", out],
-            "unknown split `fra` (did you mean `far`?); accepted: far, train",
+            "unknown split `fra` (did you mean `far`?); accepted: all-ood, far, obj-ood, pos-ood, train, vis-ood",
         ),
         (
             &["run", "--split", "far", "--task", "lien", "--out", out],
@@ -228,6 +228,8 @@ fn run_folders_load_and_group_for_reports() {
     for seed in ["1", "2"] {
         let o = bench(&[
             "run",
+            "--agent",
+            "random",
             "--split",
             "far,train",
             "--train-steps",

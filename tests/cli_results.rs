@@ -63,6 +63,8 @@ fn report_writes_plots_tables_and_an_index_and_refuses_corrupt_folders() {
     for (regime, seed) in [("episodic", "1"), ("episodic", "2"), ("ours-std", "1")] {
         let o = bench(&[
             "run",
+            "--agent",
+            "random",
             "--split",
             "far",
             "--regime",

@@ -13,7 +13,8 @@ use crate::registry::Registry;
 /// What to measure.
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum BenchTarget {
-    /// Harness overhead: the phase loop on the line world with a random agent.
+    /// Env steps per second of a task (`--task`, default the line world: harness overhead) with a
+    /// random agent: simulation, rendering (`--obs-mode rgb`), reward, everything but learning.
     Harness,
     /// The simulation layer: physics step, snapshot/restore, rendering on the current adapter.
     Sim,
@@ -39,6 +40,12 @@ pub struct BenchArgs {
     /// Regime.
     #[arg(long, default_value = "periodic-10k")]
     regime: String,
+    /// Task of the `harness` target.
+    #[arg(long, default_value = "line")]
+    task: String,
+    /// Observation mode of the `harness` target.
+    #[arg(long, default_value = "state", value_parser = ["state", "rgb"])]
+    obs_mode: String,
     /// Repetitions (the best is reported with the median).
     #[arg(long, default_value_t = 3)]
     repeat: u32,
@@ -111,15 +118,17 @@ fn sim(args: &BenchArgs) -> Result<()> {
 
 fn harness(args: &BenchArgs) -> Result<()> {
     let registry = Registry::load()?;
-    let factory = registry.task("line")?;
+    let factory = registry.task(&args.task)?;
     println!(
-        "harness overhead: line world, random agent, regime {}, K = {}, {} env steps, phase records counted not kept",
-        args.regime, args.envs, args.steps
+        "env steps/s: task {}, {} observations, random agent, regime {}, K = {}, {} env steps, phase records counted not kept",
+        factory.id(), args.obs_mode, args.regime, args.envs, args.steps
     );
     for &threads in &args.threads {
         let mut rates = Vec::new();
         for rep in 0..args.repeat {
-            let config = TrainConfig::training_only(u64::from(rep), args.envs as usize, args.steps);
+            let mut config =
+                TrainConfig::training_only(u64::from(rep), args.envs as usize, args.steps);
+            config.obs_mode = args.obs_mode.parse().expect("clap restricts the values");
             let mut trainer = Trainer::new(factory, config, threads, &|spec| {
                 registry.regime(&args.regime, spec)
             })?;

@@ -44,10 +44,12 @@ fn spp_measures() -> MeasureThresholds {
     }
 }
 
-/// `dtw-window` threshold of the hand key (summed distances along a 100-step alignment).
-pub const DTW_WINDOW_HAND: f64 = 20.0;
-/// `dtw-window` threshold of the object key.
-pub const DTW_WINDOW_OBJ: f64 = 0.5;
+/// `dtw-window` threshold of the hand key. `spp-bench calibrate --task spp` (random agent,
+/// 20k steps) puts the window measure on the scale of `dtw` (hand: p10 0.17, median 0.26 in
+/// normal play), so it takes the `dtw` thresholds.
+pub const DTW_WINDOW_HAND: f64 = 0.2;
+/// `dtw-window` threshold of the object key (calibrated as [`DTW_WINDOW_HAND`]).
+pub const DTW_WINDOW_OBJ: f64 = 0.015;
 
 /// The spec of an SPP instance in `obs_mode`.
 pub fn spp_spec(obs_mode: ObsMode) -> TaskSpec {
