@@ -63,8 +63,8 @@ pub struct Prop {
 }
 
 impl Prop {
-    /// Half extents of the prop's bounding box (x, y, z), about its centre.
-    pub fn half_extents(&self) -> [f32; 3] {
+    /// Min and max corners of the prop's bounding box, relative to its origin.
+    fn bounds(&self) -> ([f32; 3], [f32; 3]) {
         let mut lo = [f32::INFINITY; 3];
         let mut hi = [f32::NEG_INFINITY; 3];
         for part in &self.parts {
@@ -74,20 +74,18 @@ impl Prop {
                 hi[i] = hi[i].max(c[i] + h[i]);
             }
         }
+        (lo, hi)
+    }
+
+    /// Half extents of the prop's bounding box (x, y, z), about its centre.
+    pub fn half_extents(&self) -> [f32; 3] {
+        let (lo, hi) = self.bounds();
         [0, 1, 2].map(|i| (hi[i] - lo[i]) / 2.0)
     }
 
     /// Centre of the bounding box relative to the prop's origin (its bottom centre).
     pub fn centre(&self) -> [f32; 3] {
-        let mut lo = [f32::INFINITY; 3];
-        let mut hi = [f32::NEG_INFINITY; 3];
-        for part in &self.parts {
-            let (c, h) = (part.centre(), part.shape.half_extents());
-            for i in 0..3 {
-                lo[i] = lo[i].min(c[i] - h[i]);
-                hi[i] = hi[i].max(c[i] + h[i]);
-            }
-        }
+        let (lo, hi) = self.bounds();
         [0, 1, 2].map(|i| (hi[i] + lo[i]) / 2.0)
     }
 

@@ -145,25 +145,18 @@ impl SppTask {
         let mut others: Vec<BodyId> = self.room.blockers.clone();
         if lowering {
             others.push(self.room.container);
-            if self.state.held.is_none() {
-                others.push(self.room.object);
-            }
         }
-        let link_hit = self.room.robot.links.iter().zip(&poses).any(|(body, pose)| {
+        if let Some(rel) = self.state.held {
+            let at = held_pose(&poses[self.kin.grasp], rel);
+            if self.room.physics.would_overlap(self.room.object, at, &others) {
+                return true;
+            }
+        } else if lowering {
+            others.push(self.room.object);
+        }
+        self.room.robot.links.iter().zip(&poses).any(|(body, pose)| {
             body.is_some_and(|b| self.room.physics.would_overlap(b, to_pose(pose), &others))
-        });
-        link_hit
-            || self.state.held.is_some_and(|rel| {
-                let others: Vec<BodyId> = if lowering {
-                    let mut o = self.room.blockers.clone();
-                    o.push(self.room.container);
-                    o
-                } else {
-                    self.room.blockers.clone()
-                };
-                let at = held_pose(&poses[self.kin.grasp], rel);
-                self.room.physics.would_overlap(self.room.object, at, &others)
-            })
+        })
     }
 
     /// Drives the robot (and the held object) toward configuration `q` over the next step.
