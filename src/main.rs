@@ -1,5 +1,6 @@
 //! `spp-bench`: the command line of the reset-minimizing RL benchmark.
 
+mod agent_config;
 mod cli;
 mod progress;
 mod registry;

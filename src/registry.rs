@@ -1,7 +1,7 @@
 //! The registry: tasks, splits, regimes and agents by their stable names.
 
 use anyhow::{bail, Context, Result};
-use spp_baselines::{build_regime, RandomAgent};
+use spp_baselines::{build_regime, PpoAgent, RandomAgent};
 use spp_benchmark::{Agent, RegimeError, ResetRegime, TaskFactory, TaskSpec, UnknownName};
 
 /// A registered agent, for `spp-bench list`.
@@ -13,10 +13,13 @@ pub struct AgentInfo {
 }
 
 /// Every agent name `--agent` accepts.
-pub const AGENTS: [AgentInfo; 2] = [
+pub const AGENTS: [AgentInfo; 3] = [
+    AgentInfo { name: "random", description: "uniform random actions; learns nothing" },
     AgentInfo {
-        name: "random",
-        description: "uniform random actions (the default); learns nothing",
+        name: "ppo",
+        description: "PPO on candle (CPU), MLP actor-critic; the paper's per-task settings, \
+                      overridable with --agent-config / --agent-option; or a checkpoint path \
+                      (results/<id>/ckpt-N) to evaluate a trained agent",
     },
     AgentInfo {
         name: "oracle",
@@ -101,15 +104,26 @@ impl Registry {
         }
     }
 
-    /// Builds the agent called `name` for `factory`'s task with `spec`.
+    /// Builds the agent called `name` (or saved in the checkpoint folder `name`) for
+    /// `factory`'s task with `spec`; `settings` is TOML of agent settings (PPO's), and
+    /// `train_steps` the run's training length (PPO's learning-rate decay).
     pub fn agent(
         &self,
         name: &str,
         factory: &dyn TaskFactory,
         spec: &TaskSpec,
+        settings: Option<&str>,
+        train_steps: u64,
     ) -> Result<Box<dyn Agent>> {
+        if let Some(dir) = crate::agent_config::checkpoint_dir(name) {
+            return Ok(Box::new(PpoAgent::from_checkpoint(spec, &dir)?));
+        }
         match name {
             "random" => Ok(Box::new(RandomAgent::new(spec.action_space.clone()))),
+            "ppo" => {
+                let config = crate::agent_config::ppo_config(spec, settings, train_steps)?;
+                Ok(Box::new(PpoAgent::new(spec, config)?))
+            }
             "oracle" => factory
                 .oracle(spec)
                 .with_context(|| format!("task `{}` has no scripted oracle", factory.id())),
@@ -159,7 +173,7 @@ mod tests {
             .unwrap()
             .spec(),
         );
-        let err = r.agent("randon", f, &spec).err().unwrap().to_string();
+        let err = r.agent("randon", f, &spec, None, 0).err().unwrap().to_string();
         assert!(err.contains("did you mean `random`?") && err.contains("oracle"), "{err}");
     }
 }

@@ -7,5 +7,5 @@ pub mod agents;
 pub mod measures;
 pub mod regimes;
 
-pub use agents::RandomAgent;
+pub use agents::{PpoAgent, PpoConfig, RandomAgent};
 pub use regimes::{build_regime, regime_catalog, RegimeInfo};

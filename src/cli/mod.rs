@@ -53,6 +53,12 @@ pub struct RunArgs {
     /// Agent name (default: the task's scripted oracle where it has one, else `random`).
     #[arg(long)]
     pub agent: Option<String>,
+    /// Agent settings as a TOML file (PPO: gamma, lr, rollout, epochs, minibatches, hidden...).
+    #[arg(long, value_name = "FILE.toml")]
+    pub agent_config: Option<PathBuf>,
+    /// An agent setting `name=value` (repeatable; overrides the file).
+    #[arg(long = "agent-option", value_name = "NAME=VALUE", value_parser = parse_key_value)]
+    pub agent_options: Vec<(String, String)>,
     /// Reset regime (episodic, periodic-10k, fb-rl-gt, agent, ...).
     #[arg(long, default_value = "episodic")]
     pub regime: String,
@@ -91,7 +97,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub run_id: Option<String>,
     /// Continue a stopped run from its last checkpoint.
-    #[arg(long, conflicts_with_all = ["split", "task", "train_steps", "eval_every", "episodes", "envs", "options", "run_id"])]
+    #[arg(long, conflicts_with_all = ["split", "task", "train_steps", "eval_every", "episodes", "envs", "options", "run_id", "agent_config", "agent_options"])]
     pub resume: Option<PathBuf>,
     /// No progress bars.
     #[arg(long)]

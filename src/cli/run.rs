@@ -42,17 +42,20 @@ fn new_settings(
     factory: &dyn TaskFactory,
     spec: &TaskSpec,
     learns: bool,
-) -> RunSettings {
+) -> Result<RunSettings> {
     let d = &spec.defaults;
     let train_steps = args.train_steps.unwrap_or(if learns { d.lite_train_steps } else { 0 });
-    RunSettings {
+    Ok(RunSettings {
         task: factory.id(),
         train_split: factory.train_split().name.clone(),
         eval_splits: args.split.clone(),
         options: args.options.iter().cloned().collect(),
         obs_mode: args.obs_mode.parse().expect("clap restricts the values"),
         agent: args.agent.clone().unwrap_or_else(|| default_agent(factory, spec)),
-        agent_config: None,
+        agent_config: crate::agent_config::settings_text(
+            args.agent_config.as_deref(),
+            &args.agent_options,
+        )?,
         regime: args.regime.clone(),
         seed: args.seed,
         num_envs: args.envs.map(|k| k as usize).unwrap_or(d.num_envs),
@@ -60,7 +63,7 @@ fn new_settings(
         eval_every: args.eval_every.unwrap_or(d.lite_eval_every.min(train_steps.max(1))),
         eval_episodes: args.episodes,
         greedy: args.greedy,
-    }
+    })
 }
 
 fn track(settings: &RunSettings, spec: &TaskSpec) -> String {
@@ -83,14 +86,19 @@ fn default_run_id(s: &RunSettings) -> String {
     let stamp =
         humantime::format_rfc3339_seconds(SystemTime::now()).to_string().replace([':', '-'], "");
     let split = s.eval_splits.join("+");
-    format!(
-        "{}-{split}-{}-{}-s{}-{}",
-        s.task,
-        s.agent,
-        s.regime,
-        s.seed,
-        stamp.trim_end_matches('Z')
-    )
+    // An agent given as a checkpoint path is named by its last components, without slashes.
+    let agent: String = s
+        .agent
+        .trim_end_matches('/')
+        .rsplit('/')
+        .take(2)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect::<Vec<_>>()
+        .join("_")
+        .replace(['.', ' '], "_");
+    format!("{}-{split}-{agent}-{}-s{}-{}", s.task, s.regime, s.seed, stamp.trim_end_matches('Z'))
 }
 
 fn train_config(s: &RunSettings, interrupt_at_step: Option<u64>) -> TrainConfig {
@@ -135,14 +143,20 @@ pub fn run(args: RunArgs) -> Result<()> {
         }
         None => {
             let factory = registry.resolve(args.task.as_deref(), &args.split)?;
-            let placeholder = new_settings(&args, factory, &probe_spec(factory, &args)?, false);
+            let placeholder = new_settings(&args, factory, &probe_spec(factory, &args)?, false)?;
             (factory, placeholder, None)
         }
     };
     let spec = probe_spec_for(factory, &settings)?;
-    let mut agent = registry.agent(&settings.agent, factory, &spec)?;
+    let steps_hint = match resume_from {
+        Some(_) => settings.train_steps,
+        None => args.train_steps.unwrap_or(spec.defaults.lite_train_steps),
+    };
+    let agent_settings = settings.agent_config.clone();
+    let mut agent =
+        registry.agent(&settings.agent, factory, &spec, agent_settings.as_deref(), steps_hint)?;
     if resume_from.is_none() {
-        settings = new_settings(&args, factory, &spec, agent.learns());
+        settings = new_settings(&args, factory, &spec, agent.learns())?;
     }
     let regime_probe = registry.regime(&settings.regime, &spec)?;
     let recorder = match &args.record_mcap {

@@ -185,3 +185,17 @@ pub fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
     }
     out
 }
+
+/// The spec of `factory`'s training split in state mode.
+pub fn spec_of(factory: &dyn TaskFactory) -> spp_benchmark::TaskSpec {
+    let options = spp_benchmark::TaskOptions::new();
+    let task = factory
+        .make(&spp_benchmark::TaskRequest {
+            split: factory.train_split(),
+            mode: spp_benchmark::TaskMode::Train,
+            obs_mode: spp_benchmark::ObsMode::State,
+            options: &options,
+        })
+        .unwrap();
+    task.spec().clone()
+}

@@ -143,7 +143,8 @@ pub struct RunSettings {
     pub obs_mode: ObsMode,
     /// Agent registry name (or checkpoint path) as given.
     pub agent: String,
-    /// Agent config file, if any.
+    /// Agent settings as TOML text (the `--agent-config` file with `--agent-option`
+    /// overrides), if any.
     pub agent_config: Option<String>,
     /// Regime registry name.
     pub regime: String,

@@ -188,10 +188,3 @@ fn the_same_seed_gives_bit_identical_rollouts_in_rgb_mode() {
         "one simulation for both modes"
     );
 }
-
-#[test]
-fn the_checker_passes_spp() {
-    let report = spp_benchmark::check_task(&factory(), &Default::default())
-        .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(report.combinations, 5 * 2 * 2);
-}

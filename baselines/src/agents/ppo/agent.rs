@@ -1,0 +1,318 @@
+//! The PPO agent: acts on the K envs in lockstep, stores the rollout, updates every `rollout`
+//! locksteps, evaluates greedily or by sampling, and saves / loads everything needed to
+//! continue bit-identically (weights and Adam moments as safetensors; rollout, normaliser,
+//! counters and streams as JSON).
+
+use std::path::Path;
+
+use candle_core::{Device, Tensor};
+use rand::{Rng, SeedableRng};
+use serde::{Deserialize, Serialize};
+use spp_benchmark::{
+    stream, ActInput, ActMode, Action, Agent, AgentError, Space, StreamRng, TaskSpec, Transition,
+};
+
+use super::buffer::{Rollout, CONTINUES, TERMINATED, TRUNCATED};
+use super::config::PpoConfig;
+use super::features::{feature_len, push_features, RunningNorm};
+use super::net::Net;
+use super::params::{Adam, Params};
+use super::update::{Learner, UpdateStats};
+use super::PpoError;
+
+/// What `act` in training left for `observe`.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct Pending {
+    feats: Vec<f32>,
+    actions: Vec<u32>,
+    logp: Vec<f32>,
+    values: Vec<f32>,
+}
+
+/// Everything besides the tensors, saved as JSON.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct State {
+    config: PpoConfig,
+    norm: RunningNorm,
+    rollout: Rollout,
+    pending: Option<Pending>,
+    rng: StreamRng,
+    env_steps: u64,
+    updates: u64,
+    adam_t: u64,
+    last: UpdateStats,
+}
+
+/// PPO with an MLP actor-critic over the vector observations.
+pub struct PpoAgent {
+    state: State,
+    /// Loaded from a checkpoint for evaluation: `run` does not train it by default.
+    frozen: bool,
+    inputs: usize,
+    params: Params,
+    net: Net,
+    adam: Adam,
+}
+
+fn err(e: PpoError) -> AgentError {
+    match e {
+        PpoError::Incompatible(m) => AgentError::Incompatible(m),
+        other => AgentError::Other(other.to_string()),
+    }
+}
+
+impl PpoAgent {
+    /// A fresh agent for a task with `spec`.
+    pub fn new(spec: &TaskSpec, config: PpoConfig) -> Result<Self, PpoError> {
+        config.validate().map_err(PpoError::Incompatible)?;
+        let nvec: Vec<usize> = match &spec.action_space {
+            Space::Discrete { n } => vec![*n as usize],
+            Space::MultiDiscrete { nvec } => nvec.iter().map(|n| *n as usize).collect(),
+            Space::Box(_) => {
+                return Err(PpoError::Incompatible(
+                    "PPO here has categorical heads only; the task's actions are continuous".into(),
+                ))
+            }
+        };
+        let inputs = feature_len(&spec.observation_space);
+        let mut init = StreamRng::seed_from_u64(config.seed);
+        let mut params = Params::default();
+        let net = Net::new(&mut params, inputs, config.hidden, nvec, &mut init)?;
+        let adam = Adam::new(&params)?;
+        let state = State {
+            norm: RunningNorm::new(inputs),
+            rollout: Rollout::default(),
+            pending: None,
+            rng: stream(config.seed, "ppo-minibatch", 0),
+            env_steps: 0,
+            updates: 0,
+            adam_t: 0,
+            last: UpdateStats::default(),
+            config,
+        };
+        Ok(Self { state, frozen: false, inputs, params, net, adam })
+    }
+
+    /// The agent saved in the checkpoint folder `dir` (its `ppo.json` and tensors), for
+    /// evaluation (`learns` is false, so `run` evaluates it unless given `--train-steps`).
+    pub fn from_checkpoint(spec: &TaskSpec, dir: &Path) -> Result<Self, AgentError> {
+        let ck = |e: String| AgentError::Checkpoint { path: dir.display().to_string(), message: e };
+        let text = std::fs::read(dir.join("ppo.json")).map_err(|e| ck(e.to_string()))?;
+        let state: State =
+            serde_json::from_slice(&text).map_err(|e| ck(format!("ppo.json: {e}")))?;
+        let mut agent = Self::new(spec, state.config).map_err(err)?;
+        agent.load(dir)?;
+        agent.frozen = true;
+        Ok(agent)
+    }
+
+    /// Env steps learned from.
+    pub fn env_steps(&self) -> u64 {
+        self.state.env_steps
+    }
+
+    /// Updates made.
+    pub fn updates(&self) -> u64 {
+        self.state.updates
+    }
+
+    fn features(&self, input: &ActInput<'_>) -> Vec<f32> {
+        let mut f = Vec::with_capacity(input.observations.len() * self.inputs);
+        for o in input.observations {
+            push_features(o, &mut f);
+        }
+        f
+    }
+
+    fn tensor(&self, feats: &[f32]) -> Result<Tensor, PpoError> {
+        Ok(Tensor::from_slice(feats, (feats.len() / self.inputs, self.inputs), &Device::Cpu)?)
+    }
+
+    /// Samples (or takes the most likely) action per row of `logits`.
+    fn choose(&self, logits: &[Vec<f32>], rngs: &mut [StreamRng], greedy: bool) -> Vec<Vec<u32>> {
+        logits
+            .iter()
+            .zip(rngs.iter_mut())
+            .map(|(row, rng)| {
+                let mut offset = 0;
+                self.net
+                    .nvec
+                    .iter()
+                    .map(|&n| {
+                        let l = &row[offset..offset + n];
+                        offset += n;
+                        pick(l, rng, greedy)
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn update_now(&mut self, bootstrap_feats: &[f32]) -> Result<(), PpoError> {
+        let envs = bootstrap_feats.len() / self.inputs;
+        let bootstrap = self.net.value(&self.tensor(bootstrap_feats)?)?.to_vec1::<f32>()?;
+        let lr = self.state.config.lr_at(self.state.env_steps);
+        let mut learner = Learner {
+            config: &self.state.config,
+            net: &self.net,
+            params: &self.params,
+            adam: &mut self.adam,
+            rng: &mut self.state.rng,
+        };
+        self.state.last = learner.update(&self.state.rollout, envs, self.inputs, &bootstrap, lr)?;
+        self.state.rollout.clear();
+        self.state.updates += 1;
+        Ok(())
+    }
+
+    fn act_inner(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, PpoError> {
+        let mut feats = self.features(&input);
+        let train = matches!(input.mode, ActMode::Train);
+        if train {
+            self.state.norm.update(&feats);
+        }
+        self.state.norm.apply(&mut feats);
+        if train && self.state.rollout.steps >= self.state.config.rollout {
+            self.update_now(&feats)?;
+        }
+        let (logits, values) = self.net.forward(&self.tensor(&feats)?)?;
+        let greedy = matches!(input.mode, ActMode::Eval { greedy: true });
+        let rows = logits.to_vec2::<f32>()?;
+        let chosen = self.choose(&rows, input.rngs, greedy);
+        if train {
+            let flat: Vec<u32> = chosen.iter().flatten().copied().collect();
+            let a = Tensor::from_slice(&flat, (chosen.len(), self.net.nvec.len()), &Device::Cpu)?;
+            let (logp, _) = self.net.log_prob_entropy(&logits, &a)?;
+            self.state.pending = Some(Pending {
+                feats,
+                actions: flat,
+                logp: logp.to_vec1()?,
+                values: values.to_vec1()?,
+            });
+        }
+        Ok(chosen
+            .into_iter()
+            .map(|a| if a.len() == 1 { Action::Discrete(a[0]) } else { Action::MultiDiscrete(a) })
+            .collect())
+    }
+
+    fn observe_inner(&mut self, transitions: &[Transition]) -> Result<(), PpoError> {
+        let p = self.state.pending.take().ok_or_else(|| {
+            PpoError::Incompatible("observe without a training act before it".into())
+        })?;
+        if p.values.len() != transitions.len() {
+            return Err(PpoError::Incompatible(format!(
+                "acted on {} envs, observed {}",
+                p.values.len(),
+                transitions.len()
+            )));
+        }
+        // Bootstrap values of truncated phases, from the observation before the switch.
+        let mut final_feats = Vec::new();
+        let mut which = Vec::new();
+        for (i, t) in transitions.iter().enumerate() {
+            if t.truncated && !t.terminated {
+                if let Some(o) = &t.final_observation {
+                    push_features(o, &mut final_feats);
+                    which.push(i);
+                }
+            }
+        }
+        let mut trunc = vec![0f32; transitions.len()];
+        if !which.is_empty() {
+            self.state.norm.apply(&mut final_feats);
+            let v = self.net.value(&self.tensor(&final_feats)?)?.to_vec1::<f32>()?;
+            for (k, &i) in which.iter().enumerate() {
+                trunc[i] = v[k];
+            }
+        }
+        let r = &mut self.state.rollout;
+        r.feats.extend_from_slice(&p.feats);
+        r.actions.extend_from_slice(&p.actions);
+        r.logp.extend_from_slice(&p.logp);
+        r.values.extend_from_slice(&p.values);
+        for (i, t) in transitions.iter().enumerate() {
+            r.rewards.push(t.reward);
+            r.ends.push(if t.terminated {
+                TERMINATED
+            } else if t.truncated {
+                TRUNCATED
+            } else {
+                CONTINUES
+            });
+            r.trunc_values.push(trunc[i]);
+        }
+        r.steps += 1;
+        self.state.env_steps += transitions.len() as u64;
+        Ok(())
+    }
+}
+
+/// A categorical draw from logits (or the arg-max when `greedy`).
+fn pick(logits: &[f32], rng: &mut StreamRng, greedy: bool) -> u32 {
+    let max = logits.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    if greedy {
+        return logits.iter().position(|l| *l == max).unwrap_or(0) as u32;
+    }
+    let w: Vec<f64> = logits.iter().map(|l| f64::from(l - max).exp()).collect();
+    let total: f64 = w.iter().sum();
+    let mut u = rng.random::<f64>() * total;
+    for (i, wi) in w.iter().enumerate() {
+        if u < *wi {
+            return i as u32;
+        }
+        u -= wi;
+    }
+    (w.len() - 1) as u32
+}
+
+impl Agent for PpoAgent {
+    fn name(&self) -> String {
+        "ppo".into()
+    }
+
+    fn act(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
+        self.act_inner(input).map_err(err)
+    }
+
+    fn observe(&mut self, transitions: &[Transition]) -> Result<(), AgentError> {
+        self.observe_inner(transitions).map_err(err)
+    }
+
+    fn learns(&self) -> bool {
+        !self.frozen
+    }
+
+    fn params(&self) -> serde_json::Value {
+        serde_json::to_value(&self.state.config).unwrap_or_default()
+    }
+
+    fn save(&self, dir: &Path) -> Result<(), AgentError> {
+        let ck = |e: String| AgentError::Checkpoint { path: dir.display().to_string(), message: e };
+        std::fs::create_dir_all(dir).map_err(|e| ck(e.to_string()))?;
+        self.params.save(&dir.join("weights.safetensors")).map_err(|e| ck(e.to_string()))?;
+        self.adam.save(&dir.join("optimizer.safetensors")).map_err(|e| ck(e.to_string()))?;
+        let mut state = self.state.clone();
+        state.adam_t = self.adam.t;
+        let json = serde_json::to_vec(&state).map_err(|e| ck(e.to_string()))?;
+        std::fs::write(dir.join("ppo.json"), json).map_err(|e| ck(e.to_string()))
+    }
+
+    fn load(&mut self, dir: &Path) -> Result<(), AgentError> {
+        let ck = |e: String| AgentError::Checkpoint { path: dir.display().to_string(), message: e };
+        let text = std::fs::read(dir.join("ppo.json")).map_err(|e| ck(e.to_string()))?;
+        let state: State =
+            serde_json::from_slice(&text).map_err(|e| ck(format!("ppo.json: {e}")))?;
+        if state.config.hidden != self.state.config.hidden {
+            return Err(ck(format!(
+                "saved with hidden = {}, this agent has {}",
+                state.config.hidden, self.state.config.hidden
+            )));
+        }
+        self.params.load(&dir.join("weights.safetensors")).map_err(|e| ck(e.to_string()))?;
+        self.adam.load(&dir.join("optimizer.safetensors")).map_err(|e| ck(e.to_string()))?;
+        self.adam.t = state.adam_t;
+        self.state = state;
+        Ok(())
+    }
+}

@@ -1,0 +1,137 @@
+//! PPO hyperparameters: the paper's per-task defaults (Appendix "Training Hyperparameters"),
+//! overridable from a TOML file (`--agent-config`) or `--agent-option name=value`.
+
+use serde::{Deserialize, Serialize};
+
+/// Every PPO setting.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PpoConfig {
+    /// Discount.
+    pub gamma: f32,
+    /// GAE lambda.
+    pub gae_lambda: f32,
+    /// Value-loss coefficient.
+    pub value_coef: f32,
+    /// Entropy bonus coefficient.
+    pub entropy_coef: f32,
+    /// Global gradient-norm clip.
+    pub max_grad_norm: f32,
+    /// Surrogate (and value) clip range.
+    pub clip: f32,
+    /// Learning rate at the start; decays linearly to `lr_end`.
+    pub lr: f64,
+    /// Learning rate at `lr_decay_steps` env steps.
+    pub lr_end: f64,
+    /// Env steps over which the learning rate decays (the run's training steps by default).
+    pub lr_decay_steps: u64,
+    /// Steps per env per rollout.
+    pub rollout: usize,
+    /// Epochs per update.
+    pub epochs: usize,
+    /// Minibatches per epoch.
+    pub minibatches: usize,
+    /// Hidden layer width of the MLP encoder and heads.
+    pub hidden: usize,
+    /// Seed of the weight initialisation and minibatch shuffling.
+    pub seed: u64,
+}
+
+impl Default for PpoConfig {
+    fn default() -> Self {
+        Self::spp()
+    }
+}
+
+impl PpoConfig {
+    /// SPP: lr 3e-4 to 2e-4, rollout 200, 10 epochs, 4 minibatches, clip 0.1.
+    pub fn spp() -> Self {
+        Self {
+            gamma: 0.99,
+            gae_lambda: 0.95,
+            value_coef: 0.5,
+            entropy_coef: 0.01,
+            max_grad_norm: 0.5,
+            clip: 0.1,
+            lr: 3e-4,
+            lr_end: 2e-4,
+            lr_decay_steps: 500_000,
+            rollout: 200,
+            epochs: 10,
+            minibatches: 4,
+            hidden: 128,
+            seed: 0,
+        }
+    }
+
+    /// Sawyer-Peg: lr 5e-4, rollout 1024, 20 epochs, 1 minibatch, clip 0.2.
+    pub fn sawyer_peg() -> Self {
+        Self {
+            lr: 5e-4,
+            lr_end: 5e-4,
+            rollout: 1024,
+            epochs: 20,
+            minibatches: 1,
+            clip: 0.2,
+            ..Self::spp()
+        }
+    }
+
+    /// RM-ObjectNav: lr 3e-4, rollout 128, 4 epochs, 1 minibatch, clip 0.1.
+    pub fn objectnav() -> Self {
+        Self { lr: 3e-4, lr_end: 3e-4, rollout: 128, epochs: 4, minibatches: 1, ..Self::spp() }
+    }
+
+    /// The defaults of task `name` (SPP's for tasks the paper did not train).
+    pub fn for_task(name: &str) -> Self {
+        match name {
+            "sawyer-peg" => Self::sawyer_peg(),
+            "objectnav" | "rm-objectnav" => Self::objectnav(),
+            _ => Self::spp(),
+        }
+    }
+
+    /// Applies `name=value` overrides (the field names above), naming a bad one.
+    pub fn apply(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let mut table = toml::Table::try_from(&*self).map_err(|e| e.to_string())?;
+        let old = table.get(name).cloned().ok_or_else(|| {
+            let names: Vec<&str> = table.keys().map(|k| k.as_str()).collect();
+            format!("unknown PPO setting `{name}`; accepted: {}", names.join(", "))
+        })?;
+        let parsed = match old {
+            toml::Value::Integer(_) => value.parse::<i64>().map(toml::Value::Integer).ok(),
+            toml::Value::Float(_) => {
+                value.parse::<f64>().ok().filter(|v| v.is_finite()).map(toml::Value::Float)
+            }
+            _ => None,
+        }
+        .ok_or_else(|| format!("PPO setting `{name}` has bad value `{value}`"))?;
+        table.insert(name.into(), parsed);
+        *self = table.try_into().map_err(|e: toml::de::Error| e.to_string())?;
+        self.validate()
+    }
+
+    /// Checks ranges.
+    pub fn validate(&self) -> Result<(), String> {
+        let unit = |v: f32| (0.0..=1.0).contains(&v);
+        if !unit(self.gamma) || !unit(self.gae_lambda) {
+            return Err(format!(
+                "gamma {} and gae_lambda {} must lie in [0, 1]",
+                self.gamma, self.gae_lambda
+            ));
+        }
+        if self.rollout == 0 || self.epochs == 0 || self.minibatches == 0 || self.hidden == 0 {
+            return Err("rollout, epochs, minibatches and hidden must be positive".into());
+        }
+        if !(self.lr > 0.0 && self.lr_end > 0.0 && self.clip > 0.0 && self.max_grad_norm > 0.0) {
+            return Err("lr, lr_end, clip and max_grad_norm must be positive".into());
+        }
+        Ok(())
+    }
+
+    /// The learning rate after `steps` env steps.
+    pub fn lr_at(&self, steps: u64) -> f64 {
+        let f = (steps as f64 / self.lr_decay_steps.max(1) as f64).min(1.0);
+        self.lr + (self.lr_end - self.lr) * f
+    }
+}

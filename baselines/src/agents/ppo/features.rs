@@ -1,0 +1,71 @@
+//! The vector features of an observation (proprio, goal vector, privileged state where the
+//! mode gives it, the goal kind one-hot) and their running normalisation.
+
+use serde::{Deserialize, Serialize};
+use spp_benchmark::{GoalKind, Observation, ObservationSpace};
+
+/// Feature length of observations of `space`.
+pub fn feature_len(space: &ObservationSpace) -> usize {
+    space.proprio.dim()
+        + space.goal.dim()
+        + space.privileged.as_ref().map_or(0, |p| p.dim())
+        + GoalKind::ALL.len()
+}
+
+/// Appends the features of `obs` to `out`.
+pub fn push_features(obs: &Observation, out: &mut Vec<f32>) {
+    out.extend_from_slice(&obs.proprio);
+    out.extend_from_slice(&obs.goal);
+    if let Some(p) = &obs.privileged {
+        out.extend_from_slice(p);
+    }
+    for k in GoalKind::ALL {
+        out.push(if obs.goal_kind == Some(k) { 1.0 } else { 0.0 });
+    }
+}
+
+/// Running mean and variance per feature (Welford, merged per batch), applied as
+/// `(x - mean) / sqrt(var + 1e-8)` clipped to +/- 10; frozen in evaluation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunningNorm {
+    mean: Vec<f64>,
+    var: Vec<f64>,
+    count: f64,
+}
+
+impl RunningNorm {
+    /// Identity statistics for `dim` features.
+    pub fn new(dim: usize) -> Self {
+        Self { mean: vec![0.0; dim], var: vec![1.0; dim], count: 1e-4 }
+    }
+
+    /// Merges a batch of rows of `dim` features.
+    pub fn update(&mut self, rows: &[f32]) {
+        let dim = self.mean.len();
+        let n = (rows.len() / dim) as f64;
+        if n == 0.0 {
+            return;
+        }
+        for d in 0..dim {
+            let col = rows.iter().skip(d).step_by(dim).map(|v| f64::from(*v));
+            let m = col.clone().sum::<f64>() / n;
+            let v = col.map(|x| (x - m).powi(2)).sum::<f64>() / n;
+            let total = self.count + n;
+            let delta = m - self.mean[d];
+            self.mean[d] += delta * n / total;
+            self.var[d] =
+                (self.var[d] * self.count + v * n + delta * delta * self.count * n / total) / total;
+        }
+        self.count += n;
+    }
+
+    /// Normalises rows in place.
+    pub fn apply(&self, rows: &mut [f32]) {
+        let dim = self.mean.len();
+        for (i, x) in rows.iter_mut().enumerate() {
+            let d = i % dim;
+            let z = (f64::from(*x) - self.mean[d]) / (self.var[d] + 1e-8).sqrt();
+            *x = z.clamp(-10.0, 10.0) as f32;
+        }
+    }
+}

@@ -1,0 +1,37 @@
+//! PPO on candle (CPU): the reference learner behind every baseline, so that only the reset
+//! regime differs between them (the paper's setup). Clipped surrogate, GAE, normalised
+//! advantages, clipped value loss, entropy bonus, global-norm gradient clipping, linear
+//! learning-rate decay, minibatches and epochs over the harness's batch of K envs, with
+//! bootstrapping at truncations and goal switches from the final observation.
+//!
+//! Not the paper's network: its frozen CLIP encoder is not available offline. The encoder is an
+//! MLP over the vector observations (proprio, goal vector, privileged poses in `state` mode,
+//! goal kind); `rgb` images are not read yet (see the README).
+
+mod agent;
+mod buffer;
+mod config;
+mod features;
+mod net;
+mod params;
+mod update;
+
+pub use agent::PpoAgent;
+pub use buffer::{gae, Rollout};
+pub use config::PpoConfig;
+
+use thiserror::Error;
+
+/// PPO failures.
+#[derive(Debug, Error)]
+pub enum PpoError {
+    /// A tensor operation failed.
+    #[error("tensor: {0}")]
+    Tensor(#[from] candle_core::Error),
+    /// A corrupt or mismatched checkpoint.
+    #[error("checkpoint: {0}")]
+    Checkpoint(String),
+    /// The task's spaces do not fit.
+    #[error("{0}")]
+    Incompatible(String),
+}

@@ -1,0 +1,64 @@
+//! Agent settings from the command line: a TOML file (`--agent-config`) merged with
+//! `--agent-option NAME=VALUE` overrides into one TOML text (kept in the run's settings so a
+//! resume rebuilds the same agent), and checkpoint folders given as `--agent`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use spp_baselines::PpoConfig;
+use spp_benchmark::TaskSpec;
+
+/// The TOML text of the agent settings of `file` with `overrides` applied (None if neither).
+pub fn settings_text(
+    file: Option<&Path>,
+    overrides: &[(String, String)],
+) -> Result<Option<String>> {
+    if file.is_none() && overrides.is_empty() {
+        return Ok(None);
+    }
+    let mut table = match file {
+        Some(f) => {
+            let text = std::fs::read_to_string(f)
+                .with_context(|| format!("cannot read agent config {}", f.display()))?;
+            toml::from_str::<toml::Table>(&text)
+                .with_context(|| format!("agent config {} is not valid TOML", f.display()))?
+        }
+        None => toml::Table::new(),
+    };
+    for (k, v) in overrides {
+        let value = toml::from_str::<toml::Table>(&format!("v = {v}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(v.clone()));
+        table.insert(k.clone(), value);
+    }
+    Ok(Some(toml::to_string(&table)?))
+}
+
+/// PPO's settings for a task: the paper's defaults for it, the learning rate decaying over the
+/// run's `train_steps`, then the given settings (unknown names and bad values are errors that
+/// list the accepted ones).
+pub fn ppo_config(spec: &TaskSpec, settings: Option<&str>, train_steps: u64) -> Result<PpoConfig> {
+    let mut config = PpoConfig::for_task(&spec.id.name);
+    config.lr_decay_steps = train_steps.max(1);
+    if let Some(text) = settings {
+        let table: toml::Table = toml::from_str(text).context("agent settings")?;
+        for (k, v) in &table {
+            let value = match v {
+                toml::Value::String(s) => s.clone(),
+                other => other.to_string(),
+            };
+            if let Err(e) = config.apply(k, &value) {
+                bail!("{e}");
+            }
+        }
+    }
+    Ok(config)
+}
+
+/// The agent folder of a checkpoint given as `--agent` (`results/<id>/ckpt-N` or its
+/// `agent/` folder), if `name` is one.
+pub fn checkpoint_dir(name: &str) -> Option<PathBuf> {
+    let p = Path::new(name);
+    [p.join("agent"), p.to_path_buf()].into_iter().find(|d| d.join("ppo.json").is_file())
+}

@@ -1,0 +1,136 @@
+//! PPO learns, and resumes bit-identically: on the line world (fast) it rises well above the
+//! random agent within a small budget; a run cut at a checkpoint and resumed repeats the
+//! uninterrupted run's records exactly.
+
+mod common;
+
+use common::{config, line, trainer};
+use spp_baselines::{PpoAgent, PpoConfig, RandomAgent};
+use spp_benchmark::results::MemoryOutput;
+use spp_benchmark::Agent;
+
+fn small() -> PpoConfig {
+    PpoConfig {
+        rollout: 64,
+        epochs: 4,
+        minibatches: 2,
+        hidden: 32,
+        lr: 1e-3,
+        lr_end: 5e-4,
+        lr_decay_steps: 24_000,
+        ..PpoConfig::spp()
+    }
+}
+
+fn final_success(agent: &mut dyn Agent, steps: u64) -> f64 {
+    let f = line();
+    let mut t = trainer(f.as_ref(), config(4, steps, steps, &["train"]), 1, "episodic");
+    let mut out = MemoryOutput::default();
+    t.run(agent, &mut out, &mut ()).unwrap();
+    out.evals.last().unwrap().success_rate
+}
+
+#[test]
+fn ppo_learns_the_line_world_well_above_random() {
+    let f = line();
+    let spec = common::spec_of(f.as_ref());
+    let random = final_success(&mut RandomAgent::new(spec.action_space.clone()), 4_000);
+    let mut ppo = PpoAgent::new(&spec, small()).unwrap();
+    let learned = final_success(&mut ppo, 24_000);
+    assert!(ppo.updates() > 50, "{} updates", ppo.updates());
+    eprintln!("line world: ppo {learned} after 24k steps, random {random}");
+    assert!(learned >= 0.8 && learned > random + 0.4, "ppo {learned} vs random {random}");
+}
+
+#[test]
+fn an_interrupted_ppo_run_resumes_bit_identically() {
+    let f = line();
+    let spec = common::spec_of(f.as_ref());
+    let cfg = || PpoConfig { rollout: 32, epochs: 2, minibatches: 2, hidden: 16, ..small() };
+    let full_dir = tempfile::tempdir().unwrap();
+    let mut t = trainer(f.as_ref(), config(4, 3000, 1000, &["train"]), 1, "ours-std");
+    let mut out = spp_benchmark::results::RunDir::create(full_dir.path()).unwrap();
+    t.run(&mut PpoAgent::new(&spec, cfg()).unwrap(), &mut out, &mut ()).unwrap();
+
+    let cut_dir = tempfile::tempdir().unwrap();
+    let mut c = config(4, 3000, 1000, &["train"]);
+    c.interrupt_at_step = Some(2100);
+    let mut t = trainer(f.as_ref(), c, 1, "ours-std");
+    let mut out = spp_benchmark::results::RunDir::create(cut_dir.path()).unwrap();
+    assert!(t.run(&mut PpoAgent::new(&spec, cfg()).unwrap(), &mut out, &mut ()).is_err());
+    let (_, ckpt) =
+        spp_benchmark::harness::checkpoint::latest_checkpoint(cut_dir.path()).unwrap().unwrap();
+    let mut agent = PpoAgent::new(&spec, cfg()).unwrap();
+    let mut t = trainer(f.as_ref(), config(4, 3000, 1000, &["train"]), 1, "ours-std");
+    let (a, b) = t.restore(&ckpt, &mut agent).unwrap();
+    let mut out = spp_benchmark::results::RunDir::resume(cut_dir.path(), a, b).unwrap();
+    t.run(&mut agent, &mut out, &mut ()).unwrap();
+    for file in ["train.jsonl", "eval.jsonl"] {
+        let full = std::fs::read(full_dir.path().join(file)).unwrap();
+        assert!(!full.is_empty());
+        assert_eq!(full, std::fs::read(cut_dir.path().join(file)).unwrap(), "{file}");
+    }
+    let weights =
+        |d: &std::path::Path| std::fs::read(d.join("ckpt-3000/agent/weights.safetensors")).unwrap();
+    assert_eq!(weights(full_dir.path()), weights(cut_dir.path()), "same final weights");
+}
+
+#[test]
+fn corrupt_or_mismatched_checkpoints_are_clear_errors() {
+    let f = line();
+    let spec = common::spec_of(f.as_ref());
+    let dir = tempfile::tempdir().unwrap();
+    let agent = PpoAgent::new(&spec, small()).unwrap();
+    agent.save(dir.path()).unwrap();
+    let mut other = PpoAgent::new(&spec, PpoConfig { hidden: 48, ..small() }).unwrap();
+    let e = other.load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("hidden = 32") && e.contains("48"), "{e}");
+    let w = dir.path().join("weights.safetensors");
+    let bytes = std::fs::read(&w).unwrap();
+    std::fs::write(&w, &bytes[..bytes.len() / 2]).unwrap();
+    let mut same = PpoAgent::new(&spec, small()).unwrap();
+    let e = same.load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains(&dir.path().display().to_string()), "{e}");
+    std::fs::write(dir.path().join("ppo.json"), "{").unwrap();
+    let e = same.load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("ppo.json"), "{e}");
+}
+
+#[test]
+fn ppo_runs_from_the_cli_with_settings_and_its_checkpoints_evaluate() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().to_str().unwrap();
+    let common = ["run", "--split", "train", "--task", "line", "--agent", "ppo"];
+    let o = common::bench(
+        &[
+            &common[..],
+            &["--agent-option", "rollout=32", "--agent-option", "hidden=16", "--train-steps"],
+            &["2000", "--eval-every", "1000", "--episodes", "4", "--out", out, "--run-id", "p"],
+            &["--quiet"],
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("p/run.json")).unwrap())
+            .unwrap();
+    assert_eq!(run["agent"]["params"]["rollout"], 32);
+    let ckpt = tmp.path().join("p/ckpt-2000");
+    let e = common::bench(&[
+        "run",
+        "--split",
+        "far",
+        "--agent",
+        ckpt.to_str().unwrap(),
+        "--episodes",
+        "4",
+        "--out",
+        out,
+        "--quiet",
+    ]);
+    assert!(e.status.success(), "{}", common::stderr(&e));
+    assert!(common::stdout(&e).contains("evaluation only"), "{}", common::stdout(&e));
+    let bad = common::bench(&[&common[..], &["--agent-option", "rollut=3", "--out", out]].concat());
+    let msg = common::stderr(&bad);
+    assert!(msg.contains("unknown PPO setting `rollut`") && msg.contains("rollout"), "{msg}");
+}
