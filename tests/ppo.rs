@@ -134,3 +134,30 @@ fn ppo_runs_from_the_cli_with_settings_and_its_checkpoints_evaluate() {
     let msg = common::stderr(&bad);
     assert!(msg.contains("unknown PPO setting `rollut`") && msg.contains("rollout"), "{msg}");
 }
+
+#[test]
+fn two_policy_trains_a_separate_network_on_backward_goals() {
+    let f = line();
+    let spec = common::spec_of(f.as_ref());
+    let cfg = PpoConfig { two_policy: true, rollout: 32, ..small() };
+    let mut agent = PpoAgent::new(&spec, cfg.clone()).unwrap();
+    let mut t = trainer(f.as_ref(), config(4, 4000, 4000, &[]), 1, "fb-rl-gt-2000");
+    t.run(&mut agent, &mut MemoryOutput::default(), &mut ()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    agent.save(dir.path()).unwrap();
+    let fresh_dir = tempfile::tempdir().unwrap();
+    PpoAgent::new(&spec, cfg).unwrap().save(fresh_dir.path()).unwrap();
+    let tensors = |d: &std::path::Path| {
+        candle_core::safetensors::load(d.join("weights.safetensors"), &candle_core::Device::Cpu)
+            .unwrap()
+    };
+    let (trained, fresh) = (tensors(dir.path()), tensors(fresh_dir.path()));
+    for name in ["actor.2.weight", "pi1.actor.2.weight"] {
+        let a = trained[name].flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        let b = fresh[name].flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        assert_ne!(a, b, "{name} was trained");
+    }
+    let mut single = PpoAgent::new(&spec, small()).unwrap();
+    let e = single.load(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("two_policy = true"), "{e}");
+}

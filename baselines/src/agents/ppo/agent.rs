@@ -27,6 +27,7 @@ struct Pending {
     actions: Vec<u32>,
     logp: Vec<f32>,
     values: Vec<f32>,
+    policy: Vec<u8>,
 }
 
 /// Everything besides the tensors, saved as JSON.
@@ -50,8 +51,14 @@ pub struct PpoAgent {
     frozen: bool,
     inputs: usize,
     params: Params,
-    net: Net,
+    /// One network, or one per goal kind (`two_policy`).
+    nets: Vec<Net>,
     adam: Adam,
+}
+
+/// Which network acts on `obs`: the second (backward goals) under `two_policy`.
+fn policy_of(obs: &spp_benchmark::Observation, policies: usize) -> usize {
+    usize::from(policies > 1 && obs.goal_kind == Some(spp_benchmark::GoalKind::Backward))
 }
 
 fn err(e: PpoError) -> AgentError {
@@ -77,7 +84,11 @@ impl PpoAgent {
         let inputs = feature_len(&spec.observation_space);
         let mut init = StreamRng::seed_from_u64(config.seed);
         let mut params = Params::default();
-        let net = Net::new(&mut params, inputs, config.hidden, nvec, &mut init)?;
+        let mut nets =
+            vec![Net::new(&mut params, "", inputs, config.hidden, nvec.clone(), &mut init)?];
+        if config.two_policy {
+            nets.push(Net::new(&mut params, "pi1.", inputs, config.hidden, nvec, &mut init)?);
+        }
         let adam = Adam::new(&params)?;
         let state = State {
             norm: RunningNorm::new(inputs),
@@ -90,7 +101,7 @@ impl PpoAgent {
             last: UpdateStats::default(),
             config,
         };
-        Ok(Self { state, frozen: false, inputs, params, net, adam })
+        Ok(Self { state, frozen: false, inputs, params, nets, adam })
     }
 
     /// The agent saved in the checkpoint folder `dir` (its `ppo.json` and tensors), for
@@ -135,7 +146,7 @@ impl PpoAgent {
             .zip(rngs.iter_mut())
             .map(|(row, rng)| {
                 let mut offset = 0;
-                self.net
+                self.nets[0]
                     .nvec
                     .iter()
                     .map(|&n| {
@@ -148,13 +159,23 @@ impl PpoAgent {
             .collect()
     }
 
-    fn update_now(&mut self, bootstrap_feats: &[f32]) -> Result<(), PpoError> {
+    /// Values of feature rows, each from the network `which[i]`.
+    fn values(&self, feats: &[f32], which: &[usize]) -> Result<Vec<f32>, PpoError> {
+        let x = self.tensor(feats)?;
+        let mut per: Vec<Vec<f32>> = Vec::with_capacity(self.nets.len());
+        for n in &self.nets {
+            per.push(n.value(&x)?.to_vec1::<f32>()?);
+        }
+        Ok(which.iter().enumerate().map(|(i, &k)| per[k][i]).collect())
+    }
+
+    fn update_now(&mut self, bootstrap_feats: &[f32], which: &[usize]) -> Result<(), PpoError> {
         let envs = bootstrap_feats.len() / self.inputs;
-        let bootstrap = self.net.value(&self.tensor(bootstrap_feats)?)?.to_vec1::<f32>()?;
+        let bootstrap = self.values(bootstrap_feats, which)?;
         let lr = self.state.config.lr_at(self.state.env_steps);
         let mut learner = Learner {
             config: &self.state.config,
-            net: &self.net,
+            nets: &self.nets,
             params: &self.params,
             adam: &mut self.adam,
             rng: &mut self.state.rng,
@@ -167,27 +188,44 @@ impl PpoAgent {
 
     fn act_inner(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, PpoError> {
         let mut feats = self.features(&input);
+        let which: Vec<usize> =
+            input.observations.iter().map(|o| policy_of(o, self.nets.len())).collect();
         let train = matches!(input.mode, ActMode::Train);
         if train {
             self.state.norm.update(&feats);
         }
         self.state.norm.apply(&mut feats);
         if train && self.state.rollout.steps >= self.state.config.rollout {
-            self.update_now(&feats)?;
+            self.update_now(&feats, &which)?;
         }
-        let (logits, values) = self.net.forward(&self.tensor(&feats)?)?;
+        let x = self.tensor(&feats)?;
+        let outs: Vec<(Tensor, Tensor)> =
+            self.nets.iter().map(|n| n.forward(&x)).collect::<Result<_, _>>()?;
+        let per_rows: Vec<Vec<Vec<f32>>> =
+            outs.iter().map(|(l, _)| l.to_vec2::<f32>()).collect::<Result<_, _>>()?;
+        let rows: Vec<Vec<f32>> =
+            which.iter().enumerate().map(|(i, &k)| per_rows[k][i].clone()).collect();
         let greedy = matches!(input.mode, ActMode::Eval { greedy: true });
-        let rows = logits.to_vec2::<f32>()?;
         let chosen = self.choose(&rows, input.rngs, greedy);
         if train {
             let flat: Vec<u32> = chosen.iter().flatten().copied().collect();
-            let a = Tensor::from_slice(&flat, (chosen.len(), self.net.nvec.len()), &Device::Cpu)?;
-            let (logp, _) = self.net.log_prob_entropy(&logits, &a)?;
+            let dims = self.nets[0].nvec.len();
+            let a = Tensor::from_slice(&flat, (chosen.len(), dims), &Device::Cpu)?;
+            let mut logps = Vec::new();
+            let mut vals = Vec::new();
+            for (net, (logits, values)) in self.nets.iter().zip(&outs) {
+                logps.push(net.log_prob_entropy(logits, &a)?.0.to_vec1::<f32>()?);
+                vals.push(values.to_vec1::<f32>()?);
+            }
+            let pick = |v: &[Vec<f32>]| -> Vec<f32> {
+                which.iter().enumerate().map(|(i, &k)| v[k][i]).collect()
+            };
             self.state.pending = Some(Pending {
                 feats,
                 actions: flat,
-                logp: logp.to_vec1()?,
-                values: values.to_vec1()?,
+                logp: pick(&logps),
+                values: pick(&vals),
+                policy: which.iter().map(|&k| k as u8).collect(),
             });
         }
         Ok(chosen
@@ -210,18 +248,20 @@ impl PpoAgent {
         // Bootstrap values of truncated phases, from the observation before the switch.
         let mut final_feats = Vec::new();
         let mut which = Vec::new();
+        let mut nets_of = Vec::new();
         for (i, t) in transitions.iter().enumerate() {
             if t.truncated && !t.terminated {
                 if let Some(o) = &t.final_observation {
                     push_features(o, &mut final_feats);
                     which.push(i);
+                    nets_of.push(policy_of(o, self.nets.len()));
                 }
             }
         }
         let mut trunc = vec![0f32; transitions.len()];
         if !which.is_empty() {
             self.state.norm.apply(&mut final_feats);
-            let v = self.net.value(&self.tensor(&final_feats)?)?.to_vec1::<f32>()?;
+            let v = self.values(&final_feats, &nets_of)?;
             for (k, &i) in which.iter().enumerate() {
                 trunc[i] = v[k];
             }
@@ -231,6 +271,7 @@ impl PpoAgent {
         r.actions.extend_from_slice(&p.actions);
         r.logp.extend_from_slice(&p.logp);
         r.values.extend_from_slice(&p.values);
+        r.policy.extend_from_slice(&p.policy);
         for (i, t) in transitions.iter().enumerate() {
             r.rewards.push(t.reward);
             r.ends.push(if t.terminated {
@@ -303,10 +344,11 @@ impl Agent for PpoAgent {
         let text = std::fs::read(dir.join("ppo.json")).map_err(|e| ck(e.to_string()))?;
         let state: State =
             serde_json::from_slice(&text).map_err(|e| ck(format!("ppo.json: {e}")))?;
-        if state.config.hidden != self.state.config.hidden {
+        let (a, b) = (&state.config, &self.state.config);
+        if a.hidden != b.hidden || a.two_policy != b.two_policy {
             return Err(ck(format!(
-                "saved with hidden = {}, this agent has {}",
-                state.config.hidden, self.state.config.hidden
+                "saved with hidden = {}, two_policy = {}; this agent has {}, {}",
+                a.hidden, a.two_policy, b.hidden, b.two_policy
             )));
         }
         self.params.load(&dir.join("weights.safetensors")).map_err(|e| ck(e.to_string()))?;

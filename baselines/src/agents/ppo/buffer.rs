@@ -28,6 +28,9 @@ pub struct Rollout {
     pub ends: Vec<u8>,
     /// Bootstrap value of a truncated step (0 otherwise).
     pub trunc_values: Vec<f32>,
+    /// Which policy acted (0 unless `two_policy`).
+    #[serde(default)]
+    pub policy: Vec<u8>,
     /// Locksteps stored.
     pub steps: usize,
 }
@@ -42,6 +45,7 @@ impl Rollout {
         self.rewards.clear();
         self.ends.clear();
         self.trunc_values.clear();
+        self.policy.clear();
         self.steps = 0;
     }
 }

@@ -35,6 +35,9 @@ pub struct PpoConfig {
     pub hidden: usize,
     /// Seed of the weight initialisation and minibatch shuffling.
     pub seed: u64,
+    /// One actor-critic per goal kind, as the paper trains FB-RL: backward goals get their own
+    /// network (`pi1.`), task and random goals share the first.
+    pub two_policy: bool,
 }
 
 impl Default for PpoConfig {
@@ -61,6 +64,7 @@ impl PpoConfig {
             minibatches: 4,
             hidden: 128,
             seed: 0,
+            two_policy: false,
         }
     }
 

@@ -33,9 +33,11 @@ fn mlp(x: &Tensor, layers: &[Layer]) -> Result<Tensor, PpoError> {
 }
 
 impl Net {
-    /// A network for `inputs` features and action dimensions `nvec`, registered in `params`.
+    /// A network for `inputs` features and action dimensions `nvec`, registered in `params`
+    /// with names starting with `prefix`.
     pub fn new(
         params: &mut Params,
+        prefix: &str,
         inputs: usize,
         hidden: usize,
         nvec: Vec<usize>,
@@ -43,14 +45,14 @@ impl Net {
     ) -> Result<Self, PpoError> {
         let outputs: usize = nvec.iter().sum();
         let actor = vec![
-            params.linear("actor.0", inputs, hidden, 1.0, rng)?,
-            params.linear("actor.1", hidden, hidden, 1.0, rng)?,
-            params.linear("actor.2", hidden, outputs, 0.01, rng)?,
+            params.linear(&format!("{prefix}actor.0"), inputs, hidden, 1.0, rng)?,
+            params.linear(&format!("{prefix}actor.1"), hidden, hidden, 1.0, rng)?,
+            params.linear(&format!("{prefix}actor.2"), hidden, outputs, 0.01, rng)?,
         ];
         let critic = vec![
-            params.linear("critic.0", inputs, hidden, 1.0, rng)?,
-            params.linear("critic.1", hidden, hidden, 1.0, rng)?,
-            params.linear("critic.2", hidden, 1, 1.0, rng)?,
+            params.linear(&format!("{prefix}critic.0"), inputs, hidden, 1.0, rng)?,
+            params.linear(&format!("{prefix}critic.1"), hidden, hidden, 1.0, rng)?,
+            params.linear(&format!("{prefix}critic.2"), hidden, 1, 1.0, rng)?,
         ];
         Ok(Self { actor, critic, nvec })
     }
@@ -93,5 +95,34 @@ impl Net {
             offset += n;
         }
         Ok((logp.expect("at least one dimension"), ent.expect("at least one dimension")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use candle_core::{Device, Tensor};
+    use rand::SeedableRng;
+
+    use super::*;
+
+    #[test]
+    fn multi_categorical_heads_sum_log_probs_and_entropies() {
+        let mut params = Params::default();
+        let mut rng = StreamRng::seed_from_u64(0);
+        let net = Net::new(&mut params, "", 4, 8, vec![2, 3], &mut rng).unwrap();
+        let logits =
+            Tensor::new(&[[0f32, 0.0, 0.0, 0.0, 0.0], [10.0, 0.0, 0.0, 0.0, 0.0]], &Device::Cpu)
+                .unwrap();
+        let actions = Tensor::new(&[[1u32, 2], [0, 1]], &Device::Cpu).unwrap();
+        let (logp, ent) = net.log_prob_entropy(&logits, &actions).unwrap();
+        let (logp, ent) = (logp.to_vec1::<f32>().unwrap(), ent.to_vec1::<f32>().unwrap());
+        let uniform = (0.5f32).ln() + (1.0f32 / 3.0).ln();
+        assert!((logp[0] - uniform).abs() < 1e-5, "{logp:?}");
+        assert!((ent[0] + uniform).abs() < 1e-5, "{ent:?}");
+        assert!(logp[1] > -0.001 + (1.0f32 / 3.0).ln() && ent[1] < ent[0]);
+        let (l, v) = net
+            .forward(&Tensor::zeros((3, 4), candle_core::DType::F32, &Device::Cpu).unwrap())
+            .unwrap();
+        assert_eq!((l.dims(), v.dims()), (&[3, 5][..], &[3][..]));
     }
 }

@@ -28,8 +28,8 @@ pub struct UpdateStats {
 pub struct Learner<'a> {
     /// Settings.
     pub config: &'a PpoConfig,
-    /// Network.
-    pub net: &'a Net,
+    /// The networks (one, or one per goal kind).
+    pub nets: &'a [Net],
     /// Its parameters.
     pub params: &'a Params,
     /// The optimiser.
@@ -51,7 +51,7 @@ impl Learner<'_> {
         let c = self.config;
         let (adv, returns) = gae(rollout, envs, bootstrap, c.gamma, c.gae_lambda);
         let n = adv.len();
-        let dims = self.net.nvec.len();
+        let dims = self.nets[0].nvec.len();
         let dev = Device::Cpu;
         let feats = Tensor::from_slice(&rollout.feats, (n, inputs), &dev)?;
         let actions = Tensor::from_slice(&rollout.actions, (n, dims), &dev)?;
@@ -59,45 +59,52 @@ impl Learner<'_> {
         let old_values = Tensor::from_slice(&rollout.values, n, &dev)?;
         let adv = Tensor::from_vec(adv, n, &dev)?;
         let returns = Tensor::from_vec(returns, n, &dev)?;
-        let mb = (n / c.minibatches).max(1);
-        let mut order: Vec<u32> = (0..n as u32).collect();
         let mut stats = UpdateStats::default();
-        for _ in 0..c.epochs {
-            order.shuffle(self.rng);
-            for chunk in order.chunks(mb) {
-                let idx = Tensor::from_slice(chunk, chunk.len(), &dev)?;
-                let pick = |t: &Tensor| t.index_select(&idx, 0);
-                let (logits, value) = self.net.forward(&pick(&feats)?)?;
-                let (logp, entropy) = self.net.log_prob_entropy(&logits, &pick(&actions)?)?;
-                let a = pick(&adv)?;
-                let a = if chunk.len() > 1 {
-                    let mean = a.mean_all()?;
-                    let centred = a.broadcast_sub(&mean)?;
-                    let std = centred.sqr()?.mean_all()?.sqrt()?;
-                    centred.broadcast_div(&(std + 1e-8)?)?
-                } else {
-                    a
-                };
-                let ratio = (logp - pick(&old_logp)?)?.exp()?;
-                let clipped = ratio.clamp(1.0 - c.clip, 1.0 + c.clip)?;
-                let surrogate = (&ratio * &a)?.minimum(&(clipped * &a)?)?;
-                let policy_loss = surrogate.mean_all()?.neg()?;
-                let (old_v, ret) = (pick(&old_values)?, pick(&returns)?);
-                let v_clipped = (&old_v + (&value - &old_v)?.clamp(-c.clip, c.clip)?)?;
-                let l1 = (&value - &ret)?.sqr()?;
-                let l2 = (v_clipped - &ret)?.sqr()?;
-                let value_loss = (l1.maximum(&l2)?.mean_all()? * 0.5)?;
-                let entropy = entropy.mean_all()?;
-                let loss = ((&policy_loss + (&value_loss * f64::from(c.value_coef))?)?
-                    - (&entropy * f64::from(c.entropy_coef))?)?;
-                let grads = loss.backward()?;
-                let grad_norm = self.adam.step(self.params, &grads, lr, c.max_grad_norm)?;
-                stats = UpdateStats {
-                    policy_loss: policy_loss.to_scalar()?,
-                    value_loss: value_loss.to_scalar()?,
-                    entropy: entropy.to_scalar()?,
-                    grad_norm,
-                };
+        for (k, net) in self.nets.iter().enumerate() {
+            let mut order: Vec<u32> = (0..n as u32)
+                .filter(|&i| usize::from(rollout.policy.get(i as usize).copied().unwrap_or(0)) == k)
+                .collect();
+            if order.is_empty() {
+                continue;
+            }
+            let mb = (order.len() / c.minibatches).max(1);
+            for _ in 0..c.epochs {
+                order.shuffle(self.rng);
+                for chunk in order.chunks(mb) {
+                    let idx = Tensor::from_slice(chunk, chunk.len(), &dev)?;
+                    let pick = |t: &Tensor| t.index_select(&idx, 0);
+                    let (logits, value) = net.forward(&pick(&feats)?)?;
+                    let (logp, entropy) = net.log_prob_entropy(&logits, &pick(&actions)?)?;
+                    let a = pick(&adv)?;
+                    let a = if chunk.len() > 1 {
+                        let mean = a.mean_all()?;
+                        let centred = a.broadcast_sub(&mean)?;
+                        let std = centred.sqr()?.mean_all()?.sqrt()?;
+                        centred.broadcast_div(&(std + 1e-8)?)?
+                    } else {
+                        a
+                    };
+                    let ratio = (logp - pick(&old_logp)?)?.exp()?;
+                    let clipped = ratio.clamp(1.0 - c.clip, 1.0 + c.clip)?;
+                    let surrogate = (&ratio * &a)?.minimum(&(clipped * &a)?)?;
+                    let policy_loss = surrogate.mean_all()?.neg()?;
+                    let (old_v, ret) = (pick(&old_values)?, pick(&returns)?);
+                    let v_clipped = (&old_v + (&value - &old_v)?.clamp(-c.clip, c.clip)?)?;
+                    let l1 = (&value - &ret)?.sqr()?;
+                    let l2 = (v_clipped - &ret)?.sqr()?;
+                    let value_loss = (l1.maximum(&l2)?.mean_all()? * 0.5)?;
+                    let entropy = entropy.mean_all()?;
+                    let loss = ((&policy_loss + (&value_loss * f64::from(c.value_coef))?)?
+                        - (&entropy * f64::from(c.entropy_coef))?)?;
+                    let grads = loss.backward()?;
+                    let grad_norm = self.adam.step(self.params, &grads, lr, c.max_grad_norm)?;
+                    stats = UpdateStats {
+                        policy_loss: policy_loss.to_scalar()?,
+                        value_loss: value_loss.to_scalar()?,
+                        entropy: entropy.to_scalar()?,
+                        grad_norm,
+                    };
+                }
             }
         }
         Ok(stats)
