@@ -4,7 +4,7 @@ mod common;
 
 use std::fs;
 
-use common::{bench, read_all, stderr, stdout, walk};
+use common::{assert_each_fails, bench, read_all, stderr, stdout, walk};
 
 #[test]
 fn list_prints_tasks_splits_regimes_and_agents() {
@@ -49,12 +49,7 @@ fn unknown_names_fail_with_did_you_mean_and_the_accepted_names() {
             "unknown regime `episodc` (did you mean `episodic`?)",
         ),
     ];
-    for (args, expected) in cases {
-        let o = bench(args);
-        assert!(!o.status.success());
-        assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
-    }
-    assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 0, "a failed run left files behind");
+    assert_each_fails(&cases, tmp.path());
 }
 
 #[test]

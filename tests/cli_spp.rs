@@ -5,7 +5,7 @@ mod common;
 
 use std::fs;
 
-use common::{bench, stderr, stdout};
+use common::{assert_each_fails, bench, stderr, stdout};
 
 #[test]
 fn the_main_command_evaluates_obj_ood_with_the_oracle() {
@@ -101,10 +101,5 @@ fn spp_bad_input_names_the_bad_value() {
             "did you mean `budget`?",
         ),
     ];
-    for (args, expected) in cases {
-        let o = bench(args);
-        assert!(!o.status.success());
-        assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
-    }
-    assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 0, "a failed run left files behind");
+    assert_each_fails(&cases, tmp.path());
 }

@@ -199,3 +199,14 @@ pub fn spec_of(factory: &dyn TaskFactory) -> spp_benchmark::TaskSpec {
         .unwrap();
     task.spec().clone()
 }
+
+/// Runs each `spp-bench` command line, which must fail with a message containing its text and
+/// leave nothing in `out`.
+pub fn assert_each_fails(cases: &[(&[&str], &str)], out: &Path) {
+    for (args, expected) in cases {
+        let o = bench(args);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
+    }
+    assert_eq!(std::fs::read_dir(out).unwrap().count(), 0, "a failed run left files behind");
+}
