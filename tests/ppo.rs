@@ -161,3 +161,52 @@ fn two_policy_trains_a_separate_network_on_backward_goals() {
     let e = single.load(dir.path()).unwrap_err().to_string();
     assert!(e.contains("two_policy = true"), "{e}");
 }
+
+#[test]
+fn the_cnn_reads_camera_views_and_its_runs_resume_bit_identically() {
+    let f = line();
+    let options = spp_benchmark::TaskOptions::new();
+    let task = f
+        .make(&spp_benchmark::TaskRequest {
+            split: f.train_split(),
+            mode: spp_benchmark::TaskMode::Train,
+            obs_mode: spp_benchmark::ObsMode::Rgb,
+            options: &options,
+        })
+        .unwrap();
+    let spec = task.spec().clone();
+    let cfg = || PpoConfig { rollout: 16, epochs: 2, image_size: 32, ..small() };
+    let rgb = |steps: u64, cut: Option<u64>| {
+        let mut c = config(2, steps, 200, &["train"]);
+        c.obs_mode = spp_benchmark::ObsMode::Rgb;
+        c.interrupt_at_step = cut;
+        c
+    };
+    let full_dir = tempfile::tempdir().unwrap();
+    let mut t = trainer(f.as_ref(), rgb(400, None), 1, "episodic");
+    let mut out = spp_benchmark::results::RunDir::create(full_dir.path()).unwrap();
+    let mut agent = PpoAgent::new(&spec, cfg()).unwrap();
+    t.run(&mut agent, &mut out, &mut ()).unwrap();
+    assert!(agent.updates() >= 10);
+
+    let cut_dir = tempfile::tempdir().unwrap();
+    let mut t = trainer(f.as_ref(), rgb(400, Some(250)), 1, "episodic");
+    let mut out = spp_benchmark::results::RunDir::create(cut_dir.path()).unwrap();
+    assert!(t.run(&mut PpoAgent::new(&spec, cfg()).unwrap(), &mut out, &mut ()).is_err());
+    let (_, ckpt) =
+        spp_benchmark::harness::checkpoint::latest_checkpoint(cut_dir.path()).unwrap().unwrap();
+    let mut resumed = PpoAgent::new(&spec, cfg()).unwrap();
+    let mut t = trainer(f.as_ref(), rgb(400, None), 1, "episodic");
+    let (a, b) = t.restore(&ckpt, &mut resumed).unwrap();
+    let mut out = spp_benchmark::results::RunDir::resume(cut_dir.path(), a, b).unwrap();
+    t.run(&mut resumed, &mut out, &mut ()).unwrap();
+    let weights =
+        |d: &std::path::Path| std::fs::read(d.join("ckpt-400/agent/weights.safetensors")).unwrap();
+    assert_eq!(weights(full_dir.path()), weights(cut_dir.path()));
+    let w = candle_core::safetensors::load(
+        full_dir.path().join("ckpt-400/agent/weights.safetensors"),
+        &candle_core::Device::Cpu,
+    )
+    .unwrap();
+    assert!(w.contains_key("cnn.0.weight") && w.contains_key("cnn.proj.weight"));
+}

@@ -15,6 +15,7 @@ use spp_benchmark::{
 use super::buffer::{Rollout, CONTINUES, TERMINATED, TRUNCATED};
 use super::config::PpoConfig;
 use super::features::{feature_len, push_features, RunningNorm};
+use super::images::{push_views, to_tensor};
 use super::net::Net;
 use super::params::{Adam, Params};
 use super::update::{Learner, UpdateStats};
@@ -28,6 +29,8 @@ struct Pending {
     logp: Vec<f32>,
     values: Vec<f32>,
     policy: Vec<u8>,
+    #[serde(skip)]
+    images: Vec<u8>,
 }
 
 /// Everything besides the tensors, saved as JSON.
@@ -47,6 +50,8 @@ struct State {
 /// PPO with an MLP actor-critic over the vector observations.
 pub struct PpoAgent {
     state: State,
+    /// Camera names the CNN reads (empty in state mode).
+    views: Vec<String>,
     /// Loaded from a checkpoint for evaluation: `run` does not train it by default.
     frozen: bool,
     inputs: usize,
@@ -84,10 +89,13 @@ impl PpoAgent {
         let inputs = feature_len(&spec.observation_space);
         let mut init = StreamRng::seed_from_u64(config.seed);
         let mut params = Params::default();
-        let mut nets =
-            vec![Net::new(&mut params, "", inputs, config.hidden, nvec.clone(), &mut init)?];
+        let views: Vec<String> =
+            spec.observation_space.cameras.iter().map(|c| c.name.clone()).collect();
+        let images = (!views.is_empty()).then_some((views.len(), config.image_size));
+        let h = config.hidden;
+        let mut nets = vec![Net::new(&mut params, "", inputs, h, nvec.clone(), images, &mut init)?];
         if config.two_policy {
-            nets.push(Net::new(&mut params, "pi1.", inputs, config.hidden, nvec, &mut init)?);
+            nets.push(Net::new(&mut params, "pi1.", inputs, h, nvec, images, &mut init)?);
         }
         let adam = Adam::new(&params)?;
         let state = State {
@@ -101,7 +109,7 @@ impl PpoAgent {
             last: UpdateStats::default(),
             config,
         };
-        Ok(Self { state, frozen: false, inputs, params, nets, adam })
+        Ok(Self { state, views, frozen: false, inputs, params, nets, adam })
     }
 
     /// The agent saved in the checkpoint folder `dir` (its `ppo.json` and tensors), for
@@ -135,6 +143,24 @@ impl PpoAgent {
         f
     }
 
+    /// The resized camera views of observations (empty in state mode).
+    fn images_of<'o>(&self, obs: impl Iterator<Item = &'o spp_benchmark::Observation>) -> Vec<u8> {
+        let mut out = Vec::new();
+        if !self.views.is_empty() {
+            for o in obs {
+                push_views(o, &self.views, self.state.config.image_size, &mut out);
+            }
+        }
+        out
+    }
+
+    fn image_tensor(&self, bytes: &[u8]) -> Result<Option<Tensor>, PpoError> {
+        if self.views.is_empty() {
+            return Ok(None);
+        }
+        Ok(Some(to_tensor(bytes, self.state.config.image_size)?))
+    }
+
     fn tensor(&self, feats: &[f32]) -> Result<Tensor, PpoError> {
         Ok(Tensor::from_slice(feats, (feats.len() / self.inputs, self.inputs), &Device::Cpu)?)
     }
@@ -160,18 +186,24 @@ impl PpoAgent {
     }
 
     /// Values of feature rows, each from the network `which[i]`.
-    fn values(&self, feats: &[f32], which: &[usize]) -> Result<Vec<f32>, PpoError> {
+    fn values(&self, feats: &[f32], images: &[u8], which: &[usize]) -> Result<Vec<f32>, PpoError> {
         let x = self.tensor(feats)?;
+        let img = self.image_tensor(images)?;
         let mut per: Vec<Vec<f32>> = Vec::with_capacity(self.nets.len());
         for n in &self.nets {
-            per.push(n.value(&x)?.to_vec1::<f32>()?);
+            per.push(n.value(&x, img.as_ref())?.to_vec1::<f32>()?);
         }
         Ok(which.iter().enumerate().map(|(i, &k)| per[k][i]).collect())
     }
 
-    fn update_now(&mut self, bootstrap_feats: &[f32], which: &[usize]) -> Result<(), PpoError> {
+    fn update_now(
+        &mut self,
+        bootstrap_feats: &[f32],
+        images: &[u8],
+        which: &[usize],
+    ) -> Result<(), PpoError> {
         let envs = bootstrap_feats.len() / self.inputs;
-        let bootstrap = self.values(bootstrap_feats, which)?;
+        let bootstrap = self.values(bootstrap_feats, images, which)?;
         let lr = self.state.config.lr_at(self.state.env_steps);
         let mut learner = Learner {
             config: &self.state.config,
@@ -188,6 +220,7 @@ impl PpoAgent {
 
     fn act_inner(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, PpoError> {
         let mut feats = self.features(&input);
+        let images = self.images_of(input.observations.iter());
         let which: Vec<usize> =
             input.observations.iter().map(|o| policy_of(o, self.nets.len())).collect();
         let train = matches!(input.mode, ActMode::Train);
@@ -196,11 +229,12 @@ impl PpoAgent {
         }
         self.state.norm.apply(&mut feats);
         if train && self.state.rollout.steps >= self.state.config.rollout {
-            self.update_now(&feats, &which)?;
+            self.update_now(&feats, &images, &which)?;
         }
         let x = self.tensor(&feats)?;
+        let img = self.image_tensor(&images)?;
         let outs: Vec<(Tensor, Tensor)> =
-            self.nets.iter().map(|n| n.forward(&x)).collect::<Result<_, _>>()?;
+            self.nets.iter().map(|n| n.forward(&x, img.as_ref())).collect::<Result<_, _>>()?;
         let per_rows: Vec<Vec<Vec<f32>>> =
             outs.iter().map(|(l, _)| l.to_vec2::<f32>()).collect::<Result<_, _>>()?;
         let rows: Vec<Vec<f32>> =
@@ -226,6 +260,7 @@ impl PpoAgent {
                 logp: pick(&logps),
                 values: pick(&vals),
                 policy: which.iter().map(|&k| k as u8).collect(),
+                images,
             });
         }
         Ok(chosen
@@ -261,7 +296,9 @@ impl PpoAgent {
         let mut trunc = vec![0f32; transitions.len()];
         if !which.is_empty() {
             self.state.norm.apply(&mut final_feats);
-            let v = self.values(&final_feats, &nets_of)?;
+            let finals = which.iter().filter_map(|&i| transitions[i].final_observation.as_ref());
+            let final_images = self.images_of(finals);
+            let v = self.values(&final_feats, &final_images, &nets_of)?;
             for (k, &i) in which.iter().enumerate() {
                 trunc[i] = v[k];
             }
@@ -272,6 +309,7 @@ impl PpoAgent {
         r.logp.extend_from_slice(&p.logp);
         r.values.extend_from_slice(&p.values);
         r.policy.extend_from_slice(&p.policy);
+        r.images.extend_from_slice(&p.images);
         for (i, t) in transitions.iter().enumerate() {
             r.rewards.push(t.reward);
             r.ends.push(if t.terminated {
@@ -336,7 +374,18 @@ impl Agent for PpoAgent {
         let mut state = self.state.clone();
         state.adam_t = self.adam.t;
         let json = serde_json::to_vec(&state).map_err(|e| ck(e.to_string()))?;
-        std::fs::write(dir.join("ppo.json"), json).map_err(|e| ck(e.to_string()))
+        std::fs::write(dir.join("ppo.json"), json).map_err(|e| ck(e.to_string()))?;
+        let mut images = self.state.rollout.images.clone();
+        if let Some(p) = &self.state.pending {
+            images.extend_from_slice(&p.images);
+        }
+        let pending_len = self.state.pending.as_ref().map_or(0, |p| p.images.len());
+        let t =
+            Tensor::from_vec(images, self.state.rollout.images.len() + pending_len, &Device::Cpu)
+                .map_err(|e| ck(e.to_string()))?;
+        let map = std::collections::HashMap::from([("images".to_string(), t)]);
+        candle_core::safetensors::save(&map, dir.join("rollout_images.safetensors"))
+            .map_err(|e| ck(e.to_string()))
     }
 
     fn load(&mut self, dir: &Path) -> Result<(), AgentError> {
@@ -355,6 +404,28 @@ impl Agent for PpoAgent {
         self.adam.load(&dir.join("optimizer.safetensors")).map_err(|e| ck(e.to_string()))?;
         self.adam.t = state.adam_t;
         self.state = state;
+        let path = dir.join("rollout_images.safetensors");
+        let map = candle_core::safetensors::load(&path, &Device::Cpu)
+            .map_err(|e| ck(format!("{}: {e}", path.display())))?;
+        let mut images = map
+            .get("images")
+            .ok_or_else(|| ck(format!("{}: no `images`", path.display())))?
+            .to_vec1::<u8>()
+            .map_err(|e| ck(e.to_string()))?;
+        let entry = self.views.len() * 3 * self.state.config.image_size.pow(2);
+        let rollout_len = self.state.rollout.logp.len() * entry;
+        if images.len() < rollout_len {
+            return Err(ck(format!(
+                "{}: {} image bytes, the rollout needs {rollout_len}",
+                path.display(),
+                images.len()
+            )));
+        }
+        let pending = images.split_off(rollout_len);
+        self.state.rollout.images = images;
+        if let Some(p) = &mut self.state.pending {
+            p.images = pending;
+        }
         Ok(())
     }
 }

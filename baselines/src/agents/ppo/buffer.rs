@@ -28,6 +28,10 @@ pub struct Rollout {
     pub ends: Vec<u8>,
     /// Bootstrap value of a truncated step (0 otherwise).
     pub trunc_values: Vec<f32>,
+    /// Resized camera views (u8 CHW per entry; empty without cameras); saved beside the JSON
+    /// as a safetensors tensor.
+    #[serde(skip)]
+    pub images: Vec<u8>,
     /// Which policy acted (0 unless `two_policy`).
     #[serde(default)]
     pub policy: Vec<u8>,
@@ -46,6 +50,7 @@ impl Rollout {
         self.ends.clear();
         self.trunc_values.clear();
         self.policy.clear();
+        self.images.clear();
         self.steps = 0;
     }
 }

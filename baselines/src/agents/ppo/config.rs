@@ -35,6 +35,8 @@ pub struct PpoConfig {
     pub hidden: usize,
     /// Seed of the weight initialisation and minibatch shuffling.
     pub seed: u64,
+    /// Side the camera views are resized to before the CNN encoder (rgb observations).
+    pub image_size: usize,
     /// One actor-critic per goal kind, as the paper trains FB-RL: backward goals get their own
     /// network (`pi1.`), task and random goals share the first.
     pub two_policy: bool,
@@ -65,6 +67,7 @@ impl PpoConfig {
             hidden: 128,
             seed: 0,
             two_policy: false,
+            image_size: 64,
         }
     }
 
@@ -126,6 +129,9 @@ impl PpoConfig {
         }
         if self.rollout == 0 || self.epochs == 0 || self.minibatches == 0 || self.hidden == 0 {
             return Err("rollout, epochs, minibatches and hidden must be positive".into());
+        }
+        if self.image_size < 32 {
+            return Err(format!("image_size {} must be at least 32", self.image_size));
         }
         if !(self.lr > 0.0 && self.lr_end > 0.0 && self.clip > 0.0 && self.max_grad_norm > 0.0) {
             return Err("lr, lr_end, clip and max_grad_norm must be positive".into());

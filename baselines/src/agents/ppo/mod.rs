@@ -4,14 +4,16 @@
 //! learning-rate decay, minibatches and epochs over the harness's batch of K envs, with
 //! bootstrapping at truncations and goal switches from the final observation.
 //!
-//! Not the paper's network: its frozen CLIP encoder is not available offline. The encoder is an
-//! MLP over the vector observations (proprio, goal vector, privileged poses in `state` mode,
-//! goal kind); `rgb` images are not read yet (see the README).
+//! Not the paper's network: its frozen CLIP encoder is not available offline. An MLP reads the
+//! vector observations (proprio, goal vector, privileged poses in `state` mode, goal kind); in
+//! `rgb` mode a small CNN, one for every camera view, trained from scratch with random-shift
+//! augmentation, adds its features.
 
 mod agent;
 mod buffer;
 mod config;
 mod features;
+mod images;
 mod net;
 mod params;
 mod update;

@@ -38,6 +38,26 @@ impl Params {
         Ok(out)
     }
 
+    /// Adds a convolution kernel `cout x cin x k x k` (He-uniform) and a zero bias.
+    pub fn conv(
+        &mut self,
+        name: &str,
+        cin: usize,
+        cout: usize,
+        k: usize,
+        rng: &mut StreamRng,
+    ) -> Result<(Tensor, Tensor), PpoError> {
+        let fan_in = cin * k * k;
+        let bound = (6.0 / fan_in as f32).sqrt();
+        let w: Vec<f32> = (0..cout * fan_in).map(|_| rng.random_range(-bound..=bound)).collect();
+        let w = Var::from_vec(w, (cout, cin, k, k), &Device::Cpu)?;
+        let b = Var::from_vec(vec![0f32; cout], cout, &Device::Cpu)?;
+        let out = (w.as_tensor().clone(), b.as_tensor().clone());
+        self.vars.insert(format!("{name}.weight"), w);
+        self.vars.insert(format!("{name}.bias"), b);
+        Ok(out)
+    }
+
     /// Every parameter, in name order.
     pub fn iter(&self) -> impl Iterator<Item = (&String, &Var)> {
         self.vars.iter()

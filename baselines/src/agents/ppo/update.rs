@@ -7,6 +7,7 @@ use spp_benchmark::StreamRng;
 
 use super::buffer::{gae, Rollout};
 use super::config::PpoConfig;
+use super::images::{shifted, to_tensor};
 use super::net::Net;
 use super::params::{Adam, Params};
 use super::PpoError;
@@ -48,6 +49,7 @@ impl Learner<'_> {
         bootstrap: &[f32],
         lr: f64,
     ) -> Result<UpdateStats, PpoError> {
+        let image = self.nets[0].encoder.as_ref().map(|e| (e.views * 3 * e.size * e.size, e.size));
         let c = self.config;
         let (adv, returns) = gae(rollout, envs, bootstrap, c.gamma, c.gae_lambda);
         let n = adv.len();
@@ -73,7 +75,14 @@ impl Learner<'_> {
                 for chunk in order.chunks(mb) {
                     let idx = Tensor::from_slice(chunk, chunk.len(), &dev)?;
                     let pick = |t: &Tensor| t.index_select(&idx, 0);
-                    let (logits, value) = net.forward(&pick(&feats)?)?;
+                    let img = match image {
+                        Some((entry, size)) => {
+                            let bytes = shifted(&rollout.images, chunk, entry, size, self.rng);
+                            Some(to_tensor(&bytes, size)?)
+                        }
+                        None => None,
+                    };
+                    let (logits, value) = net.forward(&pick(&feats)?, img.as_ref())?;
                     let (logp, entropy) = net.log_prob_entropy(&logits, &pick(&actions)?)?;
                     let a = pick(&adv)?;
                     let a = if chunk.len() > 1 {
