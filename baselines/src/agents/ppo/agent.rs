@@ -379,10 +379,8 @@ impl Agent for PpoAgent {
         if let Some(p) = &self.state.pending {
             images.extend_from_slice(&p.images);
         }
-        let pending_len = self.state.pending.as_ref().map_or(0, |p| p.images.len());
-        let t =
-            Tensor::from_vec(images, self.state.rollout.images.len() + pending_len, &Device::Cpu)
-                .map_err(|e| ck(e.to_string()))?;
+        let n = images.len();
+        let t = Tensor::from_vec(images, n, &Device::Cpu).map_err(|e| ck(e.to_string()))?;
         let map = std::collections::HashMap::from([("images".to_string(), t)]);
         candle_core::safetensors::save(&map, dir.join("rollout_images.safetensors"))
             .map_err(|e| ck(e.to_string()))
