@@ -6,7 +6,7 @@ use rapier3d::math::Pose;
 
 use super::world::SppTask;
 use crate::sim::robot::to_pose;
-use crate::sim::{BodyId, BodyKind, GuardEvent};
+use crate::sim::{BodyKind, GuardEvent};
 
 /// Action names, in action-index order (the paper's Table 7).
 pub const ACTION_NAMES: [&str; 10] = [
@@ -142,20 +142,15 @@ impl SppTask {
             return true;
         }
         let poses = self.kin.model.link_poses(&self.room.robot.base, q);
-        let mut others: Vec<BodyId> = self.room.blockers.clone();
-        if lowering {
-            others.push(self.room.container);
-        }
+        let others = self.room.obstacles(lowering, self.state.held.is_some());
         if let Some(rel) = self.state.held {
             let at = held_pose(&poses[self.kin.grasp], rel);
-            if self.room.physics.would_overlap(self.room.object, at, &others) {
+            if self.room.physics.would_overlap(self.room.object, at, others) {
                 return true;
             }
-        } else if lowering {
-            others.push(self.room.object);
         }
         self.room.robot.links.iter().zip(&poses).any(|(body, pose)| {
-            body.is_some_and(|b| self.room.physics.would_overlap(b, to_pose(pose), &others))
+            body.is_some_and(|b| self.room.physics.would_overlap(b, to_pose(pose), others))
         })
     }
 

@@ -69,8 +69,9 @@ pub struct Room {
     pub object: BodyId,
     /// The container.
     pub container: BodyId,
-    /// Static geometry that blocks the robot (table, walls, furniture; not the floor).
-    pub blockers: Vec<BodyId>,
+    /// Static geometry that blocks the robot (table, walls, furniture; not the floor), then
+    /// the container, then the object: [`Room::obstacles`] hands out prefixes of it.
+    obstacles: Vec<BodyId>,
     /// The object's catalogue entry.
     pub object_prop: Prop,
     /// The container's catalogue entry.
@@ -162,16 +163,29 @@ impl Room {
         let base = Isometry3::from_parts(Translation3::new(0.0, 0.0, 0.002), Default::default());
         let robot = RobotBody::spawn(&mut p, model, base, &recipe.start, tags::ROBOT0);
         p.settle(0.01, 40);
+        let mut obstacles = blockers;
+        obstacles.extend([container, object]);
         Ok(Self {
             physics: p,
             robot,
             object,
             container,
-            blockers,
+            obstacles,
             object_prop,
             container_prop,
             materials,
         })
+    }
+
+    /// What a move must not overlap: the static geometry, plus the container (and the object,
+    /// unless it is held) when the move lowers the hand.
+    pub fn obstacles(&self, lowering: bool, holding: bool) -> &[BodyId] {
+        let n = self.obstacles.len();
+        match (lowering, holding) {
+            (false, _) => &self.obstacles[..n - 2],
+            (true, true) => &self.obstacles[..n - 1],
+            (true, false) => &self.obstacles,
+        }
     }
 
     /// The render scene of the room's current state.
