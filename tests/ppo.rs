@@ -44,9 +44,39 @@ fn ppo_learns_the_line_world_well_above_random() {
 
 #[test]
 fn an_interrupted_ppo_run_resumes_bit_identically() {
+    assert_resumes_bit_identically(|| PpoConfig {
+        rollout: 32,
+        epochs: 2,
+        minibatches: 2,
+        hidden: 16,
+        ..small()
+    });
+}
+
+#[test]
+fn a_recurrent_policy_learns_and_resumes_bit_identically() {
     let f = line();
     let spec = common::spec_of(f.as_ref());
-    let cfg = || PpoConfig { rollout: 32, epochs: 2, minibatches: 2, hidden: 16, ..small() };
+    let mut ppo = PpoAgent::new(&spec, PpoConfig { recurrent: 16, ..small() }).unwrap();
+    let learned = final_success(&mut ppo, 24_000);
+    eprintln!("line world: recurrent ppo {learned} after 24k steps");
+    assert!(learned >= 0.8, "recurrent ppo {learned}");
+    // ours-std resets envs mid-rollout: the GRU state is zeroed and replayed alike.
+    assert_resumes_bit_identically(|| PpoConfig {
+        rollout: 32,
+        epochs: 2,
+        minibatches: 2,
+        hidden: 16,
+        recurrent: 8,
+        ..small()
+    });
+}
+
+/// A run cut at step 2,100 and resumed from its last checkpoint writes the same records and
+/// final weights as the uninterrupted run.
+fn assert_resumes_bit_identically(cfg: impl Fn() -> PpoConfig) {
+    let f = line();
+    let spec = common::spec_of(f.as_ref());
     let full_dir = tempfile::tempdir().unwrap();
     let mut t = trainer(f.as_ref(), config(4, 3000, 1000, &["train"]), 1, "ours-std");
     let mut out = spp_benchmark::results::RunDir::create(full_dir.path()).unwrap();
@@ -84,7 +114,7 @@ fn corrupt_or_mismatched_checkpoints_are_clear_errors() {
     agent.save(dir.path()).unwrap();
     let mut other = PpoAgent::new(&spec, PpoConfig { hidden: 48, ..small() }).unwrap();
     let e = other.load(dir.path()).unwrap_err().to_string();
-    assert!(e.contains("hidden = 32") && e.contains("48"), "{e}");
+    assert!(e.contains("= (32, ") && e.contains("has (48, "), "{e}");
     let w = dir.path().join("weights.safetensors");
     let bytes = std::fs::read(&w).unwrap();
     std::fs::write(&w, &bytes[..bytes.len() / 2]).unwrap();
@@ -159,7 +189,7 @@ fn two_policy_trains_a_separate_network_on_backward_goals() {
     }
     let mut single = PpoAgent::new(&spec, small()).unwrap();
     let e = single.load(dir.path()).unwrap_err().to_string();
-    assert!(e.contains("two_policy = true"), "{e}");
+    assert!(e.contains("two_policy") && e.contains("(32, true,"), "{e}");
 }
 
 #[test]

@@ -23,6 +23,7 @@ pub mod record;
 pub mod regime;
 pub mod results;
 pub mod rng;
+pub mod scene;
 pub mod space;
 pub mod split;
 pub mod stats;
@@ -43,6 +44,7 @@ pub use regime::{
     StepView,
 };
 pub use rng::{derive_seed, eval_task_seed, stream, SeedPart, StreamRng};
+pub use scene::{PrimitiveShape, ScenePrimitive};
 pub use space::{Action, ActionError, BoxSpace, Space};
 pub use split::{SplitDef, SplitError, SplitRole};
 pub use task::{

@@ -201,6 +201,10 @@ pub trait Task: Send {
     /// Restores a state captured by `snapshot`.
     fn restore(&mut self, snapshot: &TaskSnapshot) -> Result<(), TaskError>;
 
+    /// Appends the scene's solid primitives (robot links, objects, furniture, a goal marker)
+    /// in the world frame, for recordings; tasks without a 3-D scene add nothing.
+    fn scene_primitives(&self, _out: &mut Vec<crate::scene::ScenePrimitive>) {}
+
     /// Provenance of the simulator stack (physics engine version, render adapter and driver).
     fn provenance(&self) -> BTreeMap<String, String> {
         BTreeMap::new()

@@ -20,6 +20,8 @@ pub enum BenchTarget {
     Sim,
     /// The near-irreversibility measures: per-step feed and per-check cost on 3-d states.
     Measures,
+    /// PPO: update throughput of the MLP and CNN networks, end-to-end SPP training speed.
+    Ppo,
 }
 
 /// Arguments of `spp-bench bench`.
@@ -57,6 +59,7 @@ pub fn bench(args: BenchArgs) -> Result<()> {
         BenchTarget::Harness => harness(&args),
         BenchTarget::Sim => sim(&args),
         BenchTarget::Measures => measures(&args),
+        BenchTarget::Ppo => super::bench_ppo::bench_ppo(args.repeat, args.steps, &args.threads),
     }
 }
 

@@ -1,6 +1,7 @@
 //! Command-line parsing and dispatch.
 
 mod bench;
+mod bench_ppo;
 mod board;
 mod calibrate;
 mod list;
@@ -105,6 +106,10 @@ pub struct RunArgs {
     /// Record evaluation episodes of the final evaluation to this MCAP file.
     #[arg(long, value_name = "FILE.mcap")]
     pub record_mcap: Option<PathBuf>,
+    /// Record the final evaluation's chosen episodes and the training curves (per-phase
+    /// success, resets, measures, reset events) to this rerun file (`rerun FILE.rrd` shows it).
+    #[arg(long, value_name = "FILE.rrd")]
+    pub record_rerun: Option<PathBuf>,
     /// Task indices to record (in every evaluated split).
     #[arg(long, value_delimiter = ',', default_value = "0")]
     pub record_episodes: Vec<u32>,

@@ -159,17 +159,21 @@ pub fn run(args: RunArgs) -> Result<()> {
         settings = new_settings(&args, factory, &spec, agent.learns())?;
     }
     let regime_probe = registry.regime(&settings.regime, &spec)?;
-    let recorder = match &args.record_mcap {
-        Some(path) => Some(spp_benchmark::record::mcap::McapRecorder::create(path, false)?),
-        None => None,
-    };
+    let mut recorders: Vec<Box<dyn spp_benchmark::record::Recorder>> = Vec::new();
+    if let Some(path) = &args.record_mcap {
+        recorders.push(Box::new(spp_benchmark::record::mcap::McapRecorder::create(path, false)?));
+    }
+    if let Some(path) = &args.record_rerun {
+        recorders.push(Box::new(spp_benchmark::record::rerun::RerunRecorder::create(path)?));
+    }
     let mut trainer =
         Trainer::new(factory, train_config(&settings, args.interrupt_at_step), threads, &|spec| {
             registry.regime(&settings.regime, spec)
         })?;
 
-    if let Some(r) = recorder {
-        trainer.record(args.record_episodes.clone(), Box::new(r));
+    if !recorders.is_empty() {
+        let fanout = spp_benchmark::record::Fanout(recorders);
+        trainer.record(args.record_episodes.clone(), Box::new(fanout));
     }
     let (run_dir, mut record) = match resume_from {
         Some((dir, mut record)) => {

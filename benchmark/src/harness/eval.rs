@@ -13,6 +13,10 @@ use crate::harness::workers::Workers;
 use crate::harness::HarnessError;
 use crate::observation::Observation;
 use crate::record::{RecordError, RecordedStep, Recording};
+use crate::scene::ScenePrimitive;
+
+/// One buffered step of a recorded episode: observation, scene, action, reward, success.
+type RecordedEntry = (Observation, Vec<ScenePrimitive>, Action, f32, bool);
 use crate::rng::{eval_task_seed, stream, StreamRng};
 use crate::space::Action;
 use crate::stats::wilson_interval;
@@ -157,7 +161,7 @@ pub fn evaluate(
             .iter()
             .map(|r| recording.as_ref().is_some_and(|rec| rec.episodes.contains(&r.index)))
             .collect();
-        let mut buffers: Vec<Vec<(Observation, Action, f32, bool)>> = vec![Vec::new(); n];
+        let mut buffers: Vec<Vec<RecordedEntry>> = vec![Vec::new(); n];
         while !active.is_empty() {
             let act_obs: Vec<Observation> =
                 active.iter().map(|&j| std::mem::take(&mut obs[j])).collect();
@@ -196,8 +200,14 @@ pub fn evaluate(
                     .map_err(|error| HarnessError::invalid_action(j, error, &action_space))?;
                 per_slot[j] = Some(a);
             }
-            let before: Vec<Option<Observation>> = (0..n)
-                .map(|j| (recorded[j] && per_slot[j].is_some()).then(|| obs[j].clone()))
+            let before: Vec<Option<(Observation, Vec<ScenePrimitive>)>> = (0..n)
+                .map(|j| {
+                    (recorded[j] && per_slot[j].is_some()).then(|| {
+                        let mut scene = Vec::new();
+                        tasks[j].scene_primitives(&mut scene);
+                        (obs[j].clone(), scene)
+                    })
+                })
                 .collect();
             let outcomes = workers.map3(tasks, &mut obs, &per_slot, |_, task, o, a| match a {
                 None => Ok(None),
@@ -209,8 +219,8 @@ pub fn evaluate(
             });
             for (j, out) in outcomes.into_iter().enumerate() {
                 let Some(out) = out.map_err(|e| HarnessError::task(j, e))? else { continue };
-                if let (Some(o), Some(a)) = (&before[j], &per_slot[j]) {
-                    buffers[j].push((o.clone(), a.clone(), out.reward, out.success));
+                if let (Some((o, scene)), Some(a)) = (&before[j], &per_slot[j]) {
+                    buffers[j].push((o.clone(), scene.clone(), a.clone(), out.reward, out.success));
                 }
                 let r = &mut running[j];
                 r.return_ += f64::from(out.reward);
@@ -230,13 +240,14 @@ pub fn evaluate(
             for j in (0..n).filter(|&j| recorded[j]) {
                 let r = &running[j];
                 rec.recorder.begin_episode(&spec.split, r.index, seeds[j]).map_err(record_err)?;
-                for (k, (o, a, reward, success)) in buffers[j].iter().enumerate() {
+                for (k, (o, scene, a, reward, success)) in buffers[j].iter().enumerate() {
                     let step = RecordedStep {
                         step: k as u32,
                         observation: o,
                         action: a,
                         reward: *reward,
                         success: *success,
+                        scene,
                     };
                     rec.recorder.step(&step).map_err(record_err)?;
                 }

@@ -340,6 +340,9 @@ impl<'f> Trainer<'f> {
             phase.record.total_steps = total_steps;
             phase.record.total_resets = running_resets;
             out.phase(&phase.record)?;
+            if let Some((_, r)) = self.recording.as_mut() {
+                r.training_phase(&phase.record).map_err(|e| HarnessError::Config(e.to_string()))?;
+            }
             transitions[i].reset = phase.record.reset.is_some();
             transitions[i].final_observation = Some(phase.final_observation);
             self.phase_start[i] = true;
@@ -387,6 +390,9 @@ impl<'f> Trainer<'f> {
                 episode_success: summary.success_string(),
             };
             out.eval(&record)?;
+            if let Some((_, r)) = self.recording.as_mut() {
+                r.evaluation(&record).map_err(|e| HarnessError::Config(e.to_string()))?;
+            }
             events.eval_finished(&record);
             records.push(record);
         }

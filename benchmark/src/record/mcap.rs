@@ -2,7 +2,8 @@
 //! `foxglove.CompressedImage` (PNG), so Foxglove Studio and the `mcap` tools read them.
 //!
 //! Topics: `/episode` (begin and end), `/step` (observation vectors, action, reward, success),
-//! `/camera/<name>` (images). Log time: episode number x 10^9 + step x 10^6 ns, so episodes
+//! `/camera/<name>` (images), and for tasks with a 3-D scene `/poses` (every primitive: part
+//! name, shape, position, rotation, colour) and `/scene` (the same as `foxglove.SceneUpdate`). Log time: episode number x 10^9 + step x 10^6 ns, so episodes
 //! follow each other on the timeline.
 
 use std::collections::BTreeMap;
@@ -17,6 +18,7 @@ use super::{RecordError, RecordedStep, Recorder};
 
 const STEP_SCHEMA: &str = r#"{"type":"object","properties":{"episode":{"type":"integer"},"split":{"type":"string"},"index":{"type":"integer"},"step":{"type":"integer"},"action":{},"reward":{"type":"number"},"success":{"type":"boolean"},"proprio":{"type":"array"},"goal":{"type":"array"},"goal_kind":{"type":"string"},"prompt":{"type":"string"},"privileged":{"type":"array"}}}"#;
 const EPISODE_SCHEMA: &str = r#"{"type":"object","properties":{"episode":{"type":"integer"},"event":{"type":"string"},"split":{"type":"string"},"index":{"type":"integer"},"seed":{"type":"integer"},"success":{"type":"boolean"},"return":{"type":"number"},"length":{"type":"integer"}}}"#;
+const POSES_SCHEMA: &str = r#"{"type":"object","properties":{"episode":{"type":"integer"},"step":{"type":"integer"},"primitives":{"type":"array","items":{"type":"object","properties":{"name":{"type":"string"},"shape":{"type":"object"},"position":{"type":"array"},"rotation":{"type":"array"},"color":{"type":"array"}}}}}}"#;
 const IMAGE_SCHEMA: &str = r#"{"type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"frame_id":{"type":"string"},"format":{"type":"string"},"data":{"type":"string","contentEncoding":"base64"}}}"#;
 
 fn err(e: impl std::fmt::Display) -> RecordError {
@@ -30,6 +32,8 @@ pub struct McapRecorder {
     tmp: PathBuf,
     step_channel: u16,
     episode_channel: u16,
+    poses_channel: u16,
+    scene_channel: u16,
     image_schema: u16,
     cameras: BTreeMap<String, u16>,
     episode: u64,
@@ -58,7 +62,21 @@ impl McapRecorder {
         let image_schema = writer
             .add_schema("foxglove.CompressedImage", "jsonschema", IMAGE_SCHEMA.as_bytes())
             .map_err(err)?;
+        let poses_schema = writer
+            .add_schema("spp_bench.Poses", "jsonschema", POSES_SCHEMA.as_bytes())
+            .map_err(err)?;
+        let scene_schema = writer
+            .add_schema(
+                "foxglove.SceneUpdate",
+                "jsonschema",
+                super::foxglove::SCENE_UPDATE_SCHEMA.as_bytes(),
+            )
+            .map_err(err)?;
         let none = BTreeMap::new();
+        let poses_channel =
+            writer.add_channel(poses_schema, "/poses", "json", &none).map_err(err)?;
+        let scene_channel =
+            writer.add_channel(scene_schema, "/scene", "json", &none).map_err(err)?;
         let step_channel = writer.add_channel(step_schema, "/step", "json", &none).map_err(err)?;
         let episode_channel =
             writer.add_channel(episode_schema, "/episode", "json", &none).map_err(err)?;
@@ -68,6 +86,8 @@ impl McapRecorder {
             tmp,
             step_channel,
             episode_channel,
+            poses_channel,
+            scene_channel,
             image_schema,
             cameras: BTreeMap::new(),
             episode: 0,
@@ -131,6 +151,12 @@ impl Recorder for McapRecorder {
         });
         let t = self.time(s.step);
         self.write(self.step_channel, "/step", t, msg.to_string().as_bytes())?;
+        if !s.scene.is_empty() {
+            let poses = json!({ "episode": self.episode, "step": s.step, "primitives": s.scene });
+            self.write(self.poses_channel, "/poses", t, poses.to_string().as_bytes())?;
+            let scene = super::foxglove::scene_update(s.scene, t);
+            self.write(self.scene_channel, "/scene", t, scene.to_string().as_bytes())?;
+        }
         for (name, img) in &o.images {
             let topic = format!("/camera/{name}");
             let channel = match self.cameras.get(name) {

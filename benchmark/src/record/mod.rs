@@ -1,12 +1,19 @@
 //! Episode recording: a `Recorder` trait the harness feeds with chosen evaluation episodes, and
-//! its MCAP implementation (feature `mcap`, on by default).
+//! its MCAP (feature `mcap`) and rerun (feature `rerun`) implementations, both on by default.
+//! Recorders also receive the training run's phase and evaluation records as they are written.
 
 #[cfg(feature = "mcap")]
+pub mod foxglove;
+#[cfg(feature = "mcap")]
 pub mod mcap;
+#[cfg(feature = "rerun")]
+pub mod rerun;
 
 use thiserror::Error;
 
 use crate::observation::Observation;
+use crate::results::{EvalRecord, PhaseRecord};
+use crate::scene::ScenePrimitive;
 use crate::space::Action;
 
 /// A recording failure.
@@ -27,6 +34,8 @@ pub struct RecordedStep<'a> {
     pub reward: f32,
     /// The goal was achieved at this step.
     pub success: bool,
+    /// The scene before the action (empty for tasks without a 3-D scene).
+    pub scene: &'a [ScenePrimitive],
 }
 
 /// Receives recorded episodes. Every method but `step` has a no-op default.
@@ -46,6 +55,14 @@ pub trait Recorder {
     ) -> Result<(), RecordError> {
         Ok(())
     }
+    /// A training phase ended (its line of `train.jsonl`).
+    fn training_phase(&mut self, _record: &PhaseRecord) -> Result<(), RecordError> {
+        Ok(())
+    }
+    /// A split was evaluated at a checkpoint (its line of `eval.jsonl`).
+    fn evaluation(&mut self, _record: &EvalRecord) -> Result<(), RecordError> {
+        Ok(())
+    }
     /// Everything is recorded: write any index or footer.
     fn finish(&mut self) -> Result<(), RecordError> {
         Ok(())
@@ -58,4 +75,28 @@ pub struct Recording<'a> {
     pub episodes: Vec<u32>,
     /// The recorder.
     pub recorder: &'a mut dyn Recorder,
+}
+
+/// Several recorders fed the same episodes and records (`--record-rerun` with `--record-mcap`).
+pub struct Fanout(pub Vec<Box<dyn Recorder>>);
+
+impl Recorder for Fanout {
+    fn begin_episode(&mut self, split: &str, index: u32, seed: u64) -> Result<(), RecordError> {
+        self.0.iter_mut().try_for_each(|r| r.begin_episode(split, index, seed))
+    }
+    fn step(&mut self, step: &RecordedStep<'_>) -> Result<(), RecordError> {
+        self.0.iter_mut().try_for_each(|r| r.step(step))
+    }
+    fn end_episode(&mut self, success: bool, return_: f64, length: u32) -> Result<(), RecordError> {
+        self.0.iter_mut().try_for_each(|r| r.end_episode(success, return_, length))
+    }
+    fn training_phase(&mut self, record: &PhaseRecord) -> Result<(), RecordError> {
+        self.0.iter_mut().try_for_each(|r| r.training_phase(record))
+    }
+    fn evaluation(&mut self, record: &EvalRecord) -> Result<(), RecordError> {
+        self.0.iter_mut().try_for_each(|r| r.evaluation(record))
+    }
+    fn finish(&mut self) -> Result<(), RecordError> {
+        self.0.iter_mut().try_for_each(|r| r.finish())
+    }
 }

@@ -6,10 +6,12 @@ pub mod bench;
 pub mod body_spec;
 pub mod guard;
 pub mod physics;
+mod primitives;
 mod queries;
 pub mod render;
 pub mod robot;
 pub mod shapes;
 
 pub use physics::{BodyId, BodyKind, BodySpec, GuardEvent, Physics, PhysicsConfig, PhysicsState};
+pub use primitives::color_bytes;
 pub use shapes::Shape;

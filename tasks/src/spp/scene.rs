@@ -200,6 +200,26 @@ impl Room {
         scene
     }
 
+    /// Appends the room's colliders as named primitives (`floor`, `walls`, `table/top`,
+    /// `table/legs`, `object`, `container`, `furniture/<i>`, `robot/<link>`).
+    pub fn primitives(&self, links: &[String], out: &mut Vec<spp_benchmark::ScenePrimitive>) {
+        let name = |tag: u32| match tag {
+            tags::FLOOR => "floor".to_string(),
+            tags::WALLS => "walls".into(),
+            tags::TABLE_TOP => "table/top".into(),
+            tags::LEGS => "table/legs".into(),
+            tags::OBJECT => "object".into(),
+            tags::CONTAINER => "container".into(),
+            t if t >= tags::ROBOT0 => {
+                let i = (t - tags::ROBOT0) as usize;
+                format!("robot/{}", links.get(i).map_or("link", |s| s.as_str()))
+            }
+            t => format!("furniture/{}", t.saturating_sub(tags::DISTRACTOR0)),
+        };
+        let color = |tag: u32| crate::sim::color_bytes(self.material(tag).color);
+        self.physics.primitives(name, color, out);
+    }
+
     fn material(&self, tag: u32) -> Material {
         if tag >= tags::ROBOT0 {
             let dark = [0.12, 0.12, 0.13];

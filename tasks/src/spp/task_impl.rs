@@ -5,8 +5,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 use spp_benchmark::{
-    Action, Goal, GoalKind, MeasureState, Observation, StepOutcome, StreamRng, Task, TaskError,
-    TaskSnapshot, TaskSpec,
+    Action, Goal, GoalKind, MeasureState, Observation, PrimitiveShape, ScenePrimitive, StepOutcome,
+    StreamRng, Task, TaskError, TaskSnapshot, TaskSpec,
 };
 
 use super::layout::TABLE_TOP;
@@ -149,6 +149,23 @@ impl Task for SppTask {
         self.links = self.kin.model.link_poses(&self.room.robot.base, &s.state.q);
         self.state = s.state;
         Ok(())
+    }
+
+    fn scene_primitives(&self, out: &mut Vec<ScenePrimitive>) {
+        let links: Vec<String> = self.kin.model.links.iter().map(|l| l.name.clone()).collect();
+        self.room.primitives(&links, out);
+        // The goal: the success ball of a point goal, the container's rim centre of the task.
+        let radius = match self.state.goal.kind {
+            GoalKind::Task => 0.02,
+            _ => super::goals::POINT_TOLERANCE,
+        };
+        out.push(ScenePrimitive {
+            name: "goal".into(),
+            shape: PrimitiveShape::Sphere { radius },
+            position: self.goal_position().to_array(),
+            rotation: [0.0, 0.0, 0.0, 1.0],
+            color: [40, 220, 60],
+        });
     }
 
     fn provenance(&self) -> BTreeMap<String, String> {

@@ -16,8 +16,9 @@ use super::buffer::{Rollout, CONTINUES, TERMINATED, TRUNCATED};
 use super::config::PpoConfig;
 use super::features::{feature_len, push_features, RunningNorm};
 use super::images::{push_views, to_tensor};
-use super::net::Net;
+use super::net::{Extras, Inputs, Net, Output};
 use super::params::{Adam, Params};
+use super::prompt::{bag_of_words, push_tokens};
 use super::update::{Learner, UpdateStats};
 use super::PpoError;
 
@@ -29,6 +30,8 @@ struct Pending {
     logp: Vec<f32>,
     values: Vec<f32>,
     policy: Vec<u8>,
+    #[serde(default)]
+    tokens: Vec<u32>,
     #[serde(skip)]
     images: Vec<u8>,
 }
@@ -45,6 +48,9 @@ struct State {
     updates: u64,
     adam_t: u64,
     last: UpdateStats,
+    /// GRU state per training env (recurrent networks).
+    #[serde(default)]
+    hidden: Vec<f32>,
 }
 
 /// PPO with an MLP actor-critic over the vector observations.
@@ -59,6 +65,8 @@ pub struct PpoAgent {
     /// One network, or one per goal kind (`two_policy`).
     nets: Vec<Net>,
     adam: Adam,
+    /// GRU state per evaluation env slot (an episode starts from zeros).
+    eval_hidden: std::collections::HashMap<usize, Vec<f32>>,
 }
 
 /// Which network acts on `obs`: the second (backward goals) under `two_policy`.
@@ -91,11 +99,15 @@ impl PpoAgent {
         let mut params = Params::default();
         let views: Vec<String> =
             spec.observation_space.cameras.iter().map(|c| c.name.clone()).collect();
-        let images = (!views.is_empty()).then_some((views.len(), config.image_size));
+        let extras = Extras {
+            images: (!views.is_empty()).then_some((views.len(), config.image_size, config.cnn)),
+            prompt: (config.prompt_dim > 0).then_some((config.prompt_vocab, config.prompt_dim)),
+            recurrent: (config.recurrent > 0).then_some(config.recurrent),
+        };
         let h = config.hidden;
-        let mut nets = vec![Net::new(&mut params, "", inputs, h, nvec.clone(), images, &mut init)?];
+        let mut nets = vec![Net::new(&mut params, "", inputs, h, nvec.clone(), extras, &mut init)?];
         if config.two_policy {
-            nets.push(Net::new(&mut params, "pi1.", inputs, h, nvec, images, &mut init)?);
+            nets.push(Net::new(&mut params, "pi1.", inputs, h, nvec, extras, &mut init)?);
         }
         let adam = Adam::new(&params)?;
         let state = State {
@@ -107,9 +119,11 @@ impl PpoAgent {
             updates: 0,
             adam_t: 0,
             last: UpdateStats::default(),
+            hidden: Vec::new(),
             config,
         };
-        Ok(Self { state, views, frozen: false, inputs, params, nets, adam })
+        let eval_hidden = Default::default();
+        Ok(Self { state, views, frozen: false, inputs, params, nets, adam, eval_hidden })
     }
 
     /// The agent saved in the checkpoint folder `dir` (its `ppo.json` and tensors), for
@@ -154,15 +168,64 @@ impl PpoAgent {
         out
     }
 
-    fn image_tensor(&self, bytes: &[u8]) -> Result<Option<Tensor>, PpoError> {
-        if self.views.is_empty() {
-            return Ok(None);
+    /// The prompts' word buckets (empty without a prompt embedding).
+    fn tokens_of<'o>(&self, obs: impl Iterator<Item = &'o spp_benchmark::Observation>) -> Vec<u32> {
+        let mut out = Vec::new();
+        if self.state.config.prompt_dim > 0 {
+            for o in obs {
+                push_tokens(&o.prompt, self.state.config.prompt_vocab, &mut out);
+            }
         }
-        Ok(Some(to_tensor(bytes, self.state.config.image_size)?))
+        out
     }
 
-    fn tensor(&self, feats: &[f32]) -> Result<Tensor, PpoError> {
-        Ok(Tensor::from_slice(feats, (feats.len() / self.inputs, self.inputs), &Device::Cpu)?)
+    /// The network inputs of feature rows, their camera views and prompt tokens.
+    fn inputs(&self, feats: &[f32], images: &[u8], tokens: &[u32]) -> Result<Inputs, PpoError> {
+        let c = &self.state.config;
+        let n = feats.len() / self.inputs;
+        Ok(Inputs {
+            feats: Tensor::from_slice(feats, (n, self.inputs), &Device::Cpu)?,
+            images: (!self.views.is_empty())
+                .then(|| to_tensor(images, c.image_size))
+                .transpose()?,
+            prompts: (c.prompt_dim > 0)
+                .then(|| bag_of_words(tokens, c.prompt_vocab))
+                .transpose()?,
+            hidden: None,
+        })
+    }
+
+    /// The GRU state tensor of `rows` (each `recurrent` wide), if the network has a GRU.
+    fn hidden_tensor(&self, rows: &[f32]) -> Result<Option<Tensor>, PpoError> {
+        let w = self.state.config.recurrent;
+        if w == 0 {
+            return Ok(None);
+        }
+        Ok(Some(Tensor::from_slice(rows, (rows.len() / w, w), &Device::Cpu)?))
+    }
+
+    /// The GRU states before this act: the training envs' (zeros at first), or per evaluation
+    /// slot (zeros at an episode's start).
+    fn hidden_before(&mut self, input: &ActInput<'_>, train: bool) -> Vec<f32> {
+        let w = self.state.config.recurrent;
+        let n = input.observations.len();
+        if w == 0 {
+            return Vec::new();
+        }
+        if train {
+            if self.state.hidden.len() != n * w {
+                self.state.hidden = vec![0.0; n * w];
+            }
+            return self.state.hidden.clone();
+        }
+        let mut out = Vec::with_capacity(n * w);
+        for (i, env) in input.envs.iter().enumerate() {
+            match self.eval_hidden.get(env) {
+                Some(h) if !input.phase_start[i] => out.extend_from_slice(h),
+                _ => out.extend(std::iter::repeat_n(0.0, w)),
+            }
+        }
+        out
     }
 
     /// Samples (or takes the most likely) action per row of `logits`.
@@ -185,25 +248,18 @@ impl PpoAgent {
             .collect()
     }
 
-    /// Values of feature rows, each from the network `which[i]`.
-    fn values(&self, feats: &[f32], images: &[u8], which: &[usize]) -> Result<Vec<f32>, PpoError> {
-        let x = self.tensor(feats)?;
-        let img = self.image_tensor(images)?;
+    /// Values of `inputs`, row i from the network `which[i]`.
+    fn values(&self, inputs: &Inputs, which: &[usize]) -> Result<Vec<f32>, PpoError> {
         let mut per: Vec<Vec<f32>> = Vec::with_capacity(self.nets.len());
         for n in &self.nets {
-            per.push(n.value(&x, img.as_ref())?.to_vec1::<f32>()?);
+            per.push(n.value(inputs)?.to_vec1::<f32>()?);
         }
         Ok(which.iter().enumerate().map(|(i, &k)| per[k][i]).collect())
     }
 
-    fn update_now(
-        &mut self,
-        bootstrap_feats: &[f32],
-        images: &[u8],
-        which: &[usize],
-    ) -> Result<(), PpoError> {
-        let envs = bootstrap_feats.len() / self.inputs;
-        let bootstrap = self.values(bootstrap_feats, images, which)?;
+    fn update_now(&mut self, next: &Inputs, which: &[usize]) -> Result<(), PpoError> {
+        let envs = which.len();
+        let bootstrap = self.values(next, which)?;
         let lr = self.state.config.lr_at(self.state.env_steps);
         let mut learner = Learner {
             config: &self.state.config,
@@ -221,6 +277,7 @@ impl PpoAgent {
     fn act_inner(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, PpoError> {
         let mut feats = self.features(&input);
         let images = self.images_of(input.observations.iter());
+        let tokens = self.tokens_of(input.observations.iter());
         let which: Vec<usize> =
             input.observations.iter().map(|o| policy_of(o, self.nets.len())).collect();
         let train = matches!(input.mode, ActMode::Train);
@@ -228,15 +285,30 @@ impl PpoAgent {
             self.state.norm.update(&feats);
         }
         self.state.norm.apply(&mut feats);
+        let mut inputs = self.inputs(&feats, &images, &tokens)?;
+        let hidden = self.hidden_before(&input, train);
+        inputs.hidden = self.hidden_tensor(&hidden)?;
         if train && self.state.rollout.steps >= self.state.config.rollout {
-            self.update_now(&feats, &images, &which)?;
+            self.update_now(&inputs, &which)?;
         }
-        let x = self.tensor(&feats)?;
-        let img = self.image_tensor(&images)?;
-        let outs: Vec<(Tensor, Tensor)> =
-            self.nets.iter().map(|n| n.forward(&x, img.as_ref())).collect::<Result<_, _>>()?;
+        if train && self.state.rollout.steps == 0 {
+            self.state.rollout.hidden0 = hidden;
+        }
+        let outs: Vec<Output> =
+            self.nets.iter().map(|n| n.forward(&inputs)).collect::<Result<_, _>>()?;
+        if let Some(h) = &outs[0].hidden {
+            let h = h.flatten_all()?.to_vec1::<f32>()?;
+            if train {
+                self.state.hidden = h;
+            } else {
+                let w = self.state.config.recurrent;
+                for (i, env) in input.envs.iter().enumerate() {
+                    self.eval_hidden.insert(*env, h[i * w..(i + 1) * w].to_vec());
+                }
+            }
+        }
         let per_rows: Vec<Vec<Vec<f32>>> =
-            outs.iter().map(|(l, _)| l.to_vec2::<f32>()).collect::<Result<_, _>>()?;
+            outs.iter().map(|o| o.logits.to_vec2::<f32>()).collect::<Result<_, _>>()?;
         let rows: Vec<Vec<f32>> =
             which.iter().enumerate().map(|(i, &k)| per_rows[k][i].clone()).collect();
         let greedy = matches!(input.mode, ActMode::Eval { greedy: true });
@@ -247,9 +319,9 @@ impl PpoAgent {
             let a = Tensor::from_slice(&flat, (chosen.len(), dims), &Device::Cpu)?;
             let mut logps = Vec::new();
             let mut vals = Vec::new();
-            for (net, (logits, values)) in self.nets.iter().zip(&outs) {
-                logps.push(net.log_prob_entropy(logits, &a)?.0.to_vec1::<f32>()?);
-                vals.push(values.to_vec1::<f32>()?);
+            for (net, out) in self.nets.iter().zip(&outs) {
+                logps.push(net.log_prob_entropy(&out.logits, &a)?.0.to_vec1::<f32>()?);
+                vals.push(out.value.to_vec1::<f32>()?);
             }
             let pick = |v: &[Vec<f32>]| -> Vec<f32> {
                 which.iter().enumerate().map(|(i, &k)| v[k][i]).collect()
@@ -260,6 +332,7 @@ impl PpoAgent {
                 logp: pick(&logps),
                 values: pick(&vals),
                 policy: which.iter().map(|&k| k as u8).collect(),
+                tokens,
                 images,
             });
         }
@@ -296,9 +369,18 @@ impl PpoAgent {
         let mut trunc = vec![0f32; transitions.len()];
         if !which.is_empty() {
             self.state.norm.apply(&mut final_feats);
-            let finals = which.iter().filter_map(|&i| transitions[i].final_observation.as_ref());
-            let final_images = self.images_of(finals);
-            let v = self.values(&final_feats, &final_images, &nets_of)?;
+            let finals = || which.iter().filter_map(|&i| transitions[i].final_observation.as_ref());
+            let final_images = self.images_of(finals());
+            let final_tokens = self.tokens_of(finals());
+            let mut inputs = self.inputs(&final_feats, &final_images, &final_tokens)?;
+            // The state after the step that led to the final observation.
+            let w = self.state.config.recurrent;
+            let rows: Vec<f32> = which
+                .iter()
+                .flat_map(|&i| self.state.hidden[i * w..(i + 1) * w].iter().copied())
+                .collect();
+            inputs.hidden = self.hidden_tensor(&rows)?;
+            let v = self.values(&inputs, &nets_of)?;
             for (k, &i) in which.iter().enumerate() {
                 trunc[i] = v[k];
             }
@@ -309,6 +391,7 @@ impl PpoAgent {
         r.logp.extend_from_slice(&p.logp);
         r.values.extend_from_slice(&p.values);
         r.policy.extend_from_slice(&p.policy);
+        r.tokens.extend_from_slice(&p.tokens);
         r.images.extend_from_slice(&p.images);
         for (i, t) in transitions.iter().enumerate() {
             r.rewards.push(t.reward);
@@ -320,6 +403,13 @@ impl PpoAgent {
                 CONTINUES
             });
             r.trunc_values.push(trunc[i]);
+            r.resets.push(t.reset);
+        }
+        let w = self.state.config.recurrent;
+        for (i, t) in transitions.iter().enumerate() {
+            if w > 0 && t.reset {
+                self.state.hidden[i * w..(i + 1) * w].fill(0.0);
+            }
         }
         r.steps += 1;
         self.state.env_steps += transitions.len() as u64;
@@ -392,10 +482,15 @@ impl Agent for PpoAgent {
         let state: State =
             serde_json::from_slice(&text).map_err(|e| ck(format!("ppo.json: {e}")))?;
         let (a, b) = (&state.config, &self.state.config);
-        if a.hidden != b.hidden || a.two_policy != b.two_policy {
+        let shape = |c: &PpoConfig| {
+            (c.hidden, c.two_policy, c.prompt_dim, c.prompt_vocab, c.cnn, c.recurrent)
+        };
+        if shape(a) != shape(b) {
             return Err(ck(format!(
-                "saved with hidden = {}, two_policy = {}; this agent has {}, {}",
-                a.hidden, a.two_policy, b.hidden, b.two_policy
+                "saved with (hidden, two_policy, prompt_dim, prompt_vocab, cnn, recurrent) = {:?}; \
+                 this agent has {:?}",
+                shape(a),
+                shape(b)
             )));
         }
         self.params.load(&dir.join("weights.safetensors")).map_err(|e| ck(e.to_string()))?;

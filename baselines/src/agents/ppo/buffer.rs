@@ -32,6 +32,15 @@ pub struct Rollout {
     /// as a safetensors tensor.
     #[serde(skip)]
     pub images: Vec<u8>,
+    /// Prompt word buckets, `PROMPT_TOKENS` per entry (empty without a prompt embedding).
+    #[serde(default)]
+    pub tokens: Vec<u32>,
+    /// The env was reset after this step (a recurrent network's state is zeroed).
+    #[serde(default)]
+    pub resets: Vec<bool>,
+    /// GRU state of every env before the rollout's first step (recurrent networks).
+    #[serde(default)]
+    pub hidden0: Vec<f32>,
     /// Which policy acted (0 unless `two_policy`).
     #[serde(default)]
     pub policy: Vec<u8>,
@@ -50,6 +59,9 @@ impl Rollout {
         self.ends.clear();
         self.trunc_values.clear();
         self.policy.clear();
+        self.tokens.clear();
+        self.resets.clear();
+        self.hidden0.clear();
         self.images.clear();
         self.steps = 0;
     }

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use super::net::Cnn;
+
 /// Every PPO setting.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -37,6 +39,15 @@ pub struct PpoConfig {
     pub seed: u64,
     /// Side the camera views are resized to before the CNN encoder (rgb observations).
     pub image_size: usize,
+    /// The image encoder: `small` (default) or `nature` (Nature-DQN size).
+    pub cnn: Cnn,
+    /// Width of the prompt's learned word embedding (0: the network does not read the prompt).
+    pub prompt_dim: usize,
+    /// Hash buckets of the prompt's words.
+    pub prompt_vocab: usize,
+    /// Width of a GRU over the trunk input whose state joins it (0: feed-forward). Its state
+    /// is zeroed when the env is reset, not at goal switches (memory of the same world).
+    pub recurrent: usize,
     /// One actor-critic per goal kind, as the paper trains FB-RL: backward goals get their own
     /// network (`pi1.`), task and random goals share the first.
     pub two_policy: bool,
@@ -68,6 +79,10 @@ impl PpoConfig {
             seed: 0,
             two_policy: false,
             image_size: 64,
+            cnn: Cnn::Small,
+            prompt_dim: 16,
+            prompt_vocab: 256,
+            recurrent: 0,
         }
     }
 
@@ -84,9 +99,17 @@ impl PpoConfig {
         }
     }
 
-    /// RM-ObjectNav: lr 3e-4, rollout 128, 4 epochs, 1 minibatch, clip 0.1.
+    /// RM-ObjectNav: lr 3e-4, rollout 128, 4 epochs, 1 minibatch, clip 0.1, a 128-wide GRU.
     pub fn objectnav() -> Self {
-        Self { lr: 3e-4, lr_end: 3e-4, rollout: 128, epochs: 4, minibatches: 1, ..Self::spp() }
+        Self {
+            lr: 3e-4,
+            lr_end: 3e-4,
+            rollout: 128,
+            epochs: 4,
+            minibatches: 1,
+            recurrent: 128,
+            ..Self::spp()
+        }
     }
 
     /// The defaults of task `name` (SPP's for tasks the paper did not train).
@@ -110,11 +133,15 @@ impl PpoConfig {
             toml::Value::Float(_) => {
                 value.parse::<f64>().ok().filter(|v| v.is_finite()).map(toml::Value::Float)
             }
+            toml::Value::Boolean(_) => value.parse::<bool>().map(toml::Value::Boolean).ok(),
+            toml::Value::String(_) => Some(toml::Value::String(value.into())),
             _ => None,
         }
         .ok_or_else(|| format!("PPO setting `{name}` has bad value `{value}`"))?;
         table.insert(name.into(), parsed);
-        *self = table.try_into().map_err(|e: toml::de::Error| e.to_string())?;
+        *self = table
+            .try_into()
+            .map_err(|e: toml::de::Error| format!("PPO setting `{name}` = `{value}`: {e}"))?;
         self.validate()
     }
 
@@ -129,6 +156,12 @@ impl PpoConfig {
         }
         if self.rollout == 0 || self.epochs == 0 || self.minibatches == 0 || self.hidden == 0 {
             return Err("rollout, epochs, minibatches and hidden must be positive".into());
+        }
+        if self.recurrent > 0 && self.two_policy {
+            return Err("recurrent and two_policy cannot be combined".into());
+        }
+        if self.prompt_dim > 0 && self.prompt_vocab == 0 {
+            return Err("prompt_vocab must be positive when prompt_dim is".into());
         }
         if self.image_size < 32 {
             return Err(format!("image_size {} must be at least 32", self.image_size));

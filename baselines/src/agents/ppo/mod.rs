@@ -7,7 +7,8 @@
 //! Not the paper's network: its frozen CLIP encoder is not available offline. An MLP reads the
 //! vector observations (proprio, goal vector, privileged poses in `state` mode, goal kind); in
 //! `rgb` mode a small CNN, one for every camera view, trained from scratch with random-shift
-//! augmentation, adds its features.
+//! augmentation, adds its features; the prompt enters as the mean of learned word embeddings
+//! (hashed words, `prompt_dim` wide; 0 turns it off).
 
 mod agent;
 mod buffer;
@@ -16,11 +17,14 @@ mod features;
 mod images;
 mod net;
 mod params;
+mod prompt;
+pub mod throughput;
 mod update;
 
 pub use agent::PpoAgent;
 pub use buffer::{gae, Rollout};
-pub use config::PpoConfig;
+pub use config::{Cnn, PpoConfig};
+pub use features::feature_len;
 
 use thiserror::Error;
 

@@ -1,5 +1,6 @@
-//! The actor-critic: an MLP over the observation's vector features (normalised), separate
-//! policy and value trunks of two tanh layers, a categorical head per action dimension.
+//! The actor-critic: an MLP over the observation's vector features (normalised), the CNN
+//! features of the camera views and the mean word embedding of the prompt; separate policy and
+//! value trunks of two tanh layers, a categorical head per action dimension.
 
 use candle_core::{Tensor, D};
 use spp_benchmark::StreamRng;
@@ -9,11 +10,28 @@ use super::PpoError;
 
 type Layer = (Tensor, Tensor);
 
-/// Features per camera view out of the CNN encoder.
-pub const VIEW_FEATURES: usize = 64;
+/// The CNN architectures of the image encoder.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Cnn {
+    /// Three ReLU convolutions (16 5x5/2, 32 3x3/2, 32 3x3/2), a tanh projection to 64.
+    Small,
+    /// Nature-DQN: 32 8x8/4, 64 4x4/2, 64 3x3/1, a tanh projection to 512.
+    Nature,
+}
 
-/// The CNN over camera views (one encoder for every view): three ReLU convolutions
-/// (5x5 stride 2, 3x3 stride 2, 3x3 stride 2) and a tanh projection to [`VIEW_FEATURES`].
+impl Cnn {
+    /// (channels in, channels out, kernel, stride) per convolution, and features per view.
+    fn spec(self) -> (Vec<(usize, usize, usize, usize)>, usize) {
+        match self {
+            Cnn::Small => (vec![(3, 16, 5, 2), (16, 32, 3, 2), (32, 32, 3, 2)], 64),
+            Cnn::Nature => (vec![(3, 32, 8, 4), (32, 64, 4, 2), (64, 64, 3, 1)], 512),
+        }
+    }
+}
+
+/// The CNN over camera views (one encoder for every view): ReLU convolutions and a tanh
+/// projection to `features` per view.
 pub struct Encoder {
     convs: Vec<(Tensor, Tensor, usize)>,
     proj: Layer,
@@ -21,19 +39,21 @@ pub struct Encoder {
     pub views: usize,
     /// Side of the (resized) square views.
     pub size: usize,
+    /// Features per view.
+    pub features: usize,
 }
 
 impl Encoder {
     fn new(
         params: &mut Params,
         prefix: &str,
-        views: usize,
-        size: usize,
+        (views, size, cnn): (usize, usize, Cnn),
         rng: &mut StreamRng,
     ) -> Result<Self, PpoError> {
-        let spec = [(3, 16, 5, 2), (16, 32, 3, 2), (32, 32, 3, 2)];
+        let (spec, features) = cnn.spec();
         let mut convs = Vec::new();
         let mut side = size;
+        let mut channels = 3;
         for (i, (cin, cout, k, stride)) in spec.into_iter().enumerate() {
             let (w, b) = params.conv(&format!("{prefix}cnn.{i}"), cin, cout, k, rng)?;
             convs.push((w, b.reshape((1, cout, 1, 1))?, stride));
@@ -41,13 +61,14 @@ impl Encoder {
                 return Err(PpoError::Incompatible(format!("images of {size} px are too small")));
             }
             side = (side - k) / stride + 1;
+            channels = cout;
         }
-        let flat = 32 * side * side;
-        let proj = params.linear(&format!("{prefix}cnn.proj"), flat, VIEW_FEATURES, 1.0, rng)?;
-        Ok(Self { convs, proj, views, size })
+        let flat = channels * side * side;
+        let proj = params.linear(&format!("{prefix}cnn.proj"), flat, features, 1.0, rng)?;
+        Ok(Self { convs, proj, views, size, features })
     }
 
-    /// `[n, views * VIEW_FEATURES]` from images `[n * views, 3, size, size]`.
+    /// `[n, views * features]` from images `[n * views, 3, size, size]`.
     fn forward(&self, img: &Tensor, n: usize) -> Result<Tensor, PpoError> {
         let mut h = img.clone();
         for (w, b, stride) in &self.convs {
@@ -55,7 +76,64 @@ impl Encoder {
         }
         let h = h.flatten_from(1)?;
         let e = dense(&h, &self.proj)?.tanh()?;
-        Ok(e.reshape((n, self.views * VIEW_FEATURES))?)
+        Ok(e.reshape((n, self.views * self.features))?)
+    }
+}
+
+/// One batch of network inputs (rows in the same order).
+pub struct Inputs {
+    /// Normalised vector features `[N, inputs]`.
+    pub feats: Tensor,
+    /// Camera views `[N * views, 3, size, size]` (networks with an encoder).
+    pub images: Option<Tensor>,
+    /// Bag-of-words rows `[N, vocab]` of the prompts (networks with a prompt embedding).
+    pub prompts: Option<Tensor>,
+    /// The GRU state `[N, recurrent]` before this step (recurrent networks).
+    pub hidden: Option<Tensor>,
+}
+
+/// What the network computes for a batch.
+pub struct Output {
+    /// Logits `[N, sum(nvec)]`.
+    pub logits: Tensor,
+    /// Values `[N]`.
+    pub value: Tensor,
+    /// The GRU state after this step (recurrent networks).
+    pub hidden: Option<Tensor>,
+}
+
+/// A GRU cell (Cho et al.): reset and update gates, candidate state.
+pub struct Gru {
+    input: Layer,
+    state: Layer,
+    /// State width.
+    pub width: usize,
+}
+
+impl Gru {
+    /// The next state from input `x` `[N, in]` and state `h` `[N, width]`.
+    pub fn step(&self, x: &Tensor, h: &Tensor) -> Result<Tensor, PpoError> {
+        let w = self.width;
+        let gx = dense(x, &self.input)?;
+        let gh = dense(h, &self.state)?;
+        let part = |t: &Tensor, k: usize| t.narrow(1, k * w, w);
+        let r = candle_nn::ops::sigmoid(&(part(&gx, 0)? + part(&gh, 0)?)?)?;
+        let z = candle_nn::ops::sigmoid(&(part(&gx, 1)? + part(&gh, 1)?)?)?;
+        let n = (part(&gx, 2)? + (r * part(&gh, 2)?)?)?.tanh()?;
+        let keep = (&z * h)?;
+        Ok(((z.neg()? + 1.0)? * n)?.add(&keep)?)
+    }
+}
+
+impl Inputs {
+    /// The rows `idx` of every input.
+    pub fn rows(&self, idx: &Tensor, image_rows: Option<Tensor>) -> Result<Self, PpoError> {
+        Ok(Self {
+            feats: self.feats.index_select(idx, 0)?,
+            images: image_rows,
+            prompts: self.prompts.as_ref().map(|p| p.index_select(idx, 0)).transpose()?,
+            hidden: None,
+        })
     }
 }
 
@@ -65,8 +143,23 @@ pub struct Net {
     critic: Vec<Layer>,
     /// The image encoder (rgb observations), shared by policy and value.
     pub encoder: Option<Encoder>,
+    /// The word-embedding table `[vocab, dim]` of the prompt, shared by policy and value.
+    prompt: Option<Tensor>,
+    /// The GRU over the trunk input (its state joins the trunk input), shared by both.
+    pub gru: Option<Gru>,
     /// Choices per action dimension (one entry for a discrete space).
     pub nvec: Vec<usize>,
+}
+
+/// The optional parts of a network.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Extras {
+    /// (views, side, architecture) of the camera views the CNN encoder reads.
+    pub images: Option<(usize, usize, Cnn)>,
+    /// (vocab, dim) of the prompt's word embedding.
+    pub prompt: Option<(usize, usize)>,
+    /// Width of the GRU state.
+    pub recurrent: Option<usize>,
 }
 
 fn dense(x: &Tensor, (w, b): &Layer) -> Result<Tensor, PpoError> {
@@ -93,15 +186,32 @@ impl Net {
         inputs: usize,
         hidden: usize,
         nvec: Vec<usize>,
-        images: Option<(usize, usize)>,
+        extras: Extras,
         rng: &mut StreamRng,
     ) -> Result<Self, PpoError> {
         let outputs: usize = nvec.iter().sum();
-        let encoder = match images {
-            Some((views, size)) => Some(Encoder::new(params, prefix, views, size, rng)?),
+        let encoder = match extras.images {
+            Some(images) => Some(Encoder::new(params, prefix, images, rng)?),
             None => None,
         };
-        let inputs = inputs + encoder.as_ref().map_or(0, |e| e.views * VIEW_FEATURES);
+        let prompt = match extras.prompt {
+            Some((vocab, dim)) => {
+                Some(params.table(&format!("{prefix}prompt"), vocab, dim, rng)?)
+            }
+            None => None,
+        };
+        let inputs = inputs
+            + encoder.as_ref().map_or(0, |e| e.views * e.features)
+            + extras.prompt.map_or(0, |(_, dim)| dim);
+        let gru = match extras.recurrent {
+            Some(width) => Some(Gru {
+                input: params.linear(&format!("{prefix}gru.input"), inputs, 3 * width, 1.0, rng)?,
+                state: params.linear(&format!("{prefix}gru.state"), width, 3 * width, 1.0, rng)?,
+                width,
+            }),
+            None => None,
+        };
+        let inputs = inputs + extras.recurrent.unwrap_or(0);
         let actor = vec![
             params.linear(&format!("{prefix}actor.0"), inputs, hidden, 1.0, rng)?,
             params.linear(&format!("{prefix}actor.1"), hidden, hidden, 1.0, rng)?,
@@ -112,33 +222,51 @@ impl Net {
             params.linear(&format!("{prefix}critic.1"), hidden, hidden, 1.0, rng)?,
             params.linear(&format!("{prefix}critic.2"), hidden, 1, 1.0, rng)?,
         ];
-        Ok(Self { actor, critic, encoder, nvec })
+        Ok(Self { actor, critic, encoder, prompt, gru, nvec })
     }
 
-    /// The trunk input: vector features, then the image features when there is an encoder.
-    fn input(&self, x: &Tensor, img: Option<&Tensor>) -> Result<Tensor, PpoError> {
-        match (&self.encoder, img) {
-            (Some(enc), Some(img)) => {
-                let e = enc.forward(img, x.dim(0)?)?;
-                Ok(Tensor::cat(&[x, &e], 1)?)
+    /// The trunk input: vector features, then the image features when there is an encoder,
+    /// then the prompt's mean word embedding when there is one, then the GRU's new state
+    /// (returned too) when there is one.
+    fn input(&self, inputs: &Inputs) -> Result<(Tensor, Option<Tensor>), PpoError> {
+        let x = &inputs.feats;
+        let mut parts = vec![x.clone()];
+        match (&self.encoder, &inputs.images) {
+            (Some(enc), Some(img)) => parts.push(enc.forward(img, x.dim(0)?)?),
+            (Some(_), None) => {
+                return Err(PpoError::Incompatible("the network needs images".into()))
             }
-            (Some(_), None) => Err(PpoError::Incompatible("the network needs images".into())),
-            _ => Ok(x.clone()),
+            _ => {}
+        }
+        match (&self.prompt, &inputs.prompts) {
+            (Some(table), Some(bag)) => parts.push(bag.matmul(table)?),
+            (Some(_), None) => {
+                return Err(PpoError::Incompatible("the network needs prompts".into()))
+            }
+            _ => {}
+        }
+        let x = Tensor::cat(&parts, 1)?;
+        match (&self.gru, &inputs.hidden) {
+            (Some(gru), Some(h)) => {
+                let h = gru.step(&x, h)?;
+                Ok((Tensor::cat(&[&x, &h], 1)?, Some(h)))
+            }
+            (Some(_), None) => Err(PpoError::Incompatible("the GRU needs its state".into())),
+            _ => Ok((x, None)),
         }
     }
 
-    /// Logits `[N, sum(nvec)]` and values `[N]` of features `[N, inputs]` (and images
-    /// `[N * views, 3, size, size]` with an encoder).
-    pub fn forward(&self, x: &Tensor, img: Option<&Tensor>) -> Result<(Tensor, Tensor), PpoError> {
-        let x = self.input(x, img)?;
+    /// Logits, values and the next GRU state.
+    pub fn forward(&self, inputs: &Inputs) -> Result<Output, PpoError> {
+        let (x, hidden) = self.input(inputs)?;
         let logits = mlp(&x, &self.actor)?;
         let value = mlp(&x, &self.critic)?.squeeze(D::Minus1)?;
-        Ok((logits, value))
+        Ok(Output { logits, value, hidden })
     }
 
     /// Values `[N]` only.
-    pub fn value(&self, x: &Tensor, img: Option<&Tensor>) -> Result<Tensor, PpoError> {
-        let x = self.input(x, img)?;
+    pub fn value(&self, inputs: &Inputs) -> Result<Tensor, PpoError> {
+        let (x, _) = self.input(inputs)?;
         Ok(mlp(&x, &self.critic)?.squeeze(D::Minus1)?)
     }
 
@@ -182,7 +310,8 @@ mod tests {
     fn multi_categorical_heads_sum_log_probs_and_entropies() {
         let mut params = Params::default();
         let mut rng = StreamRng::seed_from_u64(0);
-        let net = Net::new(&mut params, "", 4, 8, vec![2, 3], None, &mut rng).unwrap();
+        let extras = Extras::default();
+        let net = Net::new(&mut params, "", 4, 8, vec![2, 3], extras, &mut rng).unwrap();
         let logits =
             Tensor::new(&[[0f32, 0.0, 0.0, 0.0, 0.0], [10.0, 0.0, 0.0, 0.0, 0.0]], &Device::Cpu)
                 .unwrap();
@@ -194,7 +323,8 @@ mod tests {
         assert!((ent[0] + uniform).abs() < 1e-5, "{ent:?}");
         assert!(logp[1] > -0.001 + (1.0f32 / 3.0).ln() && ent[1] < ent[0]);
         let x = Tensor::zeros((3, 4), candle_core::DType::F32, &Device::Cpu).unwrap();
-        let (l, v) = net.forward(&x, None).unwrap();
-        assert_eq!((l.dims(), v.dims()), (&[3, 5][..], &[3][..]));
+        let out =
+            net.forward(&Inputs { feats: x, images: None, prompts: None, hidden: None }).unwrap();
+        assert_eq!((out.logits.dims(), out.value.dims()), (&[3, 5][..], &[3][..]));
     }
 }

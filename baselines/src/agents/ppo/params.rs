@@ -38,6 +38,21 @@ impl Params {
         Ok(out)
     }
 
+    /// Adds an embedding table `rows x cols`, uniform in +/- 1.
+    pub fn table(
+        &mut self,
+        name: &str,
+        rows: usize,
+        cols: usize,
+        rng: &mut StreamRng,
+    ) -> Result<Tensor, PpoError> {
+        let w: Vec<f32> = (0..rows * cols).map(|_| rng.random_range(-1.0..=1.0)).collect();
+        let w = Var::from_vec(w, (rows, cols), &Device::Cpu)?;
+        let out = w.as_tensor().clone();
+        self.vars.insert(format!("{name}.table"), w);
+        Ok(out)
+    }
+
     /// Adds a convolution kernel `cout x cin x k x k` (He-uniform) and a zero bias.
     pub fn conv(
         &mut self,
