@@ -96,12 +96,16 @@ fn report_writes_plots_tables_and_an_index_and_refuses_corrupt_folders() {
     assert!(fs::read_to_string(out.join("table.csv"))
         .unwrap()
         .starts_with("task,split,regime,agent,seeds,success_at_4"));
-    let svg = fs::read_to_string(out.join("success_vs_resets.svg")).unwrap();
-    assert!(svg.contains("Success versus resets") && svg.contains("<svg"));
-    let png = fs::read(out.join("success_vs_steps.png")).unwrap();
+    let svg = fs::read_to_string(out.join("success_vs_resets_line-v1_far.svg")).unwrap();
+    assert!(svg.contains("line-v1 far: success versus resets") && svg.contains("<svg"));
+    let png = fs::read(out.join("success_vs_steps_line-v1_far.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
     let index = fs::read_to_string(out.join("index.md")).unwrap();
-    assert!(index.contains("success_vs_resets.png") && index.contains("Detector diagnostics"));
+    assert!(
+        index.contains("success_vs_resets_line-v1_far.png")
+            && index.contains("Detector diagnostics"),
+        "{index}"
+    );
     assert!(
         index.contains("trace_ours-std-1.png") && out.join("trace_ours-std-1.svg").exists(),
         "{index}"

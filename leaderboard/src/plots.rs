@@ -61,13 +61,24 @@ pub fn series(groups: &BTreeMap<GroupKey, Vec<Vec<EvalRecord>>>, axis: Axis) -> 
                     Some((xs.iter().sum::<f64>() / xs.len() as f64, e.value, e.low, e.high))
                 })
                 .collect();
-            Series {
-                label: format!("{} {} · {} · {}", key.task, key.split, key.regime, key.agent),
-                points,
-            }
+            Series { label: format!("{} · {}", key.regime, key.agent), points }
         })
         .collect()
 }
+
+/// Line colours (matplotlib's tab10), cycled.
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
 
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -92,14 +103,7 @@ where
     }
     let mut chart = ChartBuilder::on(root);
     chart.caption(title, ("sans-serif", 22)).margin(14).x_label_area_size(44).y_label_area_size(56);
-    let palette = [
-        RGBColor(31, 119, 180),
-        RGBColor(255, 127, 14),
-        RGBColor(44, 160, 44),
-        RGBColor(214, 39, 40),
-        RGBColor(148, 103, 189),
-        RGBColor(140, 86, 75),
-    ];
+    let palette = PALETTE;
     macro_rules! body {
         ($chart:expr) => {{
             let mut c = $chart;

@@ -91,20 +91,31 @@ pub fn report(args: ReportArgs) -> Result<()> {
     let out = |name: &str| args.out.join(name);
     write_atomic(&out("table.md"), markdown(&rows, &budgets).as_bytes())?;
     write_atomic(&out("table.csv"), csv(&rows, &budgets).as_bytes())?;
-    write_plot(
-        &out("success_vs_resets"),
-        "Success versus resets",
-        &series(&groups, Axis::Resets),
-        Axis::Resets,
-    )
-    .map_err(anyhow::Error::msg)?;
-    write_plot(
-        &out("success_vs_steps"),
-        "Success versus env steps",
-        &series(&groups, Axis::Steps),
-        Axis::Steps,
-    )
-    .map_err(anyhow::Error::msg)?;
+    // One pair of plots per (task, split): lines are (regime, agent) groups.
+    let mut panels: std::collections::BTreeMap<(String, String), _> = Default::default();
+    for (key, g) in &groups {
+        panels
+            .entry((key.task.clone(), key.split.clone()))
+            .or_insert_with(std::collections::BTreeMap::new)
+            .insert(key.clone(), g.clone());
+    }
+    let mut figures = String::new();
+    for ((task, split), panel) in &panels {
+        let stem = |what: &str| format!("{what}_{task}_{split}");
+        for (what, title, axis) in [
+            ("success_vs_resets", "success versus resets", Axis::Resets),
+            ("success_vs_steps", "success versus env steps", Axis::Steps),
+        ] {
+            let title = format!("{task} {split}: {title}");
+            write_plot(&out(&stem(what)), &title, &series(panel, axis), axis)
+                .map_err(anyhow::Error::msg)?;
+        }
+        figures.push_str(&format!(
+            "### {task} {split}\n\n![success versus resets]({r}.png) ![success versus steps]({s}.png)\n\nSVG: [resets]({r}.svg), [steps]({s}.svg)\n\n",
+            r = stem("success_vs_resets"),
+            s = stem("success_vs_steps"),
+        ));
+    }
     let mut traces = String::new();
     for (dir, run) in dirs.iter().zip(&runs) {
         let phases: Vec<PhaseRecord> = read_jsonl(&dir.join(names::TRAIN))?;
@@ -129,13 +140,14 @@ pub fn report(args: ReportArgs) -> Result<()> {
     }
     let index = format!(
         "# spp-bench report\n\n{} runs in {} groups (task, split, regime, agent); spp-bench {CRATE_VERSION}.\n\n\
-         ![success versus resets](success_vs_resets.png)\n\n![success versus steps](success_vs_steps.png)\n\n\
-         ## Success at reset budgets\n\n{}\n[CSV](table.csv) · plots as [SVG](success_vs_resets.svg), [SVG](success_vs_steps.svg)\n\n\
+         ## Curves\n\nMean over seeds with a min/max band (from 5 seeds: IQM with a 95 % bootstrap band).\n\n{}\
+         ## Success at reset budgets\n\n{}\n[CSV](table.csv)\n\n\
          ## Detector diagnostics\n\nPrecision: share of the regime's resets made in a ground-truth irreversible state. \
          Recall: share of ground-truth irreversible phase ends followed by a reset.\n\n{}\n\
          ## Measure traces\n\nEach measure at env 0's failed phase ends; red lines are its resets.\n\n{}\n## Runs\n\n{}\n",
         runs.len(),
         groups.len(),
+        figures,
         markdown(&rows, &budgets),
         diagnostics(&runs),
         traces,
