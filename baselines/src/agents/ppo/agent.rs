@@ -14,7 +14,7 @@ use spp_benchmark::{
 
 use super::buffer::{Rollout, CONTINUES, TERMINATED, TRUNCATED};
 use super::config::PpoConfig;
-use super::features::{feature_len, push_features, RunningNorm};
+use super::features::{feature_len, goal_span, push_features, RunningNorm};
 use super::images::{push_views, to_tensor};
 use super::net::{Extras, Inputs, Net, Output};
 use super::params::{Adam, Params};
@@ -103,6 +103,7 @@ impl PpoAgent {
             images: (!views.is_empty()).then_some((views.len(), config.image_size, config.cnn)),
             prompt: (config.prompt_dim > 0).then_some((config.prompt_vocab, config.prompt_dim)),
             recurrent: (config.recurrent > 0).then_some(config.recurrent),
+            goal: (!views.is_empty()).then(|| goal_span(&spec.observation_space)),
         };
         let h = config.hidden;
         let mut nets = vec![Net::new(&mut params, "", inputs, h, nvec.clone(), extras, &mut init)?];

@@ -12,6 +12,11 @@ pub fn feature_len(space: &ObservationSpace) -> usize {
         + GoalKind::ALL.len()
 }
 
+/// (offset, length) of the goal vector within the features of observations of `space`.
+pub fn goal_span(space: &ObservationSpace) -> (usize, usize) {
+    (space.proprio.dim(), space.goal.dim())
+}
+
 /// Appends the features of `obs` to `out`.
 pub fn push_features(obs: &Observation, out: &mut Vec<f32>) {
     out.extend_from_slice(&obs.proprio);

@@ -147,6 +147,8 @@ pub struct Net {
     prompt: Option<Tensor>,
     /// The GRU over the trunk input (its state joins the trunk input), shared by both.
     pub gru: Option<Gru>,
+    /// The goal vector's embedding (rgb networks), shared by both.
+    goal: Option<GoalEncoder>,
     /// Choices per action dimension (one entry for a discrete space).
     pub nvec: Vec<usize>,
 }
@@ -160,6 +162,32 @@ pub struct Extras {
     pub prompt: Option<(usize, usize)>,
     /// Width of the GRU state.
     pub recurrent: Option<usize>,
+    /// (offset, length) of the goal vector in the features, embedded through a linear layer
+    /// and a layer norm (the paper's goal encoder of its rgb networks).
+    pub goal: Option<(usize, usize)>,
+}
+
+/// Features of the goal embedding.
+pub const GOAL_FEATURES: usize = 32;
+
+/// The goal vector's embedding: a linear layer, then a layer norm with learned gain and bias.
+pub struct GoalEncoder {
+    offset: usize,
+    len: usize,
+    linear: Layer,
+    gain: Tensor,
+    bias: Tensor,
+}
+
+impl GoalEncoder {
+    fn forward(&self, feats: &Tensor) -> Result<Tensor, PpoError> {
+        let g = dense(&feats.narrow(1, self.offset, self.len)?, &self.linear)?;
+        let mean = g.mean_keepdim(1)?;
+        let centred = g.broadcast_sub(&mean)?;
+        let var = centred.sqr()?.mean_keepdim(1)?;
+        let normed = centred.broadcast_div(&(var + 1e-5)?.sqrt()?)?;
+        Ok(normed.broadcast_mul(&self.gain)?.broadcast_add(&self.bias)?)
+    }
 }
 
 fn dense(x: &Tensor, (w, b): &Layer) -> Result<Tensor, PpoError> {
@@ -200,9 +228,19 @@ impl Net {
             }
             None => None,
         };
+        let goal = match extras.goal {
+            Some((offset, len)) if len > 0 => {
+                let linear =
+                    params.linear(&format!("{prefix}goal"), len, GOAL_FEATURES, 1.0, rng)?;
+                let (gain, bias) = params.norm(&format!("{prefix}goal.norm"), GOAL_FEATURES)?;
+                Some(GoalEncoder { offset, len, linear, gain, bias })
+            }
+            _ => None,
+        };
         let inputs = inputs
             + encoder.as_ref().map_or(0, |e| e.views * e.features)
-            + extras.prompt.map_or(0, |(_, dim)| dim);
+            + extras.prompt.map_or(0, |(_, dim)| dim)
+            + goal.as_ref().map_or(0, |_| GOAL_FEATURES);
         let gru = match extras.recurrent {
             Some(width) => Some(Gru {
                 input: params.linear(&format!("{prefix}gru.input"), inputs, 3 * width, 1.0, rng)?,
@@ -222,7 +260,7 @@ impl Net {
             params.linear(&format!("{prefix}critic.1"), hidden, hidden, 1.0, rng)?,
             params.linear(&format!("{prefix}critic.2"), hidden, 1, 1.0, rng)?,
         ];
-        Ok(Self { actor, critic, encoder, prompt, gru, nvec })
+        Ok(Self { actor, critic, encoder, prompt, gru, goal, nvec })
     }
 
     /// The trunk input: vector features, then the image features when there is an encoder,
@@ -244,6 +282,9 @@ impl Net {
                 return Err(PpoError::Incompatible("the network needs prompts".into()))
             }
             _ => {}
+        }
+        if let Some(goal) = &self.goal {
+            parts.push(goal.forward(x)?);
         }
         let x = Tensor::cat(&parts, 1)?;
         match (&self.gru, &inputs.hidden) {
@@ -305,6 +346,23 @@ mod tests {
     use rand::SeedableRng;
 
     use super::*;
+
+    #[test]
+    fn the_goal_embedding_is_layer_normalised() {
+        let mut params = Params::default();
+        let mut rng = StreamRng::seed_from_u64(0);
+        let extras = Extras { goal: Some((1, 2)), ..Extras::default() };
+        let net = Net::new(&mut params, "", 4, 8, vec![3], extras, &mut rng).unwrap();
+        let x = Tensor::new(&[[9f32, 0.5, -2.0, 9.0], [9.0, 3.0, 1.0, 9.0]], &Device::Cpu).unwrap();
+        let e = net.goal.as_ref().unwrap().forward(&x).unwrap().to_vec2::<f32>().unwrap();
+        for row in e {
+            let mean = row.iter().sum::<f32>() / row.len() as f32;
+            let var = row.iter().map(|v| (v - mean).powi(2)).sum::<f32>() / row.len() as f32;
+            assert!(mean.abs() < 1e-4 && (var - 1.0).abs() < 1e-3, "{mean} {var}");
+        }
+        let inputs = Inputs { feats: x, images: None, prompts: None, hidden: None };
+        assert_eq!(net.forward(&inputs).unwrap().logits.dims(), &[2, 3]);
+    }
 
     #[test]
     fn multi_categorical_heads_sum_log_probs_and_entropies() {

@@ -38,6 +38,16 @@ impl Params {
         Ok(out)
     }
 
+    /// Adds a layer norm's gain (ones) and bias (zeros) of `dim`; returns (gain, bias).
+    pub fn norm(&mut self, name: &str, dim: usize) -> Result<(Tensor, Tensor), PpoError> {
+        let g = Var::from_vec(vec![1f32; dim], dim, &Device::Cpu)?;
+        let b = Var::from_vec(vec![0f32; dim], dim, &Device::Cpu)?;
+        let out = (g.as_tensor().clone(), b.as_tensor().clone());
+        self.vars.insert(format!("{name}.gain"), g);
+        self.vars.insert(format!("{name}.bias"), b);
+        Ok(out)
+    }
+
     /// Adds an embedding table `rows x cols`, uniform in +/- 1.
     pub fn table(
         &mut self,

@@ -47,6 +47,7 @@ pub fn update_rate(
         images: (views > 0).then_some((views, config.image_size, config.cnn)),
         prompt: (config.prompt_dim > 0).then_some((config.prompt_vocab, config.prompt_dim)),
         recurrent: (config.recurrent > 0).then_some(config.recurrent),
+        goal: (views > 0).then_some((0, 6.min(inputs))),
     };
     let dims = nvec.len();
     let net = Net::new(&mut params, "", inputs, config.hidden, nvec.clone(), extras, &mut rng)?;
