@@ -8,6 +8,18 @@ use spp_benchmark::record::mcap::McapRecorder;
 use spp_benchmark::record::Recording;
 use spp_benchmark::{ObsMode, TaskFactory, TaskMode, TaskRequest};
 
+/// Every (topic, payload) of an MCAP file, read with the `mcap` crate's own reader.
+fn read_back(path: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    let bytes = std::fs::read(path).unwrap();
+    mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            (m.channel.topic.clone(), m.data.into_owned())
+        })
+        .collect()
+}
+
 #[test]
 fn recorded_episodes_read_back_message_for_message() {
     let f = common::line();
@@ -32,14 +44,7 @@ fn recorded_episodes_read_back_message_for_message() {
             .unwrap()
     };
     spp_benchmark::record::Recorder::finish(&mut recorder).unwrap();
-    let bytes = std::fs::read(&path).unwrap();
-    let read: Vec<(String, Vec<u8>)> = mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(|m| {
-            let m = m.unwrap();
-            (m.channel.topic.clone(), m.data.into_owned())
-        })
-        .collect();
+    let read = read_back(&path);
     assert_eq!(read, recorder.written, "every message reads back unchanged");
     let steps = read.iter().filter(|(t, _)| t == "/step").count() as u32;
     assert_eq!(steps, summary.episodes[0].length + summary.episodes[4].length);
@@ -97,14 +102,7 @@ fn spp_poses_and_scene_messages_read_back_unchanged() {
         .unwrap()
     };
     spp_benchmark::record::Recorder::finish(&mut recorder).unwrap();
-    let bytes = std::fs::read(&path).unwrap();
-    let read: Vec<(String, Vec<u8>)> = mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(|m| {
-            let m = m.unwrap();
-            (m.channel.topic.clone(), m.data.into_owned())
-        })
-        .collect();
+    let read = read_back(&path);
     assert_eq!(read, recorder.written, "every message reads back unchanged");
     let count = |topic: &str| read.iter().filter(|(t, _)| t == topic).count() as u32;
     assert!(summary.episodes[1].success);
