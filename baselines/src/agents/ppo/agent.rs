@@ -22,6 +22,11 @@ use super::prompt::{bag_of_words, push_tokens};
 use super::update::{Learner, UpdateStats};
 use super::PpoError;
 
+#[path = "checkpoint.rs"]
+mod checkpoint;
+#[path = "memory.rs"]
+mod memory;
+
 /// What `act` in training left for `observe`.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 struct Pending {
@@ -194,39 +199,6 @@ impl PpoAgent {
                 .transpose()?,
             hidden: None,
         })
-    }
-
-    /// The GRU state tensor of `rows` (each `recurrent` wide), if the network has a GRU.
-    fn hidden_tensor(&self, rows: &[f32]) -> Result<Option<Tensor>, PpoError> {
-        let w = self.state.config.recurrent;
-        if w == 0 {
-            return Ok(None);
-        }
-        Ok(Some(Tensor::from_slice(rows, (rows.len() / w, w), &Device::Cpu)?))
-    }
-
-    /// The GRU states before this act: the training envs' (zeros at first), or per evaluation
-    /// slot (zeros at an episode's start).
-    fn hidden_before(&mut self, input: &ActInput<'_>, train: bool) -> Vec<f32> {
-        let w = self.state.config.recurrent;
-        let n = input.observations.len();
-        if w == 0 {
-            return Vec::new();
-        }
-        if train {
-            if self.state.hidden.len() != n * w {
-                self.state.hidden = vec![0.0; n * w];
-            }
-            return self.state.hidden.clone();
-        }
-        let mut out = Vec::with_capacity(n * w);
-        for (i, env) in input.envs.iter().enumerate() {
-            match self.eval_hidden.get(env) {
-                Some(h) if !input.phase_start[i] => out.extend_from_slice(h),
-                _ => out.extend(std::iter::repeat_n(0.0, w)),
-            }
-        }
-        out
     }
 
     /// Samples (or takes the most likely) action per row of `logits`.
@@ -458,68 +430,10 @@ impl Agent for PpoAgent {
     }
 
     fn save(&self, dir: &Path) -> Result<(), AgentError> {
-        let ck = |e: String| AgentError::Checkpoint { path: dir.display().to_string(), message: e };
-        std::fs::create_dir_all(dir).map_err(|e| ck(e.to_string()))?;
-        self.params.save(&dir.join("weights.safetensors")).map_err(|e| ck(e.to_string()))?;
-        self.adam.save(&dir.join("optimizer.safetensors")).map_err(|e| ck(e.to_string()))?;
-        let mut state = self.state.clone();
-        state.adam_t = self.adam.t;
-        let json = serde_json::to_vec(&state).map_err(|e| ck(e.to_string()))?;
-        std::fs::write(dir.join("ppo.json"), json).map_err(|e| ck(e.to_string()))?;
-        let mut images = self.state.rollout.images.clone();
-        if let Some(p) = &self.state.pending {
-            images.extend_from_slice(&p.images);
-        }
-        let n = images.len();
-        let t = Tensor::from_vec(images, n, &Device::Cpu).map_err(|e| ck(e.to_string()))?;
-        let map = std::collections::HashMap::from([("images".to_string(), t)]);
-        candle_core::safetensors::save(&map, dir.join("rollout_images.safetensors"))
-            .map_err(|e| ck(e.to_string()))
+        self.save_checkpoint(dir)
     }
 
     fn load(&mut self, dir: &Path) -> Result<(), AgentError> {
-        let ck = |e: String| AgentError::Checkpoint { path: dir.display().to_string(), message: e };
-        let text = std::fs::read(dir.join("ppo.json")).map_err(|e| ck(e.to_string()))?;
-        let state: State =
-            serde_json::from_slice(&text).map_err(|e| ck(format!("ppo.json: {e}")))?;
-        let (a, b) = (&state.config, &self.state.config);
-        let shape = |c: &PpoConfig| {
-            (c.hidden, c.two_policy, c.prompt_dim, c.prompt_vocab, c.cnn, c.recurrent)
-        };
-        if shape(a) != shape(b) {
-            return Err(ck(format!(
-                "saved with (hidden, two_policy, prompt_dim, prompt_vocab, cnn, recurrent) = {:?}; \
-                 this agent has {:?}",
-                shape(a),
-                shape(b)
-            )));
-        }
-        self.params.load(&dir.join("weights.safetensors")).map_err(|e| ck(e.to_string()))?;
-        self.adam.load(&dir.join("optimizer.safetensors")).map_err(|e| ck(e.to_string()))?;
-        self.adam.t = state.adam_t;
-        self.state = state;
-        let path = dir.join("rollout_images.safetensors");
-        let map = candle_core::safetensors::load(&path, &Device::Cpu)
-            .map_err(|e| ck(format!("{}: {e}", path.display())))?;
-        let mut images = map
-            .get("images")
-            .ok_or_else(|| ck(format!("{}: no `images`", path.display())))?
-            .to_vec1::<u8>()
-            .map_err(|e| ck(e.to_string()))?;
-        let entry = self.views.len() * 3 * self.state.config.image_size.pow(2);
-        let rollout_len = self.state.rollout.logp.len() * entry;
-        if images.len() < rollout_len {
-            return Err(ck(format!(
-                "{}: {} image bytes, the rollout needs {rollout_len}",
-                path.display(),
-                images.len()
-            )));
-        }
-        let pending = images.split_off(rollout_len);
-        self.state.rollout.images = images;
-        if let Some(p) = &mut self.state.pending {
-            p.images = pending;
-        }
-        Ok(())
+        self.load_checkpoint(dir)
     }
 }
