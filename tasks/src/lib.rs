@@ -5,8 +5,10 @@
 //!
 //! - [`line`]: a 1-D world with an irreversible pit, for harness tests and tutorials.
 //! - [`spp`]: Stretch pick-and-place at a table, the paper's flagship benchmark.
+//! - [`sawyer_peg`]: Sawyer peg insertion, in-domain and with a novel box.
 
 pub mod line;
+pub mod sawyer_peg;
 pub mod sim;
 pub mod spp;
 
@@ -14,5 +16,9 @@ use spp_benchmark::{SplitError, TaskFactory};
 
 /// Every registered task's factory, in a stable order.
 pub fn task_factories() -> Result<Vec<Box<dyn TaskFactory>>, SplitError> {
-    Ok(vec![Box::new(spp::SppFactory::new()?), Box::new(line::LineWorldFactory::new()?)])
+    Ok(vec![
+        Box::new(spp::SppFactory::new()?),
+        Box::new(sawyer_peg::SawyerPegFactory::new()?),
+        Box::new(line::LineWorldFactory::new()?),
+    ])
 }

@@ -1,7 +1,9 @@
 <?xml version="1.0"?>
 <!-- Sawyer (Rethink Robotics), our own primitive-geometry model of the 7-DoF arm.
      Figures from the Sawyer data sheet and its published URDF: reach 1.26 m, shoulder height
-     0.317 m, upper arm and forearm about 0.4 m, wrist to flange 0.12 m; joint limits
+     0.317 m, four 0.26 m segments from shoulder to wrist (so that, gripper pointing down, the
+     tool centre reaches the far edge of Meta-World's hand box, 1.1 m in front), wrist to
+     flange 0.12 m; joint limits
      j0 +-3.0503, j1 -3.8095..2.2736, j2 +-3.0426, j3 +-3.0439, j4 +-2.9761, j5 +-2.9761,
      j6 +-4.7124 rad. At zero the arm points forward along +y (the Meta-World layout). -->
 <robot name="sawyer">
@@ -20,31 +22,31 @@
     <axis xyz="1 0 0"/><limit lower="-3.8095" upper="2.2736" effort="80" velocity="1.33"/>
   </joint>
   <link name="right_l1">
-    <collision><origin xyz="0 0.1 0" rpy="1.5708 0 0"/><geometry><capsule radius="0.065" length="0.16"/></geometry></collision>
+    <collision><origin xyz="0 0.13 0" rpy="1.5708 0 0"/><geometry><capsule radius="0.065" length="0.2"/></geometry></collision>
   </link>
   <joint name="right_j2" type="revolute">
-    <parent link="right_l1"/><child link="right_l2"/><origin xyz="0 0.2 0"/>
+    <parent link="right_l1"/><child link="right_l2"/><origin xyz="0 0.26 0"/>
     <axis xyz="0 1 0"/><limit lower="-3.0426" upper="3.0426" effort="40" velocity="1.95"/>
   </joint>
   <link name="right_l2">
-    <collision><origin xyz="0 0.1 0" rpy="1.5708 0 0"/><geometry><capsule radius="0.055" length="0.16"/></geometry></collision>
+    <collision><origin xyz="0 0.13 0" rpy="1.5708 0 0"/><geometry><capsule radius="0.055" length="0.2"/></geometry></collision>
   </link>
   <joint name="right_j3" type="revolute">
-    <parent link="right_l2"/><child link="right_l3"/><origin xyz="0 0.2 0"/>
+    <parent link="right_l2"/><child link="right_l3"/><origin xyz="0 0.26 0"/>
     <axis xyz="1 0 0"/><limit lower="-3.0439" upper="3.0439" effort="40" velocity="1.95"/>
   </joint>
   <link name="right_l3">
-    <collision><origin xyz="0 0.1 0" rpy="1.5708 0 0"/><geometry><capsule radius="0.05" length="0.16"/></geometry></collision>
+    <collision><origin xyz="0 0.13 0" rpy="1.5708 0 0"/><geometry><capsule radius="0.05" length="0.2"/></geometry></collision>
   </link>
   <joint name="right_j4" type="revolute">
-    <parent link="right_l3"/><child link="right_l4"/><origin xyz="0 0.2 0"/>
+    <parent link="right_l3"/><child link="right_l4"/><origin xyz="0 0.26 0"/>
     <axis xyz="0 1 0"/><limit lower="-2.9761" upper="2.9761" effort="9" velocity="3.48"/>
   </joint>
   <link name="right_l4">
-    <collision><origin xyz="0 0.1 0" rpy="1.5708 0 0"/><geometry><capsule radius="0.045" length="0.16"/></geometry></collision>
+    <collision><origin xyz="0 0.13 0" rpy="1.5708 0 0"/><geometry><capsule radius="0.045" length="0.2"/></geometry></collision>
   </link>
   <joint name="right_j5" type="revolute">
-    <parent link="right_l4"/><child link="right_l5"/><origin xyz="0 0.2 0"/>
+    <parent link="right_l4"/><child link="right_l5"/><origin xyz="0 0.26 0"/>
     <axis xyz="1 0 0"/><limit lower="-2.9761" upper="2.9761" effort="9" velocity="3.48"/>
   </joint>
   <link name="right_l5">

@@ -36,6 +36,8 @@ pub struct BodySpec {
     pub damping: (f32, f32),
     /// An application tag (the render instance ID) stored in the body's user data.
     pub tag: u32,
+    /// Continuous collision detection (fast small dynamic bodies that must not tunnel).
+    pub ccd: bool,
 }
 
 impl BodySpec {
@@ -51,6 +53,7 @@ impl BodySpec {
             sensor: false,
             damping: (0.1, 0.5),
             tag,
+            ccd: false,
         }
     }
 }

@@ -117,6 +117,7 @@ impl Physics {
             .pose(spec.pose)
             .linear_damping(spec.damping.0)
             .angular_damping(spec.damping.1)
+            .ccd_enabled(spec.ccd)
             .user_data(u128::from(spec.tag))
             .build();
         let s = &mut self.state;
@@ -165,6 +166,14 @@ impl Physics {
         let b = &mut self.state.bodies[body];
         b.set_enabled(true);
         b.set_position(pose, true);
+    }
+
+    /// Teleports a body like [`Physics::set_pose`] and moves its colliders at once, so that
+    /// queries before the next step (overlaps, distances) see the new pose.
+    pub fn set_pose_now(&mut self, body: BodyId, pose: Pose) {
+        self.set_pose(body, pose);
+        let s = &mut self.state;
+        s.bodies.propagate_modified_body_positions_to_colliders(&mut s.colliders);
     }
 
     /// Sets a body's velocities (zero them to repair a body in place).

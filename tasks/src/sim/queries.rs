@@ -101,4 +101,24 @@ impl Physics {
             },
         )
     }
+
+    /// The deepest penetration (m) of a solid shape of `a` into one of `b`: 0 when they are
+    /// apart or only touch.
+    pub fn penetration(&self, a: BodyId, b: BodyId) -> f32 {
+        let s = &self.state;
+        let solid = |body: BodyId| {
+            s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]).filter(|c| !c.is_sensor())
+        };
+        let mut deepest = 0.0f32;
+        for ca in solid(a) {
+            for cb in solid(b) {
+                if let Ok(Some(c)) =
+                    query::contact(ca.position(), ca.shape(), cb.position(), cb.shape(), 0.0)
+                {
+                    deepest = deepest.max(-c.dist);
+                }
+            }
+        }
+        deepest
+    }
 }

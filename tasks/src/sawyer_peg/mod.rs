@@ -1,0 +1,50 @@
+//! Sawyer-Peg, the paper's second benchmark (Sec. 4, Appendix "Sawyer Peg"), after
+//! Meta-World's `peg-insert-side` and EARL's reset-free variant.
+//!
+//! A Sawyer arm at a table must grasp a peg (a 20 x 4 x 4 cm bar lying along x) and push its
+//! head into the square hole of a box, learning mostly without resets. Actions: (dx, dy, dz,
+//! gripper), each in 7 bins; the tool centre moves up to 1 cm per step inside the hand box,
+//! through IK that keeps the gripper pointing down. The grasp forms when both fingers touch
+//! the peg as they close (the peg then follows the hand; moves that would push it into the
+//! table or the box are refused). Observations: two 84x84 views (rgb mode), tool centre,
+//! finger opening and the goal; state mode adds the peg head. Splits: in-domain, novel-box,
+//! novel-hole (`splits/sawyer-peg/*.toml`).
+//!
+//! Long reset-free runs keep the peg valid: a loose peg found inside the table or the box is
+//! repaired in place (velocity zeroed, a counted repair); one that stays invalid becomes a
+//! fault, which the harness turns into a counted reset. README "Sawyer-Peg" lists every
+//! choice where the paper is silent.
+
+mod arm;
+mod config;
+mod factory;
+mod goals;
+pub mod layout;
+mod motion;
+mod observe;
+mod oracle;
+mod privileged;
+mod recipe;
+mod scene;
+mod spec;
+mod task_impl;
+mod world;
+
+pub use arm::Arm;
+pub use config::SawyerPegConfig;
+pub use factory::SawyerPegFactory;
+pub use goals::{inside_or_behind_box, SUCCESS_TOLERANCE};
+pub use motion::{
+    bin_value, nearest_bin, opening_for, ACTION_NAMES, BINS, PENETRATION_LIMIT, REPAIR_LIMIT,
+};
+pub use observe::{THIRD_PERSON_EYE, THIRD_PERSON_TARGET};
+pub use oracle::SawyerPegOracle;
+pub use privileged::{Privileged, PRIVILEGED_LEN};
+pub use recipe::{clearance, draw_recipe, BoxLayout, Recipe};
+pub use scene::tags;
+pub use spec::{sawyer_peg_id, sawyer_peg_spec, CAMERAS};
+pub use task_impl::reward;
+pub use world::SawyerPegTask;
+
+#[cfg(test)]
+mod tests;

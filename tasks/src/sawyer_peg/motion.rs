@@ -1,0 +1,215 @@
+//! One Sawyer-Peg step: decode the four 7-bin action coordinates, move the tool centre
+//! (clipped to the hand box, solved by IK, refused when an arm link or the held peg would
+//! enter the table or the box), open or close the fingers (a grasp forms when both fingers
+//! touch the peg as they close), step the physics, then check the peg and repair it in place
+//! when it is invalid.
+
+use glam::Vec3;
+use rapier3d::math::Pose;
+use spp_benchmark::SimFault;
+
+use super::arm::ARM_DOFS;
+use super::layout::{FINGER_OPEN, HAND_MAX, HAND_MIN, MOVE_SCALE};
+use super::world::{Grasp, SawyerPegTask};
+use crate::sim::robot::to_pose;
+use crate::sim::BodyKind;
+
+/// Bins per action coordinate.
+pub const BINS: u32 = 7;
+/// Names of the four coordinates.
+pub const ACTION_NAMES: [&str; 4] = ["dx", "dy", "dz", "gripper"];
+/// Penetration of the peg into the table or the box beyond which it is invalid (rapier keeps
+/// resting contacts within about a millimetre).
+pub const PENETRATION_LIMIT: f32 = 0.005;
+/// Consecutive invalid steps (each repaired in place) after which the peg is reported as a
+/// fault, which the harness turns into a counted reset.
+pub const REPAIR_LIMIT: u32 = 20;
+/// A move the hand box clips to less than this (m) is refused as failed.
+const MIN_MOVE: f32 = 1e-3;
+/// Opening beyond the grasp's that releases the peg.
+const RELEASE_MARGIN: f64 = 0.002;
+/// Bisection steps locating the fingers' contact opening.
+const CONTACT_BISECTIONS: usize = 8;
+
+/// A bin's value in [-1, 1]: bin 0 is -1, bin 3 is 0, bin 6 is 1.
+pub fn bin_value(bin: u32) -> f32 {
+    (bin as f32 - 3.0) / 3.0
+}
+
+/// The bin nearest `value` in [-1, 1] (values outside are clipped).
+pub fn nearest_bin(value: f32) -> u32 {
+    (value.clamp(-1.0, 1.0) * 3.0 + 3.0).round() as u32
+}
+
+/// The finger opening a gripper value asks for: -1 fully open, 1 closed.
+pub fn opening_for(gripper: f32) -> f64 {
+    FINGER_OPEN * f64::from((1.0 - gripper) / 2.0)
+}
+
+/// What a step did.
+pub(super) struct Effect {
+    /// A requested move was refused (out of reach, or into the table or the box) or clipped
+    /// to nothing by the hand box.
+    pub failed: bool,
+    /// In-place repairs of the peg.
+    pub repairs: u32,
+    /// An invalid state the task cannot repair in place.
+    pub fault: Option<SimFault>,
+}
+
+impl SawyerPegTask {
+    /// Whether the link poses `poses` (a move of the tool centre by `delta`) put an arm link
+    /// (from the upper arm on) or the held peg into the table or the box, or push the loose
+    /// peg into them: a link that would enter the peg carries it along `delta`, and the move
+    /// is refused when the carried peg would enter the table or the box (kinematic links
+    /// would otherwise squeeze it into static geometry).
+    fn blocked(&self, poses: &[nalgebra::Isometry3<f64>], delta: Vec3) -> bool {
+        let b = &self.bench;
+        let hits = |body, pose| b.physics.would_overlap(body, pose, &b.blockers);
+        let links = || {
+            b.robot
+                .links
+                .iter()
+                .zip(poses)
+                .skip(3)
+                .filter_map(|(body, pose)| Some(((*body)?, pose)))
+        };
+        if links().any(|(body, pose)| hits(body, to_pose(pose))) {
+            return true;
+        }
+        match self.state.grasp {
+            Some(g) => hits(b.peg, to_pose(&poses[self.arm.hand]) * g.rel),
+            None => {
+                let peg = self.peg_pose();
+                let pushes = links()
+                    .any(|(body, pose)| b.physics.would_overlap(body, to_pose(pose), &[b.peg]));
+                pushes && hits(b.peg, Pose::from_translation(delta) * peg)
+            }
+        }
+    }
+
+    /// Moves the tool centre by `delta` if it can; returns whether a requested move failed.
+    fn move_hand(&mut self, delta: Vec3) -> bool {
+        if delta == Vec3::ZERO {
+            return false;
+        }
+        let tcp = self.tcp();
+        let target = (tcp + delta).clamp(Vec3::from(HAND_MIN), Vec3::from(HAND_MAX));
+        if target.distance(tcp) < MIN_MOVE {
+            return true;
+        }
+        let Some(q) = self.arm.step_to(&self.state.q, target) else { return true };
+        let poses = self.arm.poses(&q);
+        if self.blocked(&poses, target - tcp) {
+            return true;
+        }
+        self.state.q = q;
+        self.poses = poses;
+        false
+    }
+
+    /// Whether either finger would overlap the peg at finger opening `o`.
+    fn fingers_touch(&self, o: f64) -> [bool; 2] {
+        let mut q = self.state.q;
+        q[ARM_DOFS] = o;
+        q[ARM_DOFS + 1] = o;
+        let poses = self.arm.poses(&q);
+        let b = &self.bench;
+        self.arm.fingers.map(|f| {
+            b.robot.links[f]
+                .is_some_and(|body| b.physics.would_overlap(body, to_pose(&poses[f]), &[b.peg]))
+        })
+    }
+
+    /// Opens or closes the fingers toward `want`; a grasp forms when both fingers would
+    /// reach into the peg, at the opening where they first touch it.
+    fn actuate(&mut self, want: f64) {
+        let now = self.opening();
+        if let Some(g) = self.state.grasp {
+            if want <= g.opening + RELEASE_MARGIN {
+                return;
+            }
+            self.state.grasp = None;
+            let p = &mut self.bench.physics;
+            p.set_kind(self.bench.peg, BodyKind::Dynamic);
+            p.set_velocity(self.bench.peg, Vec3::ZERO, Vec3::ZERO);
+        } else if want < now && self.fingers_touch(want) == [true, true] {
+            let (mut lo, mut hi) = (want, now);
+            if self.fingers_touch(now).contains(&true) {
+                lo = now;
+            } else {
+                for _ in 0..CONTACT_BISECTIONS {
+                    let mid = (lo + hi) / 2.0;
+                    if self.fingers_touch(mid).contains(&true) {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+            }
+            let opening = if lo == now { now } else { hi };
+            self.set_opening(opening);
+            let hand = to_pose(&self.poses[self.arm.hand]);
+            let rel = hand.inverse() * self.peg_pose();
+            self.state.grasp = Some(Grasp { rel, opening });
+            self.bench.physics.set_kind(self.bench.peg, BodyKind::Kinematic);
+            return;
+        }
+        self.set_opening(want);
+    }
+
+    fn set_opening(&mut self, o: f64) {
+        self.state.q[ARM_DOFS] = o;
+        self.state.q[ARM_DOFS + 1] = o;
+        self.poses = self.arm.poses(&self.state.q);
+    }
+
+    /// Applies one decoded action: (dx, dy, dz, gripper), each in [-1, 1].
+    pub(super) fn apply(&mut self, a: [f32; 4]) -> Effect {
+        let delta = Vec3::new(a[0], a[1], a[2]) * MOVE_SCALE;
+        let failed = self.move_hand(delta);
+        self.actuate(opening_for(a[3]));
+        self.bench.robot.drive(&mut self.bench.physics, &self.arm.model, &self.state.q);
+        if let Some(g) = self.state.grasp {
+            let pose: Pose = to_pose(&self.poses[self.arm.hand]) * g.rel;
+            self.bench.physics.set_kinematic_target(self.bench.peg, pose);
+        }
+        let events = self.bench.physics.step();
+        if let Some(e) = events.first() {
+            return Effect { failed, repairs: 0, fault: Some(e.to_fault()) };
+        }
+        let (repairs, fault) = self.check_peg();
+        Effect { failed, repairs, fault }
+    }
+
+    /// The peg's penetration into the table or the box (0 when it rests on or beside them).
+    pub fn peg_penetration(&self) -> f32 {
+        let b = &self.bench;
+        b.blockers.iter().map(|&o| b.physics.penetration(b.peg, o)).fold(0.0, f32::max)
+    }
+
+    /// Repairs an invalid loose peg in place (zero velocity, same pose: a counted repair, not
+    /// a reset); after [`REPAIR_LIMIT`] consecutive invalid steps reports a fault.
+    fn check_peg(&mut self) -> (u32, Option<SimFault>) {
+        if self.holding() {
+            self.state.invalid_steps = 0;
+            return (0, None);
+        }
+        let depth = self.peg_penetration();
+        if depth <= PENETRATION_LIMIT {
+            self.state.invalid_steps = 0;
+            return (0, None);
+        }
+        self.state.invalid_steps += 1;
+        let peg = self.bench.peg;
+        self.bench.physics.set_velocity(peg, Vec3::ZERO, Vec3::ZERO);
+        if self.state.invalid_steps >= REPAIR_LIMIT {
+            let detail = format!(
+                "the peg stayed {depth:.4} m inside the table or the box for {REPAIR_LIMIT} steps \
+                 despite in-place repairs"
+            );
+            return (1, Some(SimFault { kind: "peg-invalid".into(), detail }));
+        }
+        (1, None)
+    }
+}

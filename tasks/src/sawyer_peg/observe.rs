@@ -1,0 +1,107 @@
+//! Sawyer-Peg observations: two 84x84 views (rgb mode), the 4-d proprioception (tool centre,
+//! finger opening), the 3-d goal, the prompt and (state mode) the peg head position.
+
+use std::sync::Arc;
+
+use glam::Vec3;
+use spp_benchmark::{ObsMode, Observation};
+
+use super::spec::CAMERAS;
+use super::world::SawyerPegTask;
+use crate::sim::render::{Camera, View};
+use crate::sim::robot::to_pose;
+
+/// The third-person camera: front right of the table, looking at the peg's area and the box.
+pub const THIRD_PERSON_EYE: [f32; 3] = [0.65, 0.05, 0.55];
+/// What the third-person camera looks at.
+pub const THIRD_PERSON_TARGET: [f32; 3] = [-0.12, 0.62, 0.02];
+
+impl SawyerPegTask {
+    /// The fixed third-person camera.
+    pub fn third_person_camera(&self) -> Camera {
+        let (_, side, fov) = CAMERAS[0];
+        Camera::look_at(
+            Vec3::from(THIRD_PERSON_EYE),
+            Vec3::from(THIRD_PERSON_TARGET),
+            fov,
+            side,
+            side,
+        )
+    }
+
+    /// The wrist camera: the hand's camera frame, looking down along the fingers.
+    pub fn wrist_camera(&self) -> Camera {
+        let (_, side, fov) = CAMERAS[1];
+        let frame = to_pose(&self.poses[self.arm.camera]);
+        // The URDF frame looks along its +x with +z up: the renderer's convention.
+        Camera {
+            position: frame.translation,
+            rotation: frame.rotation,
+            fov_y_deg: fov,
+            width: side,
+            height: side,
+            near: 0.01,
+            far: 6.0,
+        }
+    }
+
+    /// Renders both views into `out` (rgb mode) in one submission.
+    fn render_views(&mut self, out: &mut Observation) {
+        let Some(renderer) = self.renderer else { return };
+        let scene = self.bench.scene();
+        let views = [
+            View { scene: 0, camera: self.third_person_camera() },
+            View { scene: 0, camera: self.wrist_camera() },
+        ];
+        let frames = {
+            let mut r = renderer.lock().unwrap_or_else(|p| p.into_inner());
+            r.render(std::slice::from_ref(&scene), &views, false)
+        };
+        match frames {
+            Ok(frames) if frames.len() == CAMERAS.len() => {
+                for (frame, (name, _, _)) in frames.into_iter().zip(CAMERAS) {
+                    *out.images.entry(name.into()).or_default() = frame.image;
+                }
+            }
+            // A device loss mid-run: keep the frame shapes so the observation stays in its
+            // space; the next step returns the error, so no number is computed on it.
+            other => {
+                self.render_error = Some(
+                    other.err().map_or("the renderer returned no frames".into(), |e| e.to_string()),
+                );
+                for (name, side, _) in CAMERAS {
+                    let image = out.images.entry(name.into()).or_default();
+                    image.width = side;
+                    image.height = side;
+                    image.rgb.clear();
+                    image.rgb.resize((side * side * 3) as usize, 0);
+                }
+            }
+        }
+    }
+
+    /// Writes the current observation into `out`.
+    pub(super) fn write_observation(&mut self, out: &mut Observation) {
+        out.proprio.clear();
+        out.proprio.extend_from_slice(&self.tcp().to_array());
+        out.proprio.push(self.opening() as f32);
+        out.goal.clear();
+        out.goal.extend_from_slice(&self.goal_position().to_array());
+        out.goal_kind = Some(self.state.goal.kind);
+        if !Arc::ptr_eq(&out.prompt, &self.prompt) {
+            out.prompt = self.prompt.clone();
+        }
+        match self.spec.obs_mode {
+            ObsMode::State => {
+                out.images.clear();
+                let p = out.privileged.get_or_insert_with(Vec::new);
+                p.clear();
+                p.extend_from_slice(&self.peg_head().to_array());
+            }
+            ObsMode::Rgb => {
+                out.privileged = None;
+                self.render_views(out);
+            }
+        }
+    }
+}
