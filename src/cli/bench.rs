@@ -20,6 +20,9 @@ pub enum BenchTarget {
     Sim,
     /// The near-irreversibility measures: per-step feed and per-check cost on 3-d states.
     Measures,
+    /// Sawyer-Peg: where a step's time goes (resets, IK, collision checks, physics, peg
+    /// checks, observations; the two rendered views with `--obs-mode rgb`).
+    SawyerPeg,
     /// PPO: update throughput of the MLP and CNN networks, end-to-end SPP training speed.
     Ppo,
 }
@@ -58,6 +61,7 @@ pub fn bench(args: BenchArgs) -> Result<()> {
     match args.target {
         BenchTarget::Harness => harness(&args),
         BenchTarget::Sim => sim(&args),
+        BenchTarget::SawyerPeg => sawyer_peg(&args),
         BenchTarget::Measures => measures(&args),
         BenchTarget::Ppo => super::bench_ppo::bench_ppo(args.repeat, args.steps, &args.threads),
     }
@@ -106,6 +110,26 @@ fn measures(args: &BenchArgs) -> Result<()> {
         }
         let n = f64::from(reps);
         println!("  {name:<36} feed {:>7.1} ns/step   check {:>8.3} ms", feed_ns / n, check_ms / n);
+    }
+    Ok(())
+}
+
+fn sawyer_peg(args: &BenchArgs) -> Result<()> {
+    use spp_benchmark::TaskFactory;
+    use spp_tasks::sawyer_peg::{profile, SawyerPegConfig, SawyerPegFactory};
+    let factory = SawyerPegFactory::new()?;
+    let config = |name: &str| -> Result<SawyerPegConfig> {
+        let split = factory.splits().iter().find(|s| s.name == name).expect("built-in split");
+        Ok(split.config::<SawyerPegConfig>()?)
+    };
+    let steps = args.steps.min(200_000);
+    let frames = if args.obs_mode == "rgb" { 400 } else { 0 };
+    println!(
+        "Sawyer-Peg, one env, random actions, {steps} steps (in-domain; resets also novel-box)"
+    );
+    let figures = profile(&config("in-domain")?, &config("novel-box")?, steps, frames)?;
+    for f in figures {
+        println!("  {:<64} {:>10.2} {}", f.name, f.value, f.unit);
     }
     Ok(())
 }

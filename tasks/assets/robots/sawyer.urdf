@@ -77,10 +77,11 @@
     <parent link="right_hand"/><child link="right_tcp"/><origin xyz="0 0.1 0"/>
   </joint>
   <link name="right_tcp"/>
-  <!-- Wrist camera on the hand, looking along the fingers (+y of the hand). -->
+  <!-- Wrist camera beside the palm, looking along the fingers (+y of the hand), tilted 0.5 rad
+       toward them so both fingertips and what lies between them are in view. -->
   <joint name="right_hand_camera_joint" type="fixed">
     <parent link="right_hand"/><child link="right_hand_camera"/>
-    <origin xyz="0 0.0 0.05" rpy="0 0.35 1.5708"/>
+    <origin xyz="0 0.045 0.055" rpy="0 0.5 1.5708"/>
   </joint>
   <link name="right_hand_camera"/>
 </robot>

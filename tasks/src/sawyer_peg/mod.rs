@@ -24,6 +24,7 @@ mod motion;
 mod observe;
 mod oracle;
 mod privileged;
+mod profile;
 mod recipe;
 mod scene;
 mod spec;
@@ -40,6 +41,7 @@ pub use motion::{
 pub use observe::{THIRD_PERSON_EYE, THIRD_PERSON_TARGET};
 pub use oracle::SawyerPegOracle;
 pub use privileged::{Privileged, PRIVILEGED_LEN};
+pub use profile::profile;
 pub use recipe::{clearance, draw_recipe, BoxLayout, Recipe};
 pub use scene::tags;
 pub use spec::{sawyer_peg_id, sawyer_peg_spec, CAMERAS};

@@ -4,6 +4,8 @@
 //! touch the peg as they close), step the physics, then check the peg and repair it in place
 //! when it is invalid.
 
+use std::time::Instant;
+
 use glam::Vec3;
 use rapier3d::math::Pose;
 use spp_benchmark::SimFault;
@@ -61,8 +63,8 @@ impl SawyerPegTask {
     /// Whether the link poses `poses` (a move of the tool centre by `delta`) put an arm link
     /// (from the upper arm on) or the held peg into the table or the box, or push the loose
     /// peg into them: a link that would enter the peg carries it along `delta`, and the move
-    /// is refused when the carried peg would enter the table or the box (kinematic links
-    /// would otherwise squeeze it into static geometry).
+    /// is refused when the carried peg would enter the table or the box, or when the peg is
+    /// already inside them (kinematic links would otherwise squeeze it into static geometry).
     fn blocked(&self, poses: &[nalgebra::Isometry3<f64>], delta: Vec3) -> bool {
         let b = &self.bench;
         let hits = |body, pose| b.physics.would_overlap(body, pose, &b.blockers);
@@ -83,7 +85,10 @@ impl SawyerPegTask {
                 let peg = self.peg_pose();
                 let pushes = links()
                     .any(|(body, pose)| b.physics.would_overlap(body, to_pose(pose), &[b.peg]));
-                pushes && hits(b.peg, Pose::from_translation(delta) * peg)
+                // A peg already inside the table or the box is not pushed at all until the
+                // contact solver has it out (the repair zeroes its velocity meanwhile).
+                let stuck = self.state.invalid_steps > 0;
+                pushes && (stuck || hits(b.peg, Pose::from_translation(delta) * peg))
             }
         }
     }
@@ -133,6 +138,12 @@ impl SawyerPegTask {
             let p = &mut self.bench.physics;
             p.set_kind(self.bench.peg, BodyKind::Dynamic);
             p.set_velocity(self.bench.peg, Vec3::ZERO, Vec3::ZERO);
+        } else if want < now
+            && self.state.invalid_steps > 0
+            && self.fingers_touch(want) != [false; 2]
+        {
+            // Fingers do not close on a peg that is stuck in the table or the box.
+            return;
         } else if want < now && self.fingers_touch(want) == [true, true] {
             let (mut lo, mut hi) = (want, now);
             if self.fingers_touch(now).contains(&true) {
@@ -166,19 +177,24 @@ impl SawyerPegTask {
 
     /// Applies one decoded action: (dx, dy, dz, gripper), each in [-1, 1].
     pub(super) fn apply(&mut self, a: [f32; 4]) -> Effect {
+        let mut clock = self.times.is_some().then(Instant::now);
         let delta = Vec3::new(a[0], a[1], a[2]) * MOVE_SCALE;
         let failed = self.move_hand(delta);
+        self.lap(&mut clock, 0);
         self.actuate(opening_for(a[3]));
+        self.lap(&mut clock, 1);
         self.bench.robot.drive(&mut self.bench.physics, &self.arm.model, &self.state.q);
         if let Some(g) = self.state.grasp {
             let pose: Pose = to_pose(&self.poses[self.arm.hand]) * g.rel;
             self.bench.physics.set_kinematic_target(self.bench.peg, pose);
         }
         let events = self.bench.physics.step();
+        self.lap(&mut clock, 2);
         if let Some(e) = events.first() {
             return Effect { failed, repairs: 0, fault: Some(e.to_fault()) };
         }
         let (repairs, fault) = self.check_peg();
+        self.lap(&mut clock, 3);
         Effect { failed, repairs, fault }
     }
 

@@ -262,7 +262,7 @@ fn an_embedded_peg_is_repaired_in_place_and_counted() {
     }
     let valid = t.peg_penetration() <= PENETRATION_LIMIT;
     assert!(valid || fault.as_ref().is_some_and(|f| f.kind == "peg-invalid"), "{fault:?}");
-    assert!(repairs >= 1 && repairs <= REPAIR_LIMIT);
+    assert!((1..=REPAIR_LIMIT).contains(&repairs));
 }
 
 #[test]
@@ -318,4 +318,61 @@ fn a_snapshot_with_a_held_peg_resumes_bit_identically() {
         assert!(ox.bit_eq(&oy), "step {i}");
     }
     assert!(u.restore(&spp_benchmark::TaskSnapshot(vec![1, 2, 3])).is_err());
+}
+
+#[test]
+fn both_views_render_the_peg_and_the_box() {
+    use super::scene::tags;
+    use crate::sim::render::{shared_renderer, View};
+    let renderer = shared_renderer().expect("a Vulkan adapter (lavapipe on CI)");
+    let mut t = SawyerPegTask::new(
+        in_domain(),
+        Arc::new(Arm::sawyer().unwrap()),
+        ObsMode::Rgb,
+        Some(renderer),
+    )
+    .unwrap();
+    t.reset(3).unwrap();
+    let mut o = Observation::default();
+    t.observe(&mut o);
+    for (name, side, _) in super::CAMERAS {
+        let img = &o.images[name];
+        assert_eq!(
+            (img.width, img.height, img.rgb.len()),
+            (side, side, (side * side * 3) as usize)
+        );
+        assert!(img.rgb.iter().any(|&v| v != img.rgb[0]), "{name} is not blank");
+    }
+    assert_ne!(o.images["third_person"], o.images["wrist"]);
+    assert!(o.privileged.is_none(), "rgb mode exposes no peg position");
+    // Hover over the peg: the wrist camera sees it; the third-person camera sees peg and box.
+    for _ in 0..40 {
+        let d = t.peg_centre() - t.tcp();
+        let bin = |v: f32| ((v / 0.01 * 3.0).round() as i32).clamp(-3, 3);
+        t.step(&act([bin(d.x), bin(d.y), bin(0.1 - t.tcp().z)], -1.0)).unwrap();
+    }
+    let scene = t.bench.scene();
+    let views = [
+        View { scene: 0, camera: t.third_person_camera() },
+        View { scene: 0, camera: t.wrist_camera() },
+    ];
+    let frames = renderer.lock().unwrap().render(&[scene], &views, true).unwrap();
+    assert!(frames[0].pixels_of(tags::PEG) > 20 && frames[0].pixels_of(tags::BOX) > 100);
+    assert!(frames[1].pixels_of(tags::PEG) > 100, "the wrist camera looks at the peg");
+}
+
+#[test]
+fn a_bad_split_range_is_refused_with_its_name() {
+    let text = "task = \"sawyer-peg\"\nname = \"x\"\nrole = \"eval\"\ndescription = \"d\"\n\
+                episodes = 1\n[config]\nbox_x = [-0.2, -0.3]\nbox_y = [0.6, 0.6]\n\
+                hole_dy = [0.0, 0.0]\nhole_dz = [0.0, 0.0]\npeg_x = [0.0, 0.2]\npeg_y = [0.5, 0.7]\n";
+    let e = super::SawyerPegFactory::with_splits(&[("x.toml", text)]).err().unwrap().to_string();
+    assert!(e.contains("box_x") && e.contains("min <= max"), "{e}");
+    let good = text.replace("box_x = [-0.2, -0.3]", "box_x = [-0.3, -0.2]");
+    assert!(super::SawyerPegFactory::with_splits(&[("x.toml", &good)]).is_ok());
+    let far = good.replace("hole_dz = [0.0, 0.0]", "hole_dz = [0.0, 0.5]");
+    let e = super::SawyerPegFactory::with_splits(&[("x.toml", &far)]).err().unwrap().to_string();
+    assert!(e.contains("hole_dz") && e.contains("accepted range"), "{e}");
+    let unknown = good.replace("peg_y", "peg_z");
+    assert!(super::SawyerPegFactory::with_splits(&[("x.toml", &unknown)]).is_err());
 }

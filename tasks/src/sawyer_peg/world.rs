@@ -13,6 +13,7 @@ use spp_benchmark::{Goal, GoalKind, ObsMode, StreamRng, TaskError, TaskSpec};
 use super::arm::{Arm, ARM_DOFS, DOFS};
 use super::config::SawyerPegConfig;
 use super::layout::PEG_HALF;
+use super::profile::StepTimes;
 use super::recipe::{draw_recipe, Recipe};
 use super::scene::{peg_rest_pose, Bench};
 use super::spec::sawyer_peg_spec;
@@ -62,6 +63,8 @@ pub struct SawyerPegTask {
     pub(super) prompt: Arc<str>,
     /// A render failure of the last observation, returned by the next step.
     pub(super) render_error: Option<String>,
+    /// Step phase timings, while `spp-bench bench sawyer-peg` profiles.
+    pub(super) times: Option<StepTimes>,
 }
 
 impl SawyerPegTask {
@@ -99,6 +102,7 @@ impl SawyerPegTask {
             poses,
             prompt: "".into(),
             render_error: None,
+            times: None,
         };
         let goal = task.task_goal();
         task.install_goal(goal);
