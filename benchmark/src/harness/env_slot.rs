@@ -65,6 +65,8 @@ pub(crate) struct PendingEnd {
     pub end: PhaseEnd,
     pub success: bool,
     pub ground_truth: bool,
+    /// The fault that ended the phase, if one did.
+    pub fault: Option<crate::task::SimFault>,
 }
 
 /// What one step of one env produced.
@@ -196,7 +198,8 @@ impl EnvSlot {
         self.task.observe(obs);
         let success = out.success && out.fault.is_none();
         if let Some(end) = end {
-            self.pending = Some(PendingEnd { end, success, ground_truth });
+            self.pending =
+                Some(PendingEnd { end, success, ground_truth, fault: out.fault.clone() });
         }
         Ok(StepResult {
             reward: out.reward,
@@ -260,6 +263,7 @@ impl EnvSlot {
             ground_truth_steps: self.phase.ground_truth_steps,
             agent_requested_reset,
             reset: cause,
+            fault: pending.fault,
             measures: self.regime.last_values(),
         };
         let final_observation = std::mem::take(obs);

@@ -63,6 +63,9 @@ pub struct PhaseRecord {
     pub reset: Option<ResetCause>,
     /// Measure values the regime computed at this phase end.
     pub measures: Vec<MeasureValue>,
+    /// The simulation fault that ended the phase (kind and what happened), if one did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fault: Option<crate::task::SimFault>,
 }
 
 /// One line of `eval.jsonl`: one split evaluated at one checkpoint.

@@ -26,6 +26,9 @@ pub const PENETRATION_LIMIT: f32 = 0.005;
 /// Consecutive invalid steps (each repaired in place) after which the peg is reported as a
 /// fault, which the harness turns into a counted reset.
 pub const REPAIR_LIMIT: u32 = 20;
+/// How far a move may press the peg (held, or pushed by a link) into the table or the box:
+/// resting and sliding contacts stay well under it.
+pub const PUSH_PENETRATION: f32 = 0.002;
 /// A move the hand box clips to less than this (m) is refused as failed.
 const MIN_MOVE: f32 = 1e-3;
 /// Opening beyond the grasp's that releases the peg.
@@ -68,6 +71,8 @@ impl SawyerPegTask {
     fn blocked(&self, poses: &[nalgebra::Isometry3<f64>], delta: Vec3) -> bool {
         let b = &self.bench;
         let hits = |body, pose| b.physics.would_overlap(body, pose, &b.blockers);
+        // The peg may rest on or slide along a surface; only pressing into it is refused.
+        let presses = |pose| b.physics.penetration_at(b.peg, pose, &b.blockers) > PUSH_PENETRATION;
         let links = || {
             b.robot
                 .links
@@ -80,7 +85,7 @@ impl SawyerPegTask {
             return true;
         }
         match self.state.grasp {
-            Some(g) => hits(b.peg, to_pose(&poses[self.arm.hand]) * g.rel),
+            Some(g) => presses(to_pose(&poses[self.arm.hand]) * g.rel),
             None => {
                 let peg = self.peg_pose();
                 let pushes = links()
@@ -88,7 +93,7 @@ impl SawyerPegTask {
                 // A peg already inside the table or the box is not pushed at all until the
                 // contact solver has it out (the repair zeroes its velocity meanwhile).
                 let stuck = self.state.invalid_steps > 0;
-                pushes && (stuck || hits(b.peg, Pose::from_translation(delta) * peg))
+                pushes && (stuck || presses(Pose::from_translation(delta) * peg))
             }
         }
     }
@@ -178,6 +183,7 @@ impl SawyerPegTask {
     /// Applies one decoded action: (dx, dy, dz, gripper), each in [-1, 1].
     pub(super) fn apply(&mut self, a: [f32; 4]) -> Effect {
         let mut clock = self.times.is_some().then(Instant::now);
+        let before = self.state.q;
         let delta = Vec3::new(a[0], a[1], a[2]) * MOVE_SCALE;
         let failed = self.move_hand(delta);
         self.lap(&mut clock, 0);
@@ -194,8 +200,18 @@ impl SawyerPegTask {
             return Effect { failed, repairs: 0, fault: Some(e.to_fault()) };
         }
         let (repairs, fault) = self.check_peg();
+        let squeezed = repairs > 0 && self.robot_touches_peg();
+        if squeezed {
+            // The robot's motion pressed the loose peg into the table or the box: it is undone
+            // (the robot stands where it stood), so the contact solver can free the peg.
+            self.state.q = before;
+            self.poses = self.arm.poses(&before);
+            let b = &mut self.bench;
+            b.robot.place(&mut b.physics, &self.arm.model, &before);
+            b.physics.sync_colliders();
+        }
         self.lap(&mut clock, 3);
-        Effect { failed, repairs, fault }
+        Effect { failed: failed || squeezed, repairs, fault }
     }
 
     /// The peg's penetration into the table or the box (0 when it rests on or beside them).
@@ -220,12 +236,44 @@ impl SawyerPegTask {
         let peg = self.bench.peg;
         self.bench.physics.set_velocity(peg, Vec3::ZERO, Vec3::ZERO);
         if self.state.invalid_steps >= REPAIR_LIMIT {
-            let detail = format!(
-                "the peg stayed {depth:.4} m inside the table or the box for {REPAIR_LIMIT} steps \
-                 despite in-place repairs"
-            );
-            return (1, Some(SimFault { kind: "peg-invalid".into(), detail }));
+            return (1, Some(self.invalid_peg_fault(depth)));
         }
         (1, None)
+    }
+
+    /// Whether a robot link penetrates the peg.
+    fn robot_touches_peg(&self) -> bool {
+        let b = &self.bench;
+        b.robot.links.iter().flatten().any(|&l| b.physics.penetration(l, b.peg) > 0.0)
+    }
+
+    /// The fault of a peg that stays invalid: how deep, in what, where, and what touches it.
+    fn invalid_peg_fault(&self, depth: f32) -> SimFault {
+        let b = &self.bench;
+        let names = ["table", "box", "hole back"];
+        let inside: Vec<&str> = b
+            .blockers
+            .iter()
+            .zip(names)
+            .filter(|(&o, _)| b.physics.penetration(b.peg, o) > PENETRATION_LIMIT)
+            .map(|(_, n)| n)
+            .collect();
+        let touching: Vec<&str> = b
+            .robot
+            .links
+            .iter()
+            .zip(&self.arm.model.links)
+            .filter(|(body, _)| body.is_some_and(|l| b.physics.penetration(l, b.peg) > 0.0))
+            .map(|(_, link)| link.name.as_str())
+            .collect();
+        let p = self.peg_pose();
+        let detail = format!(
+            "the peg stayed {depth:.4} m inside the {} for {REPAIR_LIMIT} steps despite in-place \
+             repairs (centre {:?}, rotation {:?}, robot links in contact: {touching:?})",
+            inside.join(" and "),
+            p.translation.to_array(),
+            p.rotation.to_array(),
+        );
+        SimFault { kind: "peg-invalid".into(), detail }
     }
 }

@@ -376,3 +376,23 @@ fn a_bad_split_range_is_refused_with_its_name() {
     let unknown = good.replace("peg_y", "peg_z");
     assert!(super::SawyerPegFactory::with_splits(&[("x.toml", &unknown)]).is_err());
 }
+
+#[test]
+fn closed_fingers_push_the_loose_peg_along_the_table() {
+    let mut t = env(in_domain(), 15);
+    let start = t.peg_centre();
+    let bin = |v: f32| ((v / 0.01 * 3.0).round() as i32).clamp(-3, 3);
+    // Closed fingers down to table height, 4 cm behind the peg's -x end, then push along +x.
+    let behind = Vec3::new(start.x - PEG_HALF[0] - 0.04, start.y, 0.045);
+    for _ in 0..60 {
+        let d = behind - t.tcp();
+        t.step(&act([bin(d.x), bin(d.y), bin(d.z)], 1.0)).unwrap();
+    }
+    assert!(t.tcp().distance(behind) < 3e-3, "{}", t.tcp());
+    for _ in 0..12 {
+        t.step(&act([3, 0, 0], 1.0)).unwrap();
+    }
+    let moved = t.peg_centre() - start;
+    assert!(moved.x > 0.05, "pushed along x: {moved}");
+    assert!(t.peg_penetration() <= PENETRATION_LIMIT && !t.holding());
+}

@@ -172,6 +172,12 @@ impl Physics {
     /// queries before the next step (overlaps, distances) see the new pose.
     pub fn set_pose_now(&mut self, body: BodyId, pose: Pose) {
         self.set_pose(body, pose);
+        self.sync_colliders();
+    }
+
+    /// Moves the colliders of every body teleported since the last step to its body's pose
+    /// (a step does this itself; queries before it need it).
+    pub fn sync_colliders(&mut self) {
         let s = &mut self.state;
         s.bodies.propagate_modified_body_positions_to_colliders(&mut s.colliders);
     }

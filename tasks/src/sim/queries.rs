@@ -121,4 +121,31 @@ impl Physics {
         }
         deepest
     }
+
+    /// The deepest penetration (m) the solid shapes of `body` would have, were the body at
+    /// `pose`, into a solid shape of any of `others` at their current poses (0 when apart or
+    /// only touching): unlike [`Physics::would_overlap`] it tells a resting contact from a
+    /// push into the surface.
+    pub fn penetration_at(&self, body: BodyId, pose: Pose, others: &[BodyId]) -> f32 {
+        let s = &self.state;
+        let mut deepest = 0.0f32;
+        for c in s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]) {
+            if c.is_sensor() {
+                continue;
+            }
+            let world = pose * c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
+            for oc in others.iter().flat_map(|&o| s.bodies[o].colliders()).map(|&c| &s.colliders[c])
+            {
+                if oc.is_sensor() {
+                    continue;
+                }
+                if let Ok(Some(k)) =
+                    query::contact(&world, c.shape(), oc.position(), oc.shape(), 0.0)
+                {
+                    deepest = deepest.max(-k.dist);
+                }
+            }
+        }
+        deepest
+    }
 }
