@@ -29,6 +29,8 @@ pub const REPAIR_LIMIT: u32 = 20;
 /// How far a move may press the peg (held, or pushed by a link) into the table or the box:
 /// resting and sliding contacts stay well under it.
 pub const PUSH_PENETRATION: f32 = 0.002;
+/// A robot link this close to the peg touches it (resting contacts keep a small gap).
+pub const CONTACT_MARGIN: f32 = 0.002;
 /// A move the hand box clips to less than this (m) is refused as failed.
 const MIN_MOVE: f32 = 1e-3;
 /// Opening beyond the grasp's that releases the peg.
@@ -88,12 +90,16 @@ impl SawyerPegTask {
             Some(g) => presses(to_pose(&poses[self.arm.hand]) * g.rel),
             None => {
                 let peg = self.peg_pose();
+                // A peg already inside the table or the box is not even touched until the
+                // contact solver has it out (the repair zeroes its velocity meanwhile).
+                if self.state.invalid_steps > 0 {
+                    return links().any(|(body, pose)| {
+                        b.physics.distance_at(body, to_pose(pose), &[b.peg]) < CONTACT_MARGIN
+                    });
+                }
                 let pushes = links()
                     .any(|(body, pose)| b.physics.would_overlap(body, to_pose(pose), &[b.peg]));
-                // A peg already inside the table or the box is not pushed at all until the
-                // contact solver has it out (the repair zeroes its velocity meanwhile).
-                let stuck = self.state.invalid_steps > 0;
-                pushes && (stuck || presses(Pose::from_translation(delta) * peg))
+                pushes && presses(Pose::from_translation(delta) * peg)
             }
         }
     }
@@ -118,16 +124,23 @@ impl SawyerPegTask {
         false
     }
 
-    /// Whether either finger would overlap the peg at finger opening `o`.
-    fn fingers_touch(&self, o: f64) -> [bool; 2] {
+    /// Whether either finger would come within `margin` of the peg at finger opening `o`
+    /// (0: overlap).
+    fn fingers_near(&self, o: f64, margin: f32) -> [bool; 2] {
         let mut q = self.state.q;
         q[ARM_DOFS] = o;
         q[ARM_DOFS + 1] = o;
         let poses = self.arm.poses(&q);
         let b = &self.bench;
         self.arm.fingers.map(|f| {
-            b.robot.links[f]
-                .is_some_and(|body| b.physics.would_overlap(body, to_pose(&poses[f]), &[b.peg]))
+            b.robot.links[f].is_some_and(|body| {
+                let pose = to_pose(&poses[f]);
+                if margin > 0.0 {
+                    b.physics.distance_at(body, pose, &[b.peg]) < margin
+                } else {
+                    b.physics.would_overlap(body, pose, &[b.peg])
+                }
+            })
         })
     }
 
@@ -143,20 +156,19 @@ impl SawyerPegTask {
             let p = &mut self.bench.physics;
             p.set_kind(self.bench.peg, BodyKind::Dynamic);
             p.set_velocity(self.bench.peg, Vec3::ZERO, Vec3::ZERO);
-        } else if want < now
-            && self.state.invalid_steps > 0
-            && self.fingers_touch(want) != [false; 2]
+        } else if self.state.invalid_steps > 0
+            && self.fingers_near(want, CONTACT_MARGIN) != [false; 2]
         {
-            // Fingers do not close on a peg that is stuck in the table or the box.
+            // Fingers do not move against a peg that is stuck in the table or the box.
             return;
-        } else if want < now && self.fingers_touch(want) == [true, true] {
+        } else if want < now && self.fingers_near(want, 0.0) == [true, true] {
             let (mut lo, mut hi) = (want, now);
-            if self.fingers_touch(now).contains(&true) {
+            if self.fingers_near(now, 0.0).contains(&true) {
                 lo = now;
             } else {
                 for _ in 0..CONTACT_BISECTIONS {
                     let mid = (lo + hi) / 2.0;
-                    if self.fingers_touch(mid).contains(&true) {
+                    if self.fingers_near(mid, 0.0).contains(&true) {
                         lo = mid;
                     } else {
                         hi = mid;
@@ -241,10 +253,14 @@ impl SawyerPegTask {
         (1, None)
     }
 
-    /// Whether a robot link penetrates the peg.
+    /// Whether a robot link touches the peg (within [`CONTACT_MARGIN`]).
     fn robot_touches_peg(&self) -> bool {
         let b = &self.bench;
-        b.robot.links.iter().flatten().any(|&l| b.physics.penetration(l, b.peg) > 0.0)
+        b.robot
+            .links
+            .iter()
+            .flatten()
+            .any(|&l| b.physics.distance_between(l, b.peg) < CONTACT_MARGIN)
     }
 
     /// The fault of a peg that stays invalid: how deep, in what, where, and what touches it.

@@ -148,4 +148,27 @@ impl Physics {
         }
         deepest
     }
+
+    /// The smallest distance between the solid shapes of `body`, were it at `pose`, and those
+    /// of `others` at their current poses (0 when they touch or overlap).
+    pub fn distance_at(&self, body: BodyId, pose: Pose, others: &[BodyId]) -> f32 {
+        let s = &self.state;
+        let mut best = f32::INFINITY;
+        for c in s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]) {
+            if c.is_sensor() {
+                continue;
+            }
+            let world = pose * c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
+            for oc in others.iter().flat_map(|&o| s.bodies[o].colliders()).map(|&c| &s.colliders[c])
+            {
+                if oc.is_sensor() {
+                    continue;
+                }
+                if let Ok(d) = query::distance(&world, c.shape(), oc.position(), oc.shape()) {
+                    best = best.min(d.distance);
+                }
+            }
+        }
+        best
+    }
 }
