@@ -29,6 +29,9 @@ pub const REPAIR_LIMIT: u32 = 20;
 /// How far a move may press the peg (held, or pushed by a link) into the table or the box:
 /// resting and sliding contacts stay well under it.
 pub const PUSH_PENETRATION: f32 = 0.002;
+/// A link's push on the loose peg whose normal points down more steeply than this (the z of
+/// the unit normal) would press the peg into the table: refused.
+pub const PRESS_DOWN: f32 = 0.3;
 /// A robot link this close to the peg touches it (resting contacts keep a small gap).
 pub const CONTACT_MARGIN: f32 = 0.002;
 /// A move the hand box clips to less than this (m) is refused as failed.
@@ -91,14 +94,26 @@ impl SawyerPegTask {
             None => {
                 let peg = self.peg_pose();
                 // A peg already inside the table or the box is not even touched until the
-                // contact solver has it out (the repair zeroes its velocity meanwhile).
+                // contact solver has it out (the repair zeroes its velocity meanwhile); only
+                // lifting the hand off it is allowed.
                 if self.state.invalid_steps > 0 {
-                    return links().any(|(body, pose)| {
-                        b.physics.distance_at(body, to_pose(pose), &[b.peg]) < CONTACT_MARGIN
-                    });
+                    let lifting = delta.z > 0.0 && delta.truncate() == glam::Vec2::ZERO;
+                    return !lifting
+                        && links().any(|(body, pose)| {
+                            b.physics.distance_at(body, to_pose(pose), &[b.peg]) < CONTACT_MARGIN
+                        });
                 }
-                let pushes = links()
-                    .any(|(body, pose)| b.physics.would_overlap(body, to_pose(pose), &[b.peg]));
+                // A link entering the peg pushes it along the contact normal: refused when that
+                // presses it down (into the table) or carries it into the table or the box.
+                let mut pushes = false;
+                for (body, pose) in links() {
+                    if let Some(n) = b.physics.push_normal(body, to_pose(pose), b.peg) {
+                        if n.z < -PRESS_DOWN {
+                            return true;
+                        }
+                        pushes = true;
+                    }
+                }
                 pushes && presses(Pose::from_translation(delta) * peg)
             }
         }

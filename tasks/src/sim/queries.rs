@@ -171,4 +171,31 @@ impl Physics {
         }
         best
     }
+
+    /// The normal (from `body` toward `other`) of the deepest contact `body` would have with
+    /// `other`, were it at `pose`; `None` when they would not overlap. Its direction is where
+    /// the contact would push `other`.
+    pub fn push_normal(&self, body: BodyId, pose: Pose, other: BodyId) -> Option<Vec3> {
+        let s = &self.state;
+        let mut best: Option<(f32, Vec3)> = None;
+        for c in s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]) {
+            if c.is_sensor() {
+                continue;
+            }
+            let world = pose * c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
+            for oc in s.bodies[other].colliders().iter().map(|&c| &s.colliders[c]) {
+                if oc.is_sensor() {
+                    continue;
+                }
+                if let Ok(Some(k)) =
+                    query::contact(&world, c.shape(), oc.position(), oc.shape(), 0.0)
+                {
+                    if k.dist < 0.0 && best.is_none_or(|(d, _)| k.dist < d) {
+                        best = Some((k.dist, k.normal1));
+                    }
+                }
+            }
+        }
+        best.map(|(_, n)| n)
+    }
 }
