@@ -211,10 +211,18 @@ impl SawyerPegTask {
     pub(super) fn apply(&mut self, a: [f32; 4]) -> Effect {
         let mut clock = self.times.is_some().then(Instant::now);
         let before = self.state.q;
-        let delta = Vec3::new(a[0], a[1], a[2]) * MOVE_SCALE;
-        let failed = self.move_hand(delta);
+        // The robot yields to a peg stuck in the table under it: instead of the commanded
+        // action the hand backs off 1 cm upward, fingers still (compliance, as a real arm
+        // stalls against the contact force; the peg itself is never moved).
+        let yields = self.state.invalid_steps > 0 && self.robot_touches_peg();
+        let (delta, want) = if yields {
+            (Vec3::Z * MOVE_SCALE, self.opening())
+        } else {
+            (Vec3::new(a[0], a[1], a[2]) * MOVE_SCALE, opening_for(a[3]))
+        };
+        let failed = self.move_hand(delta) || yields;
         self.lap(&mut clock, 0);
-        self.actuate(opening_for(a[3]));
+        self.actuate(want);
         self.lap(&mut clock, 1);
         self.bench.robot.drive(&mut self.bench.physics, &self.arm.model, &self.state.q);
         if let Some(g) = self.state.grasp {
