@@ -135,7 +135,9 @@ impl Task for SawyerPegTask {
             .all(|v| v.is_finite())
             .then_some(())
             .ok_or_else(|| TaskError::Snapshot("sawyer-peg: non-finite joint positions".into()))?;
-        self.go_to_layout(&s.recipe);
+        // The snapshot's bytes replace the whole physics state: only a new layout's bodies
+        // (and their render shapes) must be built first.
+        self.go_to_layout(&s.recipe, false);
         self.recipe = s.recipe;
         self.bench
             .physics
@@ -160,13 +162,6 @@ impl Task for SawyerPegTask {
     }
 
     fn provenance(&self) -> BTreeMap<String, String> {
-        let mut p = BTreeMap::from([("physics".to_string(), "rapier3d 0.36".to_string())]);
-        if let Some(r) = self.renderer {
-            let r = r.lock().unwrap_or_else(|e| e.into_inner());
-            let a = r.adapter();
-            p.insert("render_adapter".into(), a.name.clone());
-            p.insert("render_driver".into(), a.driver.clone());
-        }
-        p
+        crate::sim::provenance(self.renderer)
     }
 }

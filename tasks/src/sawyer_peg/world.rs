@@ -113,7 +113,7 @@ impl SawyerPegTask {
     /// restored (rebuilt only when the layout changes), then the peg is spawned.
     pub(super) fn reset_world(&mut self, seed: u64) {
         let recipe = draw_recipe(&self.config, &mut StreamRng::seed_from_u64(seed));
-        self.go_to_layout(&recipe);
+        self.go_to_layout(&recipe, true);
         let pose = peg_rest_pose(recipe.peg);
         let p = &mut self.bench.physics;
         p.set_pose_now(self.bench.peg, pose);
@@ -127,13 +127,14 @@ impl SawyerPegTask {
         self.install_goal(goal);
     }
 
-    /// Restores (or, for a new box layout, builds) the fresh world of `recipe`'s layout.
-    pub(super) fn go_to_layout(&mut self, recipe: &Recipe) {
-        if recipe.layout == self.recipe.layout {
-            self.bench.physics.restore(&self.fresh);
-        } else {
+    /// Makes the built world the one of `recipe`'s box layout: rebuilt when the layout
+    /// changes (then it is fresh), else restored to the fresh state when `fresh` is asked.
+    pub(super) fn go_to_layout(&mut self, recipe: &Recipe, fresh: bool) {
+        if recipe.layout != self.recipe.layout {
             self.bench = Bench::build(&recipe.layout, &self.arm, recipe.peg);
             self.fresh = self.bench.physics.snapshot();
+        } else if fresh {
+            self.bench.physics.restore(&self.fresh);
         }
     }
 

@@ -7,6 +7,7 @@ pub mod body_spec;
 pub mod guard;
 pub mod physics;
 mod primitives;
+mod provenance;
 mod queries;
 pub mod render;
 pub mod robot;
@@ -14,4 +15,5 @@ pub mod shapes;
 
 pub use physics::{BodyId, BodyKind, BodySpec, GuardEvent, Physics, PhysicsConfig, PhysicsState};
 pub use primitives::color_bytes;
+pub use provenance::provenance;
 pub use shapes::Shape;

@@ -87,39 +87,34 @@ impl Physics {
     /// Whether the solid shapes of `body`, were the body at `pose`, would overlap a solid shape
     /// of any of `others` at their current poses.
     pub fn would_overlap(&self, body: BodyId, pose: Pose, others: &[BodyId]) -> bool {
+        self.solid_pairs(body, pose, others).any(|(w, c, oc)| {
+            query::intersection_test(&w, c.shape(), oc.position(), oc.shape())
+                .is_ok_and(|r| r.intersecting)
+        })
+    }
+
+    /// Every pair (solid shape of `body` placed as if the body were at `pose`, its world pose,
+    /// solid collider of `others`): what the pose queries below test.
+    fn solid_pairs<'a>(
+        &'a self,
+        body: BodyId,
+        pose: Pose,
+        others: &'a [BodyId],
+    ) -> impl Iterator<Item = (Pose, &'a Collider, &'a Collider)> + 'a {
         let s = &self.state;
-        s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]).filter(|c| !c.is_sensor()).any(
-            |c| {
-                let local = c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
-                let world = pose * local;
-                others.iter().flat_map(|&o| s.bodies[o].colliders()).any(|&oc| {
-                    let oc = &s.colliders[oc];
-                    !oc.is_sensor()
-                        && query::intersection_test(&world, c.shape(), oc.position(), oc.shape())
-                            .is_ok_and(|r| r.intersecting)
-                })
-            },
-        )
+        let solid = move |b: BodyId| {
+            s.bodies[b].colliders().iter().map(|&c| &s.colliders[c]).filter(|c| !c.is_sensor())
+        };
+        solid(body).flat_map(move |c| {
+            let world = pose * c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
+            others.iter().flat_map(move |&o| solid(o)).map(move |oc| (world, c, oc))
+        })
     }
 
     /// The deepest penetration (m) of a solid shape of `a` into one of `b`: 0 when they are
     /// apart or only touch.
     pub fn penetration(&self, a: BodyId, b: BodyId) -> f32 {
-        let s = &self.state;
-        let solid = |body: BodyId| {
-            s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]).filter(|c| !c.is_sensor())
-        };
-        let mut deepest = 0.0f32;
-        for ca in solid(a) {
-            for cb in solid(b) {
-                if let Ok(Some(c)) =
-                    query::contact(ca.position(), ca.shape(), cb.position(), cb.shape(), 0.0)
-                {
-                    deepest = deepest.max(-c.dist);
-                }
-            }
-        }
-        deepest
+        self.penetration_at(a, self.pose(a), &[b])
     }
 
     /// The deepest penetration (m) the solid shapes of `body` would have, were the body at
@@ -127,75 +122,31 @@ impl Physics {
     /// only touching): unlike [`Physics::would_overlap`] it tells a resting contact from a
     /// push into the surface.
     pub fn penetration_at(&self, body: BodyId, pose: Pose, others: &[BodyId]) -> f32 {
-        let s = &self.state;
-        let mut deepest = 0.0f32;
-        for c in s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]) {
-            if c.is_sensor() {
-                continue;
-            }
-            let world = pose * c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
-            for oc in others.iter().flat_map(|&o| s.bodies[o].colliders()).map(|&c| &s.colliders[c])
-            {
-                if oc.is_sensor() {
-                    continue;
-                }
-                if let Ok(Some(k)) =
-                    query::contact(&world, c.shape(), oc.position(), oc.shape(), 0.0)
-                {
-                    deepest = deepest.max(-k.dist);
-                }
-            }
-        }
-        deepest
+        self.solid_pairs(body, pose, others)
+            .filter_map(|(w, c, oc)| {
+                query::contact(&w, c.shape(), oc.position(), oc.shape(), 0.0).ok().flatten()
+            })
+            .fold(0.0, |deepest, k| deepest.max(-k.dist))
     }
 
     /// The smallest distance between the solid shapes of `body`, were it at `pose`, and those
     /// of `others` at their current poses (0 when they touch or overlap).
     pub fn distance_at(&self, body: BodyId, pose: Pose, others: &[BodyId]) -> f32 {
-        let s = &self.state;
-        let mut best = f32::INFINITY;
-        for c in s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]) {
-            if c.is_sensor() {
-                continue;
-            }
-            let world = pose * c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
-            for oc in others.iter().flat_map(|&o| s.bodies[o].colliders()).map(|&c| &s.colliders[c])
-            {
-                if oc.is_sensor() {
-                    continue;
-                }
-                if let Ok(d) = query::distance(&world, c.shape(), oc.position(), oc.shape()) {
-                    best = best.min(d.distance);
-                }
-            }
-        }
-        best
+        self.solid_pairs(body, pose, others)
+            .filter_map(|(w, c, oc)| query::distance(&w, c.shape(), oc.position(), oc.shape()).ok())
+            .fold(f32::INFINITY, |best, d| best.min(d.distance))
     }
 
     /// The normal (from `body` toward `other`) of the deepest contact `body` would have with
     /// `other`, were it at `pose`; `None` when they would not overlap. Its direction is where
     /// the contact would push `other`.
     pub fn push_normal(&self, body: BodyId, pose: Pose, other: BodyId) -> Option<Vec3> {
-        let s = &self.state;
-        let mut best: Option<(f32, Vec3)> = None;
-        for c in s.bodies[body].colliders().iter().map(|&c| &s.colliders[c]) {
-            if c.is_sensor() {
-                continue;
-            }
-            let world = pose * c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
-            for oc in s.bodies[other].colliders().iter().map(|&c| &s.colliders[c]) {
-                if oc.is_sensor() {
-                    continue;
-                }
-                if let Ok(Some(k)) =
-                    query::contact(&world, c.shape(), oc.position(), oc.shape(), 0.0)
-                {
-                    if k.dist < 0.0 && best.is_none_or(|(d, _)| k.dist < d) {
-                        best = Some((k.dist, k.normal1));
-                    }
-                }
-            }
-        }
-        best.map(|(_, n)| n)
+        self.solid_pairs(body, pose, &[other])
+            .filter_map(|(w, c, oc)| {
+                query::contact(&w, c.shape(), oc.position(), oc.shape(), 0.0).ok().flatten()
+            })
+            .filter(|k| k.dist < 0.0)
+            .min_by(|a, b| a.dist.total_cmp(&b.dist))
+            .map(|k| k.normal1)
     }
 }

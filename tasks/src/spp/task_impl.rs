@@ -169,13 +169,6 @@ impl Task for SppTask {
     }
 
     fn provenance(&self) -> BTreeMap<String, String> {
-        let mut p = BTreeMap::from([("physics".to_string(), "rapier3d 0.36".to_string())]);
-        if let Some(r) = self.renderer {
-            let r = r.lock().unwrap_or_else(|e| e.into_inner());
-            let a = r.adapter();
-            p.insert("render_adapter".into(), a.name.clone());
-            p.insert("render_driver".into(), a.driver.clone());
-        }
-        p
+        crate::sim::provenance(self.renderer)
     }
 }
