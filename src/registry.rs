@@ -169,6 +169,7 @@ mod tests {
                 mode: spp_benchmark::TaskMode::Train,
                 obs_mode: spp_benchmark::ObsMode::State,
                 options: &Default::default(),
+                env: 0,
             })
             .unwrap()
             .spec(),

@@ -202,6 +202,7 @@ fn the_cnn_reads_camera_views_and_its_runs_resume_bit_identically() {
             mode: spp_benchmark::TaskMode::Train,
             obs_mode: spp_benchmark::ObsMode::Rgb,
             options: &options,
+            env: 0,
         })
         .unwrap();
     let spec = task.spec().clone();

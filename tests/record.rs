@@ -30,6 +30,7 @@ fn recorded_episodes_read_back_message_for_message() {
         mode: TaskMode::Eval,
         obs_mode: ObsMode::Rgb,
         options: &options,
+        env: 0,
     };
     let mut pool: Vec<_> = (0..3).map(|_| f.make(&request).unwrap()).collect();
     let spec =
@@ -76,6 +77,7 @@ fn spp_poses_and_scene_messages_read_back_unchanged() {
         mode: TaskMode::Eval,
         obs_mode: ObsMode::State,
         options: &options,
+        env: 0,
     };
     let mut pool: Vec<_> = (0..2).map(|_| f.make(&request).unwrap()).collect();
     let spec = EvalSpec {

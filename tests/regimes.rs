@@ -132,6 +132,7 @@ fn t_spec(f: &dyn spp_benchmark::TaskFactory) -> Box<spp_benchmark::TaskSpec> {
             mode: spp_benchmark::TaskMode::Train,
             obs_mode: spp_benchmark::ObsMode::State,
             options: &Default::default(),
+            env: 0,
         })
         .unwrap();
     Box::new(task.spec().clone())

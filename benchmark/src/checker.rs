@@ -108,7 +108,7 @@ pub fn check_task(
                     check,
                     detail,
                 };
-                let req = TaskRequest { split, mode, obs_mode, options };
+                let req = TaskRequest { split, mode, obs_mode, options, env: 0 };
                 let build = || factory.make(&req).map_err(|e| fail("construction", e.to_string()));
                 let (mut a, mut b) = (build()?, build()?);
                 report.steps += check_instance(a.as_mut(), b.as_mut(), &fail)?;

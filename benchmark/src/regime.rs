@@ -93,6 +93,12 @@ pub trait ResetRegime: Send {
     /// Stable name (`episodic`, `periodic-10k`), the key in result files.
     fn name(&self) -> String;
 
+    /// Whether the regime resets after every phase (the `episodic` baseline); the task is told
+    /// (see [`crate::Task::use_episodic_rules`]).
+    fn resets_every_phase(&self) -> bool {
+        false
+    }
+
     /// The goal kind of the next phase when no reset happened.
     fn goal_kind(&mut self, context: &GoalContext, rng: &mut StreamRng) -> GoalKind;
 

@@ -161,6 +161,11 @@ pub trait Task: Send {
     /// Moves the world to a new start state drawn from the task's split with `seed`.
     fn reset(&mut self, seed: u64) -> Result<(), TaskError>;
 
+    /// Told once, after the instance is built for training, whether its regime resets after
+    /// every phase (`episodic`); a task whose episodic training rules differ switches here
+    /// (RM-ObjectNav's hard End). The default ignores it.
+    fn use_episodic_rules(&mut self, _episodic: bool) {}
+
     /// Draws a goal of `kind` for the current state.
     fn sample_goal(&mut self, kind: GoalKind, rng: &mut StreamRng) -> Goal;
 

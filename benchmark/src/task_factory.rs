@@ -37,6 +37,9 @@ pub struct TaskRequest<'a> {
     pub obs_mode: ObsMode,
     /// Task options (validated by the factory).
     pub options: &'a TaskOptions,
+    /// Index of the training env the instance serves (RM-ObjectNav puts env i in training
+    /// house i); 0 for evaluation instances and tools.
+    pub env: usize,
 }
 
 /// Builds instances of one task; one factory per registered task.

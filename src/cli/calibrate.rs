@@ -112,6 +112,7 @@ fn trainer_thresholds(
         mode: spp_benchmark::TaskMode::Train,
         obs_mode: ObsMode::State,
         options: &Default::default(),
+        env: 0,
     })?;
     Ok(task.spec().measures.clone())
 }

@@ -62,6 +62,7 @@ pub fn measure(args: MeasureArgs) -> Result<()> {
             mode: spp_benchmark::TaskMode::Train,
             obs_mode: spp_benchmark::ObsMode::State,
             options: &Default::default(),
+            env: 0,
         })?
         .spec()
         .clone();

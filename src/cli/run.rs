@@ -282,6 +282,7 @@ fn spec_of(
             mode: spp_benchmark::TaskMode::Train,
             obs_mode,
             options,
+            env: 0,
         })
         .with_context(|| format!("task {}", factory.id()))?;
     Ok(task.spec().clone())

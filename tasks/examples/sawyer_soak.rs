@@ -25,6 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         mode: TaskMode::Train,
         obs_mode: ObsMode::State,
         options: &options,
+        env: 0,
     })?;
     task.reset(seed)?;
     let mut rng = StreamRng::seed_from_u64(seed);

@@ -195,6 +195,7 @@ pub fn spec_of(factory: &dyn TaskFactory) -> spp_benchmark::TaskSpec {
             mode: spp_benchmark::TaskMode::Train,
             obs_mode: spp_benchmark::ObsMode::State,
             options: &options,
+            env: 0,
         })
         .unwrap();
     task.spec().clone()

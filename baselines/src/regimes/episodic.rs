@@ -11,6 +11,10 @@ impl ResetRegime for Episodic {
         "episodic".into()
     }
 
+    fn resets_every_phase(&self) -> bool {
+        true
+    }
+
     fn goal_kind(&mut self, _context: &GoalContext, _rng: &mut StreamRng) -> GoalKind {
         GoalKind::Task
     }

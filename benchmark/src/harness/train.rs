@@ -123,13 +123,14 @@ impl<'f> Trainer<'f> {
         }
         let workers = Workers::with_policy(threads, config.parallelism)
             .map_err(|e| HarnessError::Config(format!("threads: {e}")))?;
-        let make = |split: &SplitDef, mode| {
+        let make = |split: &SplitDef, mode, env| {
             factory
                 .make(&TaskRequest {
                     split,
                     mode,
                     obs_mode: config.obs_mode,
                     options: &config.options,
+                    env,
                 })
                 .map_err(|e| HarnessError::task(0, e))
         };
@@ -138,7 +139,7 @@ impl<'f> Trainer<'f> {
             let split =
                 factory.split(name).map_err(|e| HarnessError::Config(e.to_string()))?.clone();
             let tasks = (0..config.eval_batch)
-                .map(|_| make(&split, TaskMode::Eval))
+                .map(|_| make(&split, TaskMode::Eval, 0))
                 .collect::<Result<Vec<_>, _>>()?;
             eval_pools.push(EvalPool { split, tasks });
         }
@@ -147,14 +148,15 @@ impl<'f> Trainer<'f> {
         let mut envs = Vec::with_capacity(k);
         let mut observations = vec![Observation::default(); k];
         for i in 0..k {
-            let task = make(train_split, TaskMode::Train)?;
+            let mut task = make(train_split, TaskMode::Train, i)?;
             let regime = make_regime(task.spec())?;
+            task.use_episodic_rules(regime.resets_every_phase());
             envs.push(EnvSlot::new(i, config.seed, task, regime));
         }
         let spec = match (envs.first(), eval_pools.first()) {
             (Some(e), _) => e.task.spec().clone(),
             (None, Some(p)) => p.tasks[0].spec().clone(),
-            (None, None) => make(train_split, TaskMode::Train)?.spec().clone(),
+            (None, None) => make(train_split, TaskMode::Train, 0)?.spec().clone(),
         };
         for (env, obs) in envs.iter_mut().zip(observations.iter_mut()) {
             env.start(obs)?;

@@ -119,6 +119,7 @@ fn bad_split_files_and_options_are_named_errors() {
             mode: TaskMode::Train,
             obs_mode: ObsMode::State,
             options: &options,
+            env: 0,
         };
         let e = f.make(&request).err().expect(value).to_string();
         assert!(e.contains(word) && e.contains("1, 2, 4"), "{e}");
@@ -144,7 +145,7 @@ fn rollout(obs_mode: ObsMode, steps: usize) -> (Vec<Observation>, Vec<f32>, Vec<
     let f = factory();
     let options = TaskOptions::new();
     let split = f.split("all-ood").unwrap();
-    let request = TaskRequest { split, mode: TaskMode::Train, obs_mode, options: &options };
+    let request = TaskRequest { split, mode: TaskMode::Train, obs_mode, options: &options, env: 0 };
     let mut t = f.make(&request).unwrap();
     t.reset(1234).unwrap();
     let mut rng = StreamRng::seed_from_u64(5);

@@ -1,0 +1,1 @@
+//! RM-ObjectNav tests.
