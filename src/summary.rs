@@ -7,17 +7,16 @@ use spp_benchmark::results::EvalRecord;
 /// The evaluation records and final counters as a table.
 pub fn summary_table(evals: &[EvalRecord], totals: &Counters) -> String {
     let mut t = Table::new();
-    t.load_preset(UTF8_FULL_CONDENSED).set_header(vec![
-        "checkpoint",
-        "env steps",
-        "resets",
-        "split",
-        "success [95% CI]",
-        "return",
-        "length",
-    ]);
+    // Tasks that report SPL (RM-ObjectNav) get its column.
+    let spl = evals.iter().any(|e| e.metrics.contains_key("spl"));
+    let mut header =
+        vec!["checkpoint", "env steps", "resets", "split", "success [95% CI]", "return", "length"];
+    if spl {
+        header.push("SPL");
+    }
+    t.load_preset(UTF8_FULL_CONDENSED).set_header(header);
     for e in evals {
-        t.add_row(vec![
+        let mut row = vec![
             e.checkpoint.to_string(),
             e.total_steps.to_string(),
             e.total_resets.to_string(),
@@ -28,7 +27,11 @@ pub fn summary_table(evals: &[EvalRecord], totals: &Counters) -> String {
             ),
             format!("{:.2}", e.mean_return),
             format!("{:.1}", e.mean_length),
-        ]);
+        ];
+        if spl {
+            row.push(e.metrics.get("spl").map_or("n/a".into(), |v| format!("{v:.3}")));
+        }
+        t.add_row(row);
     }
     if totals.env_steps == 0 {
         return format!("{t}\nevaluation only (no training)");
