@@ -159,7 +159,8 @@ mod tests {
         let r = Registry::load().unwrap();
         let err = r.task("lin").err().unwrap().to_string();
         assert!(
-            err.contains("did you mean `line`?") && err.contains("accepted: spp, sawyer-peg, line"),
+            err.contains("did you mean `line`?")
+                && err.contains("accepted: spp, sawyer-peg, objectnav, line"),
             "{err}"
         );
         let f = r.task("line-v1").unwrap();

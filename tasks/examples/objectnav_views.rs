@@ -7,7 +7,9 @@
 use std::time::Instant;
 
 use glam::Vec3;
-use spp_benchmark::{eval_task_seed, stream, Action, GoalKind, ObsMode, Task, TaskFactory, TaskMode, TaskRequest};
+use spp_benchmark::{
+    eval_task_seed, stream, Action, GoalKind, ObsMode, Task, TaskFactory, TaskMode, TaskRequest,
+};
 use spp_tasks::objectnav::{House, ObjectNavFactory, PRIVILEGED_OBS_LEN};
 use spp_tasks::sim::render::{save_png, shared_renderer, Camera, View};
 
@@ -19,13 +21,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let factory = ObjectNavFactory::new()?;
     let split = factory.split("val")?.clone();
     let options = Default::default();
-    let request = TaskRequest { split: &split, mode: TaskMode::Eval, obs_mode: ObsMode::Rgb, options: &options, env: 0 };
+    let request = TaskRequest {
+        split: &split,
+        mode: TaskMode::Eval,
+        obs_mode: ObsMode::Rgb,
+        options: &options,
+        env: 0,
+    };
     let mut task = factory.make(&request)?;
     let renderer = shared_renderer()?;
     for house_index in 0..3u64 {
         let t = Instant::now();
         let house = House::generate(1001 + house_index)?;
-        println!("house {}: generated in {:.1} ms, {} rooms, {} objects, {} pieces", house.seed, t.elapsed().as_secs_f64() * 1e3, house.plan.rooms.len(), house.objects.len(), house.furniture.len());
+        println!(
+            "house {}: generated in {:.1} ms, {} rooms, {} objects, {} pieces",
+            house.seed,
+            t.elapsed().as_secs_f64() * 1e3,
+            house.plan.rooms.len(),
+            house.objects.len(),
+            house.furniture.len()
+        );
         let mut scene = house.scene.clone();
         scene.instances.retain(|i| i.id != CEILING_ID);
         let o = house.plan.outline;
@@ -33,7 +48,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let span = o.width().max(o.depth()) + 0.6;
         let eye = Vec3::new(cx, cy - 0.01, span / 2.0 / 20f32.to_radians().tan());
         let camera = Camera::look_at(eye, Vec3::new(cx, cy, 0.0), 40.0, 640, 640);
-        let frame = renderer.lock().map_err(|_| "renderer lock")?.render(std::slice::from_ref(&scene), &[View { scene: 0, camera }], false)?;
+        let frame = renderer.lock().map_err(|_| "renderer lock")?.render(
+            std::slice::from_ref(&scene),
+            &[View { scene: 0, camera }],
+            false,
+        )?;
         save_png(&frame[0].image, &out.join(format!("house{}_top.png", house_index + 1)))?;
         // Task index i is in house i % 15: the first task of this house.
         let seed = eval_task_seed(&factory.id(), "val", house_index);

@@ -17,8 +17,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let factory = SppFactory::new()?;
     let options = TaskOptions::new();
     for split in factory.splits() {
-        let request =
-            TaskRequest { split, mode: TaskMode::Eval, obs_mode: ObsMode::Rgb, options: &options, env: 0 };
+        let request = TaskRequest {
+            split,
+            mode: TaskMode::Eval,
+            obs_mode: ObsMode::Rgb,
+            options: &options,
+            env: 0,
+        };
         let mut task = factory.make(&request)?;
         task.reset(eval_task_seed(&factory.id(), &split.name, 0))?;
         let mut obs = Observation::default();

@@ -47,7 +47,7 @@ pub fn regime_catalog() -> Vec<RegimeInfo> {
         RegimeInfo {
             name: "periodic-N",
             description: "random goals; reset at the first phase end after N env steps since the last reset",
-            params: "N: steps (10k, 2.5k, 1m, 1500); `periodic` alone takes the task's default",
+            params: "N: steps (10k, 2.5k, 1m, 1500) or inf (reset-free: only the initial resets, the paper's N = infinity); `periodic` alone takes the task's default",
         },
         RegimeInfo {
             name: "fb-rl-gt",
@@ -79,6 +79,7 @@ fn suggestions(spec: &TaskSpec) -> Vec<String> {
         format!("periodic-{}", format_steps(spec.defaults.periodic_reset_steps)),
         "periodic-1k".into(),
         "periodic-10k".into(),
+        "periodic-inf".into(),
         format!("fb-rl-gt-{}", format_steps(spec.defaults.fb_reset_steps)),
         "fb-rl-gt".into(),
         "agent".into(),

@@ -1,8 +1,10 @@
 //! Step counts in regime names: `10k`, `2m`, `1500`.
 
-/// Formats a step count the way regime names spell it (`10000` -> `10k`).
+/// Formats a step count the way regime names spell it (`10000` -> `10k`, `u64::MAX` -> `inf`).
 pub fn format_steps(n: u64) -> String {
-    if n >= 1_000_000 && n % 1_000_000 == 0 {
+    if n == u64::MAX {
+        "inf".into()
+    } else if n >= 1_000_000 && n % 1_000_000 == 0 {
         format!("{}m", n / 1_000_000)
     } else if n >= 1000 && n % 1000 == 0 {
         format!("{}k", n / 1000)
@@ -11,8 +13,12 @@ pub fn format_steps(n: u64) -> String {
     }
 }
 
-/// Parses `10k`, `2.5k`, `1m`, `1500`; `None` for anything else or for zero.
+/// Parses `10k`, `2.5k`, `1m`, `1500` and `inf` (never: `u64::MAX`); `None` for anything
+/// else or for zero.
 pub fn parse_steps(s: &str) -> Option<u64> {
+    if s == "inf" {
+        return Some(u64::MAX);
+    }
     let (num, mult) = match s.as_bytes().last()? {
         b'k' | b'K' => (&s[..s.len() - 1], 1_000.0),
         b'm' | b'M' => (&s[..s.len() - 1], 1_000_000.0),
@@ -38,6 +44,8 @@ mod tests {
         assert_eq!(format_steps(10_000), "10k");
         assert_eq!(format_steps(2_500), "2500");
         assert_eq!(format_steps(25_000), "25k");
+        assert_eq!(parse_steps("inf"), Some(u64::MAX));
+        assert_eq!(format_steps(u64::MAX), "inf", "periodic-inf is reset-free");
         for bad in ["", "k", "0", "-5", "1.5", "ten", "1e3"] {
             assert_eq!(parse_steps(bad), None, "{bad}");
         }

@@ -21,12 +21,17 @@ impl ObjectNavConfig {
     /// Checks the seeds (at least one, no repeats) and the ranges of the rules.
     pub fn validate(&self) -> Result<(), TaskError> {
         if self.house_seeds.is_empty() {
-            return Err(TaskError::Config("`house_seeds` is empty; accepted: at least one seed".into()));
+            return Err(TaskError::Config(
+                "`house_seeds` is empty; accepted: at least one seed".into(),
+            ));
         }
         let mut sorted = self.house_seeds.clone();
         sorted.sort_unstable();
         if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
-            return Err(TaskError::Config(format!("`house_seeds` repeats seed {}; accepted: distinct seeds", w[0])));
+            return Err(TaskError::Config(format!(
+                "`house_seeds` repeats seed {}; accepted: distinct seeds",
+                w[0]
+            )));
         }
         if !(1..=10_000).contains(&self.min_visible_pixels) {
             return Err(TaskError::Config(format!(
@@ -34,7 +39,8 @@ impl ObjectNavConfig {
                 self.min_visible_pixels
             )));
         }
-        if !(self.min_start_distance.is_finite() && (0.0..=5.0).contains(&self.min_start_distance)) {
+        if !(self.min_start_distance.is_finite() && (0.0..=5.0).contains(&self.min_start_distance))
+        {
             return Err(TaskError::Config(format!(
                 "`min_start_distance` = {} leaves the accepted range [0, 5]",
                 self.min_start_distance

@@ -59,7 +59,9 @@ impl ObjectNavFactory {
             .map(|(file, text)| {
                 let s = SplitDef::parse(file, text)?;
                 let config = s.config::<ObjectNavConfig>()?;
-                config.validate().map_err(|e| SplitError { file: (*file).into(), message: e.to_string() })?;
+                config
+                    .validate()
+                    .map_err(|e| SplitError { file: (*file).into(), message: e.to_string() })?;
                 Ok(s)
             })
             .collect::<Result<_, SplitError>>()?;
@@ -67,7 +69,12 @@ impl ObjectNavFactory {
             file: "assets/robots/locobot.urdf".into(),
             message: e.to_string(),
         })?;
-        Ok(Self { splits, robot: Arc::new(robot), cache: HouseCache::default(), eval_indices: Mutex::default() })
+        Ok(Self {
+            splits,
+            robot: Arc::new(robot),
+            cache: HouseCache::default(),
+            eval_indices: Mutex::default(),
+        })
     }
 
     /// The house of `seed` (generated once per process).
@@ -81,7 +88,11 @@ impl ObjectNavFactory {
         map.entry(split.name.clone())
             .or_insert_with(|| {
                 let id = objectnav_id();
-                Arc::new((0..u64::from(split.episodes)).map(|i| (eval_task_seed(&id, &split.name, i), i)).collect())
+                Arc::new(
+                    (0..u64::from(split.episodes))
+                        .map(|i| (eval_task_seed(&id, &split.name, i), i))
+                        .collect(),
+                )
             })
             .clone()
     }
@@ -108,8 +119,10 @@ impl TaskFactory for ObjectNavFactory {
 
     fn make(&self, request: &TaskRequest<'_>) -> Result<Box<dyn Task>, TaskError> {
         check_option_names(request.options, &[])?;
-        let config =
-            request.split.config::<ObjectNavConfig>().map_err(|e| TaskError::Config(e.to_string()))?;
+        let config = request
+            .split
+            .config::<ObjectNavConfig>()
+            .map_err(|e| TaskError::Config(e.to_string()))?;
         config.validate()?;
         let seeds = &config.house_seeds;
         let (houses, index) = match request.mode {

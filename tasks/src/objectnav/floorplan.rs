@@ -168,7 +168,11 @@ pub fn draw_floorplan(rng: &mut StreamRng) -> Floorplan {
                 .max_by(|x, y| (x.1 - x.0).total_cmp(&(y.1 - y.0)))
                 .expect("a wall has two ends");
             let margin = DOOR_WIDTH / 2.0 + 0.25;
-            let door = if b - a > 2.0 * margin { rng.random_range(a + margin..b - margin) } else { (a + b) / 2.0 };
+            let door = if b - a > 2.0 * margin {
+                rng.random_range(a + margin..b - margin)
+            } else {
+                (a + b) / 2.0
+            };
             SplitWall { along_y, at, from, to, door }
         })
         .collect();

@@ -90,18 +90,30 @@ impl FurnitureKind {
         match self {
             FurnitureKind::CoffeeTable => {
                 let (hx, hy, h) = (rng.random_range(0.28..0.38), rng.random_range(0.45..0.6), 0.42);
-                Piece { parts: table(hx, hy, h, wood(rng)), half: [hx, hy], surfaces: vec![top(hx, hy, h, 1.0)] }
+                Piece {
+                    parts: table(hx, hy, h, wood(rng)),
+                    half: [hx, hy],
+                    surfaces: vec![top(hx, hy, h, 1.0)],
+                }
             }
             FurnitureKind::Table => {
                 let (hx, hy, h) = (rng.random_range(0.38..0.48), rng.random_range(0.55..0.8), 0.75);
-                Piece { parts: table(hx, hy, h, wood(rng)), half: [hx, hy], surfaces: vec![top(hx, hy, h, 1.0)] }
+                Piece {
+                    parts: table(hx, hy, h, wood(rng)),
+                    half: [hx, hy],
+                    surfaces: vec![top(hx, hy, h, 1.0)],
+                }
             }
             FurnitureKind::Nightstand => {
                 let (hx, hy, h) = (0.2, 0.22, 0.55);
                 let m = wood(rng);
                 let parts = vec![
                     Part::cuboid(Vec3::new(0.0, 0.0, h / 2.0), Vec3::new(hx, hy, h / 2.0), m),
-                    Part::cuboid(Vec3::new(hx, 0.0, h * 0.6), Vec3::new(0.004, 0.05, 0.012), Material::plain([0.8, 0.75, 0.55])),
+                    Part::cuboid(
+                        Vec3::new(hx, 0.0, h * 0.6),
+                        Vec3::new(0.004, 0.05, 0.012),
+                        Material::plain([0.8, 0.75, 0.55]),
+                    ),
                 ];
                 Piece { parts, half: [hx, hy], surfaces: vec![top(hx, hy, h, 1.0)] }
             }
@@ -109,8 +121,16 @@ impl FurnitureKind {
                 let (hx, hy, h) = (0.22, rng.random_range(0.6..0.8), 0.5);
                 let m = wood(rng);
                 let parts = vec![
-                    Part::cuboid(Vec3::new(0.0, 0.0, h / 2.0 + 0.04), Vec3::new(hx, hy, h / 2.0 - 0.04), m),
-                    Part::cuboid(Vec3::new(0.0, 0.0, 0.02), Vec3::new(hx - 0.02, hy - 0.02, 0.02), Material::plain([0.1, 0.1, 0.1])),
+                    Part::cuboid(
+                        Vec3::new(0.0, 0.0, h / 2.0 + 0.04),
+                        Vec3::new(hx, hy, h / 2.0 - 0.04),
+                        m,
+                    ),
+                    Part::cuboid(
+                        Vec3::new(0.0, 0.0, 0.02),
+                        Vec3::new(hx - 0.02, hy - 0.02, 0.02),
+                        Material::plain([0.1, 0.1, 0.1]),
+                    ),
                 ];
                 Piece { parts, half: [hx, hy], surfaces: vec![top(hx, hy, h, 1.2)] }
             }
@@ -119,8 +139,16 @@ impl FurnitureKind {
                 let body = Material::plain(vary(rng, [0.85, 0.85, 0.82]));
                 let slab = Material::patterned(vary(rng, [0.3, 0.3, 0.32]), Pattern::Checker);
                 let parts = vec![
-                    Part::cuboid(Vec3::new(-0.02, 0.0, (h - 0.04) / 2.0), Vec3::new(hx - 0.02, hy, (h - 0.04) / 2.0), body),
-                    Part::cuboid(Vec3::new(0.0, 0.0, h - 0.02), Vec3::new(hx, hy, 0.02), Material { pattern_scale: 20.0, ..slab }),
+                    Part::cuboid(
+                        Vec3::new(-0.02, 0.0, (h - 0.04) / 2.0),
+                        Vec3::new(hx - 0.02, hy, (h - 0.04) / 2.0),
+                        body,
+                    ),
+                    Part::cuboid(
+                        Vec3::new(0.0, 0.0, h - 0.02),
+                        Vec3::new(hx, hy, 0.02),
+                        Material { pattern_scale: 20.0, ..slab },
+                    ),
                 ];
                 Piece { parts, half: [hx, hy], surfaces: vec![top(hx, hy, h, 1.0)] }
             }
@@ -151,8 +179,16 @@ impl FurnitureKind {
                 let parts = vec![
                     Part::cuboid(Vec3::new(0.05, 0.0, 0.22), Vec3::new(hx - 0.05, hy, 0.22), m),
                     Part::cuboid(Vec3::new(-hx + 0.1, 0.0, 0.45), Vec3::new(0.1, hy, 0.35), m),
-                    Part::cuboid(Vec3::new(0.05, -hy + 0.08, 0.32), Vec3::new(hx - 0.05, 0.08, 0.32), m),
-                    Part::cuboid(Vec3::new(0.05, hy - 0.08, 0.32), Vec3::new(hx - 0.05, 0.08, 0.32), m),
+                    Part::cuboid(
+                        Vec3::new(0.05, -hy + 0.08, 0.32),
+                        Vec3::new(hx - 0.05, 0.08, 0.32),
+                        m,
+                    ),
+                    Part::cuboid(
+                        Vec3::new(0.05, hy - 0.08, 0.32),
+                        Vec3::new(hx - 0.05, 0.08, 0.32),
+                        m,
+                    ),
                 ];
                 Piece { parts, half: [hx, hy], surfaces: Vec::new() }
             }
@@ -171,9 +207,17 @@ impl FurnitureKind {
                 let cover = fabric(rng);
                 let parts = vec![
                     Part::cuboid(Vec3::new(0.0, 0.0, 0.15), Vec3::new(hx, hy, 0.15), frame),
-                    Part::cuboid(Vec3::new(0.02, 0.0, 0.38), Vec3::new(hx - 0.02, hy - 0.02, 0.08), cover),
+                    Part::cuboid(
+                        Vec3::new(0.02, 0.0, 0.38),
+                        Vec3::new(hx - 0.02, hy - 0.02, 0.08),
+                        cover,
+                    ),
                     Part::cuboid(Vec3::new(-hx + 0.03, 0.0, 0.5), Vec3::new(0.03, hy, 0.5), frame),
-                    Part::cuboid(Vec3::new(-hx + 0.25, 0.0, 0.5), Vec3::new(0.15, hy - 0.12, 0.05), Material::plain([0.95, 0.95, 0.95])),
+                    Part::cuboid(
+                        Vec3::new(-hx + 0.25, 0.0, 0.5),
+                        Vec3::new(0.15, hy - 0.12, 0.05),
+                        Material::plain([0.95, 0.95, 0.95]),
+                    ),
                 ];
                 Piece { parts, half: [hx, hy], surfaces: Vec::new() }
             }
@@ -182,7 +226,11 @@ impl FurnitureKind {
                 let m = Material::patterned(vary(rng, [0.85, 0.86, 0.88]), Pattern::Metal);
                 let parts = vec![
                     Part::cuboid(Vec3::new(0.0, 0.0, h / 2.0), Vec3::new(hx, hy, h / 2.0), m),
-                    Part::cuboid(Vec3::new(hx + 0.01, hy - 0.08, 1.2), Vec3::new(0.015, 0.015, 0.2), Material::plain([0.2, 0.2, 0.2])),
+                    Part::cuboid(
+                        Vec3::new(hx + 0.01, hy - 0.08, 1.2),
+                        Vec3::new(0.015, 0.015, 0.2),
+                        Material::plain([0.2, 0.2, 0.2]),
+                    ),
                 ];
                 Piece { parts, half: [hx, hy], surfaces: Vec::new() }
             }

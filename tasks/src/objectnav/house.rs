@@ -11,8 +11,7 @@ use spp_benchmark::{stream, StreamRng};
 
 use super::category::{vary, Category, Support, CATEGORY_COUNT};
 use super::floorplan::{
-    draw_floorplan, Floorplan, Rect, RoomKind, DOOR_HEIGHT, DOOR_WIDTH, WALL_HEIGHT,
-    WALL_THICKNESS,
+    draw_floorplan, Floorplan, Rect, RoomKind, DOOR_HEIGHT, DOOR_WIDTH, WALL_HEIGHT, WALL_THICKNESS,
 };
 use super::furniture::{FurnitureKind, Surface};
 use super::navgrid::NavGrid;
@@ -116,7 +115,8 @@ fn wall_parts(plan: &Floorplan, material: Material) -> Vec<Part> {
     for w in &plan.walls {
         let (d0, d1) = (w.door - DOOR_WIDTH / 2.0, w.door + DOOR_WIDTH / 2.0);
         let (a0, a1) = (w.at - t / 2.0, w.at + t / 2.0);
-        for (s0, s1, z0, z1) in [(w.from, d0, 0.0, h), (d1, w.to, 0.0, h), (d0, d1, DOOR_HEIGHT, h)] {
+        for (s0, s1, z0, z1) in [(w.from, d0, 0.0, h), (d1, w.to, 0.0, h), (d0, d1, DOOR_HEIGHT, h)]
+        {
             if s1 - s0 < 1e-3 {
                 continue;
             }
@@ -149,7 +149,9 @@ fn door_zones(plan: &Floorplan) -> Vec<Rect> {
 fn room_pieces(kind: RoomKind, rng: &mut StreamRng) -> Vec<(FurnitureKind, bool)> {
     use FurnitureKind as F;
     let mut list = match kind {
-        RoomKind::Living => vec![(F::TvStand, true), (F::Sofa, true), (F::CoffeeTable, false), (F::Shelf, true)],
+        RoomKind::Living => {
+            vec![(F::TvStand, true), (F::Sofa, true), (F::CoffeeTable, false), (F::Shelf, true)]
+        }
         RoomKind::Kitchen => vec![(F::Counter, true), (F::Fridge, true), (F::Table, false)],
         RoomKind::Bedroom => vec![(F::Bed, true), (F::Nightstand, true)],
         RoomKind::Office => vec![(F::Table, true), (F::Shelf, true)],
@@ -177,7 +179,12 @@ fn turned(half: [f32; 2], yaw: f32) -> [f32; 2] {
 
 /// A pose against a wall of `room` for a footprint `half`: (x, y, yaw) with the back
 /// (local -x) toward the wall, or in the middle when `against_wall` is false.
-fn draw_spot(room: &Rect, half: [f32; 2], against_wall: bool, rng: &mut StreamRng) -> Option<(f32, f32, f32)> {
+fn draw_spot(
+    room: &Rect,
+    half: [f32; 2],
+    against_wall: bool,
+    rng: &mut StreamRng,
+) -> Option<(f32, f32, f32)> {
     let gap = 0.03;
     if !against_wall {
         let yaw = if rng.random_bool(0.5) { 0.0 } else { FRAC_PI_2 };
@@ -186,7 +193,11 @@ fn draw_spot(room: &Rect, half: [f32; 2], against_wall: bool, rng: &mut StreamRn
         if room.width() < 2.0 * mx || room.depth() < 2.0 * my {
             return None;
         }
-        return Some((rng.random_range(room.x0 + mx..=room.x1 - mx), rng.random_range(room.y0 + my..=room.y1 - my), yaw));
+        return Some((
+            rng.random_range(room.x0 + mx..=room.x1 - mx),
+            rng.random_range(room.y0 + my..=room.y1 - my),
+            yaw,
+        ));
     }
     let side = rng.random_range(0..4);
     let yaw = [0.0, PI, FRAC_PI_2, -FRAC_PI_2][side];
@@ -218,10 +229,14 @@ fn furnish(plan: &Floorplan, rng: &mut StreamRng) -> Vec<Furniture> {
         for (piece_kind, against_wall) in room_pieces(*kind, rng) {
             let piece = piece_kind.build(rng);
             for _ in 0..40 {
-                let Some((x, y, yaw)) = draw_spot(room, piece.half, against_wall, rng) else { continue };
+                let Some((x, y, yaw)) = draw_spot(room, piece.half, against_wall, rng) else {
+                    continue;
+                };
                 let fp = footprint(x, y, turned(piece.half, yaw));
                 let grown = fp.grown(PASSAGE);
-                if doors.iter().any(|d| d.overlaps(&fp)) || placed.iter().any(|f| f.footprint.overlaps(&grown)) {
+                if doors.iter().any(|d| d.overlaps(&fp))
+                    || placed.iter().any(|f| f.footprint.overlaps(&grown))
+                {
                     continue;
                 }
                 let at = frame(Vec3::new(x, y, 0.0), yaw);
@@ -243,7 +258,11 @@ fn furnish(plan: &Floorplan, rng: &mut StreamRng) -> Vec<Furniture> {
 }
 
 /// Places the instances of every category; the category that found no place at all fails.
-fn place_objects(plan: &Floorplan, furniture: &[Furniture], rng: &mut StreamRng) -> Result<Vec<GoalObject>, Category> {
+fn place_objects(
+    plan: &Floorplan,
+    furniture: &[Furniture],
+    rng: &mut StreamRng,
+) -> Result<Vec<GoalObject>, Category> {
     let doors = door_zones(plan);
     let mut objects: Vec<GoalObject> = Vec::new();
     let mut floor_taken: Vec<Rect> = Vec::new();
@@ -268,7 +287,11 @@ fn place_objects(plan: &Floorplan, furniture: &[Furniture], rng: &mut StreamRng)
                     };
                     let candidates: Vec<(Surface, f32)> = furniture
                         .iter()
-                        .filter(|f| category != Category::Television || f.kind == FurnitureKind::TvStand || rng.random_bool(0.2))
+                        .filter(|f| {
+                            category != Category::Television
+                                || f.kind == FurnitureKind::TvStand
+                                || rng.random_bool(0.2)
+                        })
                         .flat_map(|f| f.surfaces.iter().copied())
                         .filter(|(s, yaw)| fits(s, *yaw))
                         .collect();
@@ -280,7 +303,11 @@ fn place_objects(plan: &Floorplan, furniture: &[Furniture], rng: &mut StreamRng)
                     let [nx, ny] = turned(half, yaw);
                     let x = s.centre.x + rng.random_range(-(ax - nx)..=(ax - nx));
                     let y = s.centre.y + rng.random_range(-(ay - ny)..=(ay - ny));
-                    let jitter = if category == Category::Television { 0.0 } else { rng.random_range(-0.6..0.6) };
+                    let jitter = if category == Category::Television {
+                        0.0
+                    } else {
+                        rng.random_range(-0.6..0.6)
+                    };
                     Some((Vec3::new(x, y, s.centre.z), yaw + jitter))
                 }
                 Support::Floor => {
@@ -295,8 +322,12 @@ fn place_objects(plan: &Floorplan, furniture: &[Furniture], rng: &mut StreamRng)
             let on_floor = category.support() == Support::Floor;
             let clash = objects.iter().any(|o| {
                 let b = o.aabb;
-                fp.grown(0.03).overlaps(&Rect { x0: b.min.x, y0: b.min.y, x1: b.max.x, y1: b.max.y })
-                    && (b.min.z - aabb.min.z).abs() < 0.05
+                fp.grown(0.03).overlaps(&Rect {
+                    x0: b.min.x,
+                    y0: b.min.y,
+                    x1: b.max.x,
+                    y1: b.max.y,
+                }) && (b.min.z - aabb.min.z).abs() < 0.05
             });
             let blocked = on_floor
                 && (doors.iter().any(|d| d.overlaps(&fp))
@@ -338,13 +369,19 @@ fn viewpoints(nav: &NavGrid, object: &GoalObject, occluders: &[(Aabb, u32)]) -> 
     let reach = VIEW_REACH + 0.1;
     let near: Vec<&Aabb> = occluders
         .iter()
-        .filter(|(b, id)| *id != object.id && b.floor_distance(object.aabb.centre().x, object.aabb.centre().y) < reach + 0.6)
+        .filter(|(b, id)| {
+            *id != object.id
+                && b.floor_distance(object.aabb.centre().x, object.aabb.centre().y) < reach + 0.6
+        })
         .map(|(b, _)| b)
         .collect();
     let target = object.aabb.centre();
     let (lo, hi) = (object.aabb.min - Vec3::splat(reach), object.aabb.max + Vec3::splat(reach));
     let mut out = Vec::new();
-    let (Some(c0), Some(c1)) = (nav.cell_at(lo.x.max(nav.origin[0]), lo.y.max(nav.origin[1])), nav.cell_at(hi.x.min(nav.outline.x1 - 1e-3), hi.y.min(nav.outline.y1 - 1e-3))) else {
+    let (Some(c0), Some(c1)) = (
+        nav.cell_at(lo.x.max(nav.origin[0]), lo.y.max(nav.origin[1])),
+        nav.cell_at(hi.x.min(nav.outline.x1 - 1e-3), hi.y.min(nav.outline.y1 - 1e-3)),
+    ) else {
         return out;
     };
     let (x0, y0, x1, y1) = (c0 % nav.width, c0 / nav.width, c1 % nav.width, c1 / nav.width);
@@ -355,7 +392,9 @@ fn viewpoints(nav: &NavGrid, object: &GoalObject, occluders: &[(Aabb, u32)]) -> 
                 continue;
             }
             let eye = camera_over(nav, c);
-            if object.aabb.distance(eye) <= VIEW_REACH && !near.iter().any(|b| b.hits_segment(eye, target)) {
+            if object.aabb.distance(eye) <= VIEW_REACH
+                && !near.iter().any(|b| b.hits_segment(eye, target))
+            {
                 out.push(c);
             }
         }
@@ -364,10 +403,20 @@ fn viewpoints(nav: &NavGrid, object: &GoalObject, occluders: &[(Aabb, u32)]) -> 
 }
 
 fn looks(plan: &Floorplan, rng: &mut StreamRng) -> (Material, Vec<Material>) {
-    let paints = [[0.86, 0.84, 0.78], [0.75, 0.8, 0.84], [0.84, 0.76, 0.7], [0.78, 0.82, 0.74], [0.9, 0.9, 0.9]];
+    let paints = [
+        [0.86, 0.84, 0.78],
+        [0.75, 0.8, 0.84],
+        [0.84, 0.76, 0.7],
+        [0.78, 0.82, 0.74],
+        [0.9, 0.9, 0.9],
+    ];
     let base = paints[rng.random_range(0..paints.len())];
     let paint = vary(rng, base);
-    let wall = if rng.random_bool(0.3) { Material::patterned(paint, Pattern::Fabric) } else { Material::plain(paint) };
+    let wall = if rng.random_bool(0.3) {
+        Material::patterned(paint, Pattern::Fabric)
+    } else {
+        Material::plain(paint)
+    };
     let floors = plan
         .rooms
         .iter()
@@ -384,18 +433,39 @@ fn looks(plan: &Floorplan, rng: &mut StreamRng) -> (Material, Vec<Material>) {
     (wall, floors)
 }
 
-fn build_scene(plan: &Floorplan, walls: &[Part], floors: &[Material], furniture: &[Furniture], objects: &[GoalObject], rng: &mut StreamRng) -> Scene {
-    let mut scene = Scene { ambient: [0.38, 0.38, 0.4], background: [0.1, 0.1, 0.12], ..Scene::default() };
-    let add = |p: &Part, id: u32, scene: &mut Scene| scene.add_shape(p.shape, p.pose, p.material, id);
+fn build_scene(
+    plan: &Floorplan,
+    walls: &[Part],
+    floors: &[Material],
+    furniture: &[Furniture],
+    objects: &[GoalObject],
+    rng: &mut StreamRng,
+) -> Scene {
+    let mut scene =
+        Scene { ambient: [0.38, 0.38, 0.4], background: [0.1, 0.1, 0.12], ..Scene::default() };
+    let add =
+        |p: &Part, id: u32, scene: &mut Scene| scene.add_shape(p.shape, p.pose, p.material, id);
     let t = WALL_THICKNESS / 2.0;
     for ((room, _), m) in plan.rooms.iter().zip(floors) {
         let r = room.grown(t);
         let [x, y] = r.centre();
-        add(&Part::cuboid(Vec3::new(x, y, -0.01), Vec3::new(r.width() / 2.0, r.depth() / 2.0, 0.01), *m), FLOOR_ID, &mut scene);
+        add(
+            &Part::cuboid(
+                Vec3::new(x, y, -0.01),
+                Vec3::new(r.width() / 2.0, r.depth() / 2.0, 0.01),
+                *m,
+            ),
+            FLOOR_ID,
+            &mut scene,
+        );
     }
     let o = plan.outline;
     let [x, y] = o.centre();
-    let ceiling = Part::cuboid(Vec3::new(x, y, WALL_HEIGHT + 0.01), Vec3::new(o.width() / 2.0, o.depth() / 2.0, 0.01), Material::plain([0.95, 0.95, 0.93]));
+    let ceiling = Part::cuboid(
+        Vec3::new(x, y, WALL_HEIGHT + 0.01),
+        Vec3::new(o.width() / 2.0, o.depth() / 2.0, 0.01),
+        Material::plain([0.95, 0.95, 0.93]),
+    );
     add(&ceiling, CEILING_ID, &mut scene);
     for w in walls {
         add(w, WALL_ID, &mut scene);
@@ -411,10 +481,18 @@ fn build_scene(plan: &Floorplan, walls: &[Part], floors: &[Material], furniture:
         }
     }
     let tint = vary(rng, [0.95, 0.92, 0.85]);
-    scene.lights.push(Light::Directional { direction: [0.3, 0.2, 1.0], color: [1.0, 1.0, 1.0], intensity: 0.55 });
+    scene.lights.push(Light::Directional {
+        direction: [0.3, 0.2, 1.0],
+        color: [1.0, 1.0, 1.0],
+        intensity: 0.55,
+    });
     for (room, _) in plan.rooms.iter().take(3) {
         let [x, y] = room.centre();
-        scene.lights.push(Light::Point { position: [x, y, WALL_HEIGHT - 0.3], color: tint, intensity: 0.8 });
+        scene.lights.push(Light::Point {
+            position: [x, y, WALL_HEIGHT - 0.3],
+            color: tint,
+            intensity: 0.8,
+        });
     }
     scene
 }
@@ -437,21 +515,34 @@ impl House {
                     continue;
                 }
             };
-            let mut obstacles: Vec<Rect> =
-                walls.iter().map(Part::aabb).filter(|b| b.min.z < ROBOT_HEIGHT).map(|b| to_rect(&b)).collect();
+            let mut obstacles: Vec<Rect> = walls
+                .iter()
+                .map(Part::aabb)
+                .filter(|b| b.min.z < ROBOT_HEIGHT)
+                .map(|b| to_rect(&b))
+                .collect();
             obstacles.extend(furniture.iter().map(|f| f.footprint));
             obstacles.extend(
-                objects.iter().filter(|o| o.category.support() == Support::Floor).map(|o| to_rect(&o.aabb)),
+                objects
+                    .iter()
+                    .filter(|o| o.category.support() == Support::Floor)
+                    .map(|o| to_rect(&o.aabb)),
             );
             let nav = NavGrid::build(plan.outline, obstacles);
             let every_room = plan.rooms.iter().all(|(r, _)| {
-                (0..nav.reachable.len()).any(|c| nav.reachable[c] && { let [x, y] = nav.centre(c); r.contains(x, y) })
+                (0..nav.reachable.len()).any(|c| {
+                    nav.reachable[c] && {
+                        let [x, y] = nav.centre(c);
+                        r.contains(x, y)
+                    }
+                })
             });
             if !every_room {
                 reason = "a room has no reachable cell".into();
                 continue;
             }
-            let mut occluders: Vec<(Aabb, u32)> = walls.iter().map(|p| (p.aabb(), WALL_ID)).collect();
+            let mut occluders: Vec<(Aabb, u32)> =
+                walls.iter().map(|p| (p.aabb(), WALL_ID)).collect();
             for (i, f) in furniture.iter().enumerate() {
                 occluders.extend(f.parts.iter().map(|p| (p.aabb(), FURNITURE_ID + i as u32)));
             }
@@ -463,12 +554,17 @@ impl House {
             }
             // A floor instance no cell sees is an obstacle the nav grid already holds: redraw.
             // A surface instance no cell sees is dropped (from the scene too; IDs keep gaps).
-            if let Some(o) = objects.iter().find(|o| o.viewpoints.is_empty() && o.category.support() == Support::Floor) {
+            if let Some(o) = objects
+                .iter()
+                .find(|o| o.viewpoints.is_empty() && o.category.support() == Support::Floor)
+            {
                 reason = format!("no cell sees the {} on the floor", o.category.name());
                 continue;
             }
             objects.retain(|o| !o.viewpoints.is_empty());
-            if let Some(c) = Category::ALL.iter().find(|c| !objects.iter().any(|o| o.category == **c)) {
+            if let Some(c) =
+                Category::ALL.iter().find(|c| !objects.iter().any(|o| o.category == **c))
+            {
                 reason = format!("no cell sees any {}", c.name());
                 continue;
             }
@@ -486,7 +582,17 @@ impl House {
                 .collect::<Vec<_>>();
             debug_assert_eq!(fields.len(), CATEGORY_COUNT);
             let scene = build_scene(&plan, &walls, &floors, &furniture, &objects, &mut look_rng);
-            return Ok(House { seed, plan, furniture, objects, occluders, nav, fields, scene, attempts: attempt + 1 });
+            return Ok(House {
+                seed,
+                plan,
+                furniture,
+                objects,
+                occluders,
+                nav,
+                fields,
+                scene,
+                attempts: attempt + 1,
+            });
         }
         Err(HouseError { seed, reason })
     }

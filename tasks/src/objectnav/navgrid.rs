@@ -93,8 +93,14 @@ impl NavGrid {
         let width = (outline.width() / CELL).ceil() as usize;
         let height = (outline.depth() / CELL).ceil() as usize;
         let origin = [outline.x0, outline.y0];
-        let mut grid =
-            Self { origin, width, height, reachable: vec![false; width * height], obstacles, outline };
+        let mut grid = Self {
+            origin,
+            width,
+            height,
+            reachable: vec![false; width * height],
+            obstacles,
+            outline,
+        };
         let free: Vec<bool> = (0..width * height)
             .map(|i| {
                 let [x, y] = grid.centre(i);
@@ -132,28 +138,29 @@ impl NavGrid {
     /// Centre of cell `i`.
     pub fn centre(&self, i: usize) -> [f32; 2] {
         let (cx, cy) = (i % self.width, i / self.width);
-        [
-            self.origin[0] + (cx as f32 + 0.5) * CELL,
-            self.origin[1] + (cy as f32 + 0.5) * CELL,
-        ]
+        [self.origin[0] + (cx as f32 + 0.5) * CELL, self.origin[1] + (cy as f32 + 0.5) * CELL]
     }
 
     /// The cell holding (x, y), if inside the grid.
     pub fn cell_at(&self, x: f32, y: f32) -> Option<usize> {
         let cx = ((x - self.origin[0]) / CELL).floor();
         let cy = ((y - self.origin[1]) / CELL).floor();
-        let inside = cx >= 0.0 && cy >= 0.0 && (cx as usize) < self.width && (cy as usize) < self.height;
+        let inside =
+            cx >= 0.0 && cy >= 0.0 && (cx as usize) < self.width && (cy as usize) < self.height;
         inside.then(|| cy as usize * self.width + cx as usize)
     }
 
     fn offset(&self, i: usize, dx: i32, dy: i32) -> Option<usize> {
         let (cx, cy) = ((i % self.width) as i32 + dx, (i / self.width) as i32 + dy);
-        let inside = cx >= 0 && cy >= 0 && (cx as usize) < self.width && (cy as usize) < self.height;
+        let inside =
+            cx >= 0 && cy >= 0 && (cx as usize) < self.width && (cy as usize) < self.height;
         inside.then(|| cy as usize * self.width + cx as usize)
     }
 
     fn neighbours4(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
-        [(1, 0), (-1, 0), (0, 1), (0, -1)].into_iter().filter_map(move |(dx, dy)| self.offset(i, dx, dy))
+        [(1, 0), (-1, 0), (0, 1), (0, -1)]
+            .into_iter()
+            .filter_map(move |(dx, dy)| self.offset(i, dx, dy))
     }
 
     /// Whether the robot may stand at (x, y) (its exact disk, without the grid's margin).

@@ -22,7 +22,8 @@ impl Agent for ObjectNavOracle {
     fn act(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
         if input.privileged.len() != input.observations.len() {
             return Err(AgentError::Incompatible(
-                "the ObjectNav oracle needs privileged state (declare uses_privileged_state)".into(),
+                "the ObjectNav oracle needs privileged state (declare uses_privileged_state)"
+                    .into(),
             ));
         }
         input

@@ -44,7 +44,11 @@ struct Node {
 }
 
 /// The instance of `category` that `pose` stands at a viewpoint of and faces, if any.
-pub fn faced_instance<'h>(house: &'h House, category: Category, pose: &Pose) -> Option<&'h GoalObject> {
+pub fn faced_instance<'h>(
+    house: &'h House,
+    category: Category,
+    pose: &Pose,
+) -> Option<&'h GoalObject> {
     let cell = house.nav.cell_at(pose.x, pose.y)?;
     if house.fields[category.index()][cell] != 0.0 {
         return None;
@@ -81,7 +85,8 @@ pub fn expert_action(house: &House, category: Category, pose: &Pose) -> NavActio
     }
     let field = &house.fields[category.index()];
     let h = |p: &Pose| house.nav.geodesic(field, p.x, p.y);
-    let mut nodes = vec![Node { pose: *pose, cost: 0.0, parent: usize::MAX, action: NavAction::End }];
+    let mut nodes =
+        vec![Node { pose: *pose, cost: 0.0, parent: usize::MAX, action: NavAction::End }];
     let mut best: HashMap<(i32, i32, u8), f32> = HashMap::new();
     best.insert(key(pose), 0.0);
     let mut open = BinaryHeap::new();
@@ -103,7 +108,11 @@ pub fn expert_action(house: &House, category: Category, pose: &Pose) -> NavActio
         if expansions > BUDGET {
             break;
         }
-        for (action, step) in [(NavAction::MoveAhead, 0.25), (NavAction::RotateLeft, TURN_COST), (NavAction::RotateRight, TURN_COST)] {
+        for (action, step) in [
+            (NavAction::MoveAhead, 0.25),
+            (NavAction::RotateLeft, TURN_COST),
+            (NavAction::RotateRight, TURN_COST),
+        ] {
             let Some(mut next) = p.apply(action, &house.nav) else { continue };
             next.tilt = pose.tilt;
             let ng = g + step;

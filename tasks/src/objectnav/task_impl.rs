@@ -134,7 +134,11 @@ impl Task for ObjectNavTask {
     }
 
     fn snapshot(&self) -> Result<TaskSnapshot, TaskError> {
-        let s = Snapshot { house_seed: self.house().seed, hard_end: self.hard_end, state: self.state.clone() };
+        let s = Snapshot {
+            house_seed: self.house().seed,
+            hard_end: self.hard_end,
+            state: self.state.clone(),
+        };
         bincode::serde::encode_to_vec(&s, bincode::config::standard())
             .map(TaskSnapshot)
             .map_err(|e| TaskError::Snapshot(e.to_string()))
@@ -144,11 +148,19 @@ impl Task for ObjectNavTask {
         let (s, _): (Snapshot, usize) =
             bincode::serde::decode_from_slice(&snapshot.0, bincode::config::standard())
                 .map_err(|e| TaskError::Snapshot(format!("objectnav: {e}")))?;
-        let house = self.houses.get(s.state.house).filter(|h| h.seed == s.house_seed).ok_or_else(|| {
-            TaskError::Snapshot(format!("objectnav: house seed {} is not this env's house", s.house_seed))
-        })?;
-        if !(s.state.pose.x.is_finite() && s.state.pose.y.is_finite()) || !house.nav.outline.contains(s.state.pose.x, s.state.pose.y) {
-            return Err(TaskError::Snapshot("objectnav: the robot stands outside its house".into()));
+        let house =
+            self.houses.get(s.state.house).filter(|h| h.seed == s.house_seed).ok_or_else(|| {
+                TaskError::Snapshot(format!(
+                    "objectnav: house seed {} is not this env's house",
+                    s.house_seed
+                ))
+            })?;
+        if !(s.state.pose.x.is_finite() && s.state.pose.y.is_finite())
+            || !house.nav.outline.contains(s.state.pose.x, s.state.pose.y)
+        {
+            return Err(TaskError::Snapshot(
+                "objectnav: the robot stands outside its house".into(),
+            ));
         }
         self.prompt = s.state.goal.label.as_str().into();
         self.hard_end = s.hard_end;
@@ -162,9 +174,11 @@ impl Task for ObjectNavTask {
             super::house::WALL_ID => "house/walls".to_string(),
             super::house::FLOOR_ID => "house/floor".to_string(),
             super::house::CEILING_ID => "house/ceiling".to_string(),
-            id if id >= super::house::OBJECT_ID => house
-                .object_by_id(id)
-                .map_or("object".into(), |o| format!("objects/{}/{}", o.category.name().replace(' ', "_"), id)),
+            id if id >= super::house::OBJECT_ID => {
+                house.object_by_id(id).map_or("object".into(), |o| {
+                    format!("objects/{}/{}", o.category.name().replace(' ', "_"), id)
+                })
+            }
             id => format!("furniture/{}", id - super::house::FURNITURE_ID),
         };
         for inst in &house.scene.instances {
@@ -178,7 +192,9 @@ impl Task for ObjectNavTask {
                     PrimitiveShape::Box { half_extents: s.to_array() }
                 }
                 crate::sim::render::MeshKind::Sphere => PrimitiveShape::Sphere { radius: s.x },
-                crate::sim::render::MeshKind::Cylinder => PrimitiveShape::Cylinder { radius: s.x, half_length: s.z },
+                crate::sim::render::MeshKind::Cylinder => {
+                    PrimitiveShape::Cylinder { radius: s.x, half_length: s.z }
+                }
             };
             out.push(ScenePrimitive {
                 name: name_of(inst.id),

@@ -42,7 +42,10 @@ fn every_split_house_is_connected_complete_and_deterministic() {
         let again = House::generate(seed).unwrap();
         assert_eq!(h.scene, again.scene, "house {seed} is not deterministic");
         for (a, b) in h.fields.iter().zip(&again.fields) {
-            assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()), "house {seed}: fields differ");
+            assert!(
+                a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "house {seed}: fields differ"
+            );
         }
         for (room, _) in &h.plan.rooms {
             let reachable = (0..h.nav.reachable.len()).any(|c| {
@@ -55,8 +58,14 @@ fn every_split_house_is_connected_complete_and_deterministic() {
             assert!(h.objects.iter().any(|o| o.category == c), "house {seed} has no {}", c.name());
             // Connected: from every reachable cell every category's viewpoints are reachable.
             let field = &h.fields[c.index()];
-            let unreachable = (0..field.len()).filter(|&i| h.nav.reachable[i] && !field[i].is_finite()).count();
-            assert_eq!(unreachable, 0, "house {seed}: {unreachable} cells cannot reach a {}", c.name());
+            let unreachable =
+                (0..field.len()).filter(|&i| h.nav.reachable[i] && !field[i].is_finite()).count();
+            assert_eq!(
+                unreachable,
+                0,
+                "house {seed}: {unreachable} cells cannot reach a {}",
+                c.name()
+            );
         }
         for o in &h.objects {
             assert!(!o.viewpoints.is_empty() && o.viewpoints.iter().all(|&v| h.nav.reachable[v]));
@@ -97,7 +106,11 @@ fn moves_turns_tilts_and_collisions() {
         (NavAction::LookDown, 11, 2, true),
     ] {
         let out = task.step(&Action::Discrete(action.index() as u32)).unwrap();
-        assert_eq!((task.pose().heading, task.pose().tilt, out.failed_action), (heading, tilt, failed), "{action:?}");
+        assert_eq!(
+            (task.pose().heading, task.pose().tilt, out.failed_action),
+            (heading, tilt, failed),
+            "{action:?}"
+        );
     }
     // The camera tilts down with positive tilt and stands at the URDF's height.
     let cam = task.camera();
@@ -163,7 +176,10 @@ fn end_succeeds_only_with_the_goal_visible_within_one_metre() {
             let goal = task.goal_of(GoalKind::Task, category);
             task.set_goal(&goal).unwrap();
             task.state.pose = pose;
-            let close_enough = task.house().objects.iter().any(|q| q.category == category && q.aabb.distance(task.camera().position) <= 1.0);
+            let close_enough =
+                task.house().objects.iter().any(|q| {
+                    q.category == category && q.aabb.distance(task.camera().position) <= 1.0
+                });
             if close_enough {
                 continue;
             }
@@ -182,7 +198,10 @@ fn soft_end_keeps_the_goal_hard_end_ends_the_phase() {
     let mut train = concrete(&f, "train", TaskMode::Train);
     start_task(&mut train, 11);
     let goal = train.goal().clone();
-    assert!(!train.goal_visible().unwrap(), "the start must not already see its goal for this test");
+    assert!(
+        !train.goal_visible().unwrap(),
+        "the start must not already see its goal for this test"
+    );
     let out = train.step(&end).unwrap();
     assert!(!out.terminated && !out.success);
     assert_eq!(out.reward, reward::STEP + reward::WRONG_END);
@@ -289,7 +308,8 @@ fn a_snapshot_resumes_bit_identically() {
     let mut b = make(&f, "train", TaskMode::Train, ObsMode::State);
     b.restore(&snap).unwrap();
     for &x in &actions[20..] {
-        let (oa, ob) = (a.step(&Action::Discrete(x)).unwrap(), b.step(&Action::Discrete(x)).unwrap());
+        let (oa, ob) =
+            (a.step(&Action::Discrete(x)).unwrap(), b.step(&Action::Discrete(x)).unwrap());
         assert_eq!(oa, ob);
         let (mut xa, mut xb) = (Default::default(), Default::default());
         a.observe(&mut xa);
@@ -308,8 +328,11 @@ fn the_egocentric_view_renders_the_house() {
     task.observe(&mut obs);
     let img = &obs.images["rgb"];
     assert_eq!((img.width, img.height), (224, 224));
-    let distinct: std::collections::BTreeSet<[u8; 3]> =
-        (0..224).step_by(8).flat_map(|y| (0..224).step_by(8).map(move |x| (x, y))).map(|(x, y)| img.pixel(x, y)).collect();
+    let distinct: std::collections::BTreeSet<[u8; 3]> = (0..224)
+        .step_by(8)
+        .flat_map(|y| (0..224).step_by(8).map(move |x| (x, y)))
+        .map(|(x, y)| img.pixel(x, y))
+        .collect();
     assert!(distinct.len() > 20, "a flat image: {} colours", distinct.len());
     assert_eq!(obs.goal.iter().sum::<f32>(), 1.0);
     assert!(obs.prompt.starts_with("Find a"));
@@ -320,11 +343,15 @@ fn bad_split_files_are_refused() {
     let good = include_str!("../../../splits/objectnav/val.toml");
     for (bad, expect) in [
         (good.replace("min_visible_pixels = 40", "min_visible_pixels = 0"), "min_visible_pixels"),
-        (good.replace("min_start_distance = 1.0", "min_start_distance = -1.0"), "min_start_distance"),
+        (
+            good.replace("min_start_distance = 1.0", "min_start_distance = -1.0"),
+            "min_start_distance",
+        ),
         (good.replace("1001, 1002", "1001, 1001"), "repeats seed 1001"),
         (good.replace("min_start_distance = 1.0", "min_start_distance = 1.0\nrooms = 3"), "rooms"),
     ] {
-        let err = ObjectNavFactory::with_splits(&[("bad.toml", &bad)]).err().expect(expect).to_string();
+        let err =
+            ObjectNavFactory::with_splits(&[("bad.toml", &bad)]).err().expect(expect).to_string();
         assert!(err.contains(expect) && err.contains("bad.toml"), "{err}");
     }
 }

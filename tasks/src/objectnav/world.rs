@@ -50,7 +50,15 @@ impl Locobot {
         q[self.tilt_dof] = f64::from(pose.tilt_rad());
         let frame = to_pose(&self.model.link_poses(&base, &q)[self.camera]);
         let (_, side, fov) = CAMERA;
-        Camera { position: frame.translation, rotation: frame.rotation, fov_y_deg: fov, width: side, height: side, near: 0.05, far: 20.0 }
+        Camera {
+            position: frame.translation,
+            rotation: frame.rotation,
+            fov_y_deg: fov,
+            width: side,
+            height: side,
+            near: 0.05,
+            far: 20.0,
+        }
     }
 }
 
@@ -118,7 +126,8 @@ impl ObjectNavTask {
         if houses.is_empty() {
             return Err(TaskError::Config("an ObjectNav env needs at least one house".into()));
         }
-        let goal = Goal { kind: GoalKind::Task, target: vec![0.0], label: Category::ALL[0].name().into() };
+        let goal =
+            Goal { kind: GoalKind::Task, target: vec![0.0], label: Category::ALL[0].name().into() };
         let state = State {
             house: 0,
             pose: Pose { x: 0.0, y: 0.0, heading: 0, tilt: 0 },
@@ -185,8 +194,12 @@ impl ObjectNavTask {
         let n = self.houses.len() as u64;
         let index = self.eval_index.as_ref().and_then(|m| m.get(&seed).copied());
         let (house, category) = match (self.mode, index) {
-            (TaskMode::Eval, Some(i)) => (i % n, Category::ALL[((i / n) % CATEGORY_COUNT as u64) as usize]),
-            (TaskMode::Eval, None) => (rng.random_range(0..n), Category::ALL[rng.random_range(0..CATEGORY_COUNT)]),
+            (TaskMode::Eval, Some(i)) => {
+                (i % n, Category::ALL[((i / n) % CATEGORY_COUNT as u64) as usize])
+            }
+            (TaskMode::Eval, None) => {
+                (rng.random_range(0..n), Category::ALL[rng.random_range(0..CATEGORY_COUNT)])
+            }
             (TaskMode::Train, _) => (0, Category::ALL[rng.random_range(0..CATEGORY_COUNT)]),
         };
         self.state.house = house as usize;
@@ -258,7 +271,8 @@ impl ObjectNavTask {
         if let Some(r) = self.renderer {
             return Ok(r);
         }
-        let r = shared_renderer().map_err(|e| TaskError::Other(format!("the End test renders: {e}")))?;
+        let r = shared_renderer()
+            .map_err(|e| TaskError::Other(format!("the End test renders: {e}")))?;
         self.renderer = Some(r);
         Ok(r)
     }
@@ -272,7 +286,9 @@ impl ObjectNavTask {
             .house()
             .objects
             .iter()
-            .filter(|o| o.category == category && o.aabb.distance(camera.position) <= SUCCESS_DISTANCE)
+            .filter(|o| {
+                o.category == category && o.aabb.distance(camera.position) <= SUCCESS_DISTANCE
+            })
             .map(|o| o.id)
             .collect();
         if near.is_empty() {
@@ -285,7 +301,9 @@ impl ObjectNavTask {
             r.render(std::slice::from_ref(&house.scene), &[View { scene: 0, camera }], true)
         }
         .map_err(|e| TaskError::Other(format!("the End test's render: {e}")))?;
-        let frame = frames.first().ok_or_else(|| TaskError::Other("the renderer returned no frame".into()))?;
+        let frame = frames
+            .first()
+            .ok_or_else(|| TaskError::Other("the renderer returned no frame".into()))?;
         Ok(near.into_iter().map(|id| (id, frame.pixels_of(id))).collect())
     }
 
