@@ -7,6 +7,7 @@ use std::sync::Arc;
 use spp_benchmark::{ObsMode, Observation};
 
 use super::category::CATEGORY_COUNT;
+use super::frames::FrameKey;
 use super::spec::CAMERA;
 use super::world::ObjectNavTask;
 use crate::sim::render::View;
@@ -35,15 +36,31 @@ impl ObjectNavTask {
 
     fn render_view(&mut self, out: &mut Observation) {
         let Some(renderer) = self.renderer else { return };
+        let (name, side, _) = CAMERA;
+        let key = FrameKey::of(self.state.house, &self.pose());
+        if let Some(image) = self.frames.get(&key) {
+            let slot = out.images.entry(name.into()).or_default();
+            slot.clone_from(image);
+            return;
+        }
         let camera = self.camera();
+        // Front to back: lavapipe's early depth test then skips most hidden fragments.
+        let mut scene = self.house().scene.clone();
+        let eye = camera.position;
+        scene.instances.sort_by(|a, b| {
+            let da = a.transform.w_axis.truncate().distance_squared(eye);
+            let db = b.transform.w_axis.truncate().distance_squared(eye);
+            da.total_cmp(&db)
+        });
         let frames = {
             let mut r = renderer.lock().unwrap_or_else(|p| p.into_inner());
-            r.render(std::slice::from_ref(&self.house().scene), &[View { scene: 0, camera }], false)
+            r.render(std::slice::from_ref(&scene), &[View { scene: 0, camera }], false)
         };
-        let (name, side, _) = CAMERA;
         match frames {
             Ok(mut frames) if frames.len() == 1 => {
-                *out.images.entry(name.into()).or_default() = frames.remove(0).image;
+                let image = frames.remove(0).image;
+                self.frames.insert(key, image.clone());
+                *out.images.entry(name.into()).or_default() = image;
             }
             // A device loss mid-run: keep the frame's shape; the next step returns the error.
             other => {

@@ -355,3 +355,26 @@ fn bad_split_files_are_refused() {
         assert!(err.contains(expect) && err.contains("bad.toml"), "{err}");
     }
 }
+
+#[test]
+fn cached_views_equal_fresh_renders() {
+    let f = factory();
+    let mut a = make(&f, "train", TaskMode::Train, ObsMode::Rgb);
+    start_task(a.as_mut(), 13);
+    let view = |t: &mut dyn Task| {
+        let mut o = spp_benchmark::Observation::default();
+        t.observe(&mut o);
+        o.images["rgb"].clone()
+    };
+    let first = view(a.as_mut());
+    a.step(&Action::Discrete(NavAction::RotateLeft.index() as u32)).unwrap();
+    let turned = view(a.as_mut());
+    assert_ne!(first, turned);
+    a.step(&Action::Discrete(NavAction::RotateRight.index() as u32)).unwrap();
+    let back = view(a.as_mut());
+    assert_eq!(first, back, "the pose revisited gives its first view");
+    // A fresh env (empty cache) at the same pose renders the same image.
+    let mut b = make(&f, "train", TaskMode::Train, ObsMode::Rgb);
+    b.restore(&a.snapshot().unwrap()).unwrap();
+    assert_eq!(view(b.as_mut()), back);
+}

@@ -12,6 +12,7 @@ use spp_benchmark::{Goal, GoalKind, ObsMode, StreamRng, TaskError, TaskMode, Tas
 
 use super::category::{Category, CATEGORY_COUNT};
 use super::config::ObjectNavConfig;
+use super::frames::FrameCache;
 use super::house::House;
 use super::motion::{Pose, HEADINGS};
 use super::spec::{objectnav_spec, CAMERA};
@@ -102,6 +103,8 @@ pub struct ObjectNavTask {
     pub(super) state: State,
     pub(super) prompt: Arc<str>,
     pub(super) render_error: Option<String>,
+    /// Recently rendered views (rgb mode).
+    pub(super) frames: FrameCache,
 }
 
 /// "Find a mug." / "Find an apple."
@@ -150,6 +153,7 @@ impl ObjectNavTask {
             state,
             prompt: "".into(),
             render_error: None,
+            frames: FrameCache::default(),
         };
         task.reset_world(0);
         Ok(task)
@@ -158,6 +162,11 @@ impl ObjectNavTask {
     /// The current house.
     pub fn house(&self) -> &House {
         &self.houses[self.state.house]
+    }
+
+    /// Views served from the frame cache and rendered, so far (rgb mode).
+    pub fn frame_cache_stats(&self) -> (u64, u64) {
+        self.frames.stats()
     }
 
     /// The robot's pose.
