@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use glam::Vec3;
 use spp_benchmark::{
-    eval_task_seed, stream, Action, GoalKind, ObsMode, Task, TaskFactory, TaskMode, TaskRequest,
+    eval_task_seed, stream, Action, GoalKind, ObsMode, TaskFactory, TaskMode, TaskRequest,
 };
 use spp_tasks::objectnav::{House, ObjectNavFactory, PRIVILEGED_OBS_LEN};
 use spp_tasks::sim::render::{save_png, shared_renderer, Camera, View};

@@ -10,7 +10,7 @@ use glam::Vec3;
 
 use super::category::Category;
 use super::house::{GoalObject, House, CAMERA_HEIGHT};
-use super::motion::{NavAction, Pose, HEADINGS, TILT_RANGE, TURN_DEG};
+use super::motion::{NavAction, Pose, TILT_RANGE, TURN_DEG};
 
 /// Cost of a rotation relative to a 0.25 m move (so plans do not turn for nothing).
 const TURN_COST: f32 = 0.02;
@@ -130,6 +130,5 @@ pub fn expert_action(house: &House, category: Category, pose: &Pose) -> NavActio
         }
     }
     // No plan within the budget: turn, which changes the next search's start.
-    debug_assert!(HEADINGS > 0);
     NavAction::RotateLeft
 }

@@ -155,9 +155,8 @@ impl Task for ObjectNavTask {
                     s.house_seed
                 ))
             })?;
-        if !(s.state.pose.x.is_finite() && s.state.pose.y.is_finite())
-            || !house.nav.outline.contains(s.state.pose.x, s.state.pose.y)
-        {
+        let (x, y) = (s.state.pose.x, s.state.pose.y);
+        if !(x.is_finite() && y.is_finite() && house.nav.outline.contains(x, y)) {
             return Err(TaskError::Snapshot(
                 "objectnav: the robot stands outside its house".into(),
             ));
