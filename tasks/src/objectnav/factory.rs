@@ -118,6 +118,14 @@ impl TaskFactory for ObjectNavFactory {
     }
 
     fn make(&self, request: &TaskRequest<'_>) -> Result<Box<dyn Task>, TaskError> {
+        Ok(Box::new(self.make_task(request)?))
+    }
+}
+
+impl ObjectNavFactory {
+    /// Builds one instance as its concrete type (examples and profiling read its pose,
+    /// house and frame-cache counters).
+    pub fn make_task(&self, request: &TaskRequest<'_>) -> Result<ObjectNavTask, TaskError> {
         check_option_names(request.options, &[])?;
         let config = request
             .split
@@ -136,7 +144,7 @@ impl TaskFactory for ObjectNavFactory {
             ObsMode::Rgb => Some(shared_renderer().map_err(|e| TaskError::Other(e.to_string()))?),
             ObsMode::State => None,
         };
-        Ok(Box::new(ObjectNavTask::new(
+        ObjectNavTask::new(
             config,
             request.mode,
             request.obs_mode,
@@ -144,6 +152,6 @@ impl TaskFactory for ObjectNavFactory {
             index,
             self.robot.clone(),
             renderer,
-        )?))
+        )
     }
 }

@@ -6,6 +6,7 @@
 
 use std::ops::Range;
 
+use glam::Vec4;
 use spp_benchmark::Image;
 use wgpu::util::DeviceExt;
 
@@ -111,7 +112,12 @@ impl Renderer {
                     }),
                 ],
             },
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            // Every mesh is closed with outward counter-clockwise faces and no camera sits inside
+            // one: back faces are hidden, and culling them halves the fragments llvmpipe shades.
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 depth_write_enabled: Some(true),
@@ -243,10 +249,16 @@ impl Renderer {
         // Every view's instances, grouped by mesh kind: one instanced draw per mesh for the batch.
         let mut raw: Vec<InstanceRaw> = Vec::new();
         let mut draws: Vec<(usize, Range<u32>)> = Vec::new();
+        let frusta: Vec<[Vec4; 6]> = views.iter().map(|v| frustum_planes(&v.camera)).collect();
         for kind in MeshKind::ALL {
             let start = raw.len() as u32;
             for (i, v) in views.iter().enumerate() {
-                let of_kind = scenes[v.scene].instances.iter().filter(|inst| inst.mesh == kind);
+                // Instances wholly outside the view's frustum would draw no pixel: skipping
+                // them saves llvmpipe their vertex and clipping work, and changes no pixel.
+                let of_kind = scenes[v.scene]
+                    .instances
+                    .iter()
+                    .filter(|inst| inst.mesh == kind && may_be_visible(inst, &frusta[i]));
                 raw.extend(of_kind.map(|inst| InstanceRaw::new(inst, i as u32)));
             }
             if raw.len() as u32 > start {
@@ -385,4 +397,19 @@ impl Renderer {
             .collect();
         Ok(frames)
     }
+}
+
+/// The six planes (normal xyz, offset w; inside where `dot >= 0`) of a camera's frustum, from
+/// its view-projection matrix (depth 0..1), normalised.
+fn frustum_planes(camera: &super::scene::Camera) -> [Vec4; 6] {
+    let m = camera.view_proj();
+    let (r0, r1, r2, r3) = (m.row(0), m.row(1), m.row(2), m.row(3));
+    [r3 + r0, r3 - r0, r3 + r1, r3 - r1, r2, r3 - r2].map(|p| p / p.truncate().length())
+}
+
+/// Whether an instance's bounding sphere reaches into the frustum (conservative).
+fn may_be_visible(inst: &super::scene::Instance, planes: &[Vec4; 6]) -> bool {
+    let centre = inst.transform.w_axis.truncate();
+    let radius = inst.scale.length();
+    planes.iter().all(|p| p.truncate().dot(centre) + p.w >= -radius)
 }
