@@ -99,6 +99,23 @@ impl SplitDef {
             .map(|c| c.config)
             .map_err(|e| error(&self.file, e))
     }
+
+    /// Parses every split file of a task, given as (file name, text), and checks each one's
+    /// `[config]` as `T` with `validate`; the first bad file is the error, naming it.
+    pub fn parse_all<T: DeserializeOwned, E: std::fmt::Display>(
+        files: &[(&str, &str)],
+        validate: impl Fn(&T) -> Result<(), E>,
+    ) -> Result<Vec<SplitDef>, SplitError> {
+        files
+            .iter()
+            .map(|(file, text)| {
+                let split = SplitDef::parse(file, text)?;
+                validate(&split.config::<T>()?)
+                    .map_err(|e| SplitError { file: (*file).into(), message: e.to_string() })?;
+                Ok(split)
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]

@@ -21,14 +21,7 @@ pub struct LineWorldFactory {
 impl LineWorldFactory {
     /// Loads the split files (embedded in the binary).
     pub fn new() -> Result<Self, SplitError> {
-        let splits = SPLIT_FILES
-            .iter()
-            .map(|(file, text)| {
-                let s = SplitDef::parse(file, text)?;
-                s.config::<LineConfig>()?;
-                Ok(s)
-            })
-            .collect::<Result<_, SplitError>>()?;
+        let splits = SplitDef::parse_all(&SPLIT_FILES, |_: &LineConfig| Ok::<(), SplitError>(()))?;
         Ok(Self { splits })
     }
 }

@@ -54,17 +54,7 @@ impl ObjectNavFactory {
 
     /// A factory for split files given as (file name, text); used by tests of bad splits.
     pub fn with_splits(files: &[(&str, &str)]) -> Result<Self, SplitError> {
-        let splits = files
-            .iter()
-            .map(|(file, text)| {
-                let s = SplitDef::parse(file, text)?;
-                let config = s.config::<ObjectNavConfig>()?;
-                config
-                    .validate()
-                    .map_err(|e| SplitError { file: (*file).into(), message: e.to_string() })?;
-                Ok(s)
-            })
-            .collect::<Result<_, SplitError>>()?;
+        let splits = SplitDef::parse_all(files, ObjectNavConfig::validate)?;
         let robot = Locobot::load().map_err(|e| SplitError {
             file: "assets/robots/locobot.urdf".into(),
             message: e.to_string(),

@@ -37,17 +37,7 @@ impl SawyerPegFactory {
 
     /// A factory for split files given as (file name, text); used by tests of bad splits.
     pub fn with_splits(files: &[(&str, &str)]) -> Result<Self, SplitError> {
-        let splits = files
-            .iter()
-            .map(|(file, text)| {
-                let s = SplitDef::parse(file, text)?;
-                let config = s.config::<SawyerPegConfig>()?;
-                config
-                    .validate()
-                    .map_err(|e| SplitError { file: (*file).into(), message: e.to_string() })?;
-                Ok(s)
-            })
-            .collect::<Result<_, SplitError>>()?;
+        let splits = SplitDef::parse_all(files, SawyerPegConfig::validate)?;
         let arm = Arm::sawyer().map_err(|e| SplitError {
             file: "assets/robots/sawyer.urdf".into(),
             message: e.to_string(),

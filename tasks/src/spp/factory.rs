@@ -23,10 +23,6 @@ const SPLIT_FILES: [(&str, &str); 5] = [
 ];
 
 /// A split file whose config does not fit the catalogue.
-fn bad_split(file: &str, e: TaskError) -> SplitError {
-    SplitError { file: file.into(), message: e.to_string() }
-}
-
 /// Builds SPP envs for the five splits.
 pub struct SppFactory {
     splits: Vec<SplitDef>,
@@ -42,15 +38,7 @@ impl SppFactory {
     /// A factory for split files given as (file name, text); used by tests of bad splits.
     pub fn with_splits(files: &[(&str, &str)]) -> Result<Self, SplitError> {
         let catalogue = Arc::new(Catalogue::builtin());
-        let splits = files
-            .iter()
-            .map(|(file, text)| {
-                let s = SplitDef::parse(file, text)?;
-                let config = s.config::<SppConfig>()?;
-                config.validate(&catalogue).map_err(|e| bad_split(file, e))?;
-                Ok(s)
-            })
-            .collect::<Result<_, SplitError>>()?;
+        let splits = SplitDef::parse_all(files, |c: &SppConfig| c.validate(&catalogue))?;
         Ok(Self { splits, catalogue })
     }
 }
