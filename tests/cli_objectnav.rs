@@ -7,14 +7,7 @@ mod common;
 use std::fs;
 
 use common::{assert_each_fails, bench, stderr, stdout};
-
-fn eval_records(dir: &std::path::Path) -> Vec<serde_json::Value> {
-    fs::read_to_string(dir.join("eval.jsonl"))
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
-}
+use spp_benchmark::results::{read_jsonl, EvalRecord, PhaseRecord};
 
 #[test]
 fn validation_runs_the_oracle_by_default_with_high_success_and_spl() {
@@ -40,11 +33,10 @@ fn validation_runs_the_oracle_by_default_with_high_success_and_spl() {
         serde_json::from_str(&fs::read_to_string(tmp.path().join("r/run.json")).unwrap()).unwrap();
     assert_eq!(run["settings"]["agent"], "oracle");
     assert_eq!(run["settings"]["num_envs"], 60, "the paper's 60 training processes");
-    let e = &eval_records(&tmp.path().join("r"))[0];
-    let (success, spl) =
-        (e["success_rate"].as_f64().unwrap(), e["metrics"]["spl"].as_f64().unwrap());
+    let evals: Vec<EvalRecord> = read_jsonl(&tmp.path().join("r/eval.jsonl")).unwrap();
+    let (success, spl) = (evals[0].success_rate, evals[0].metrics["spl"]);
     assert!(success >= 0.95 && spl > 0.8, "success {success}, SPL {spl}");
-    assert!(e["mean_length"].as_f64().unwrap() <= 500.0);
+    assert!(evals[0].mean_length <= 500.0);
 }
 
 #[test]
@@ -69,7 +61,7 @@ fn an_rgb_evaluation_renders_the_view_and_succeeds() {
 
 /// Trains the random agent for `steps` under `regime` with 4 envs; returns stdout and the
 /// phase records.
-fn train_random(regime: &str, steps: &str) -> (String, Vec<serde_json::Value>) {
+fn train_random(regime: &str, steps: &str) -> (String, Vec<PhaseRecord>) {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().to_str().unwrap();
     let o = bench(&[
@@ -97,12 +89,7 @@ fn train_random(regime: &str, steps: &str) -> (String, Vec<serde_json::Value>) {
         "--quiet",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let phases = fs::read_to_string(tmp.path().join("r/train.jsonl"))
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
-        .collect();
-    (stdout(&o), phases)
+    (stdout(&o), read_jsonl(&tmp.path().join("r/train.jsonl")).unwrap())
 }
 
 #[test]
@@ -111,17 +98,16 @@ fn soft_end_training_lets_the_std_measure_decide_and_episodic_uses_the_hard_end(
     // steps. The random walk spreads over more than the paper's 0.1 m, so a raised threshold
     // makes every failed phase "low": ours-std then resets after every second one.
     let (s, phases) = train_random("ours-std:threshold.agent=5", "6000");
-    let failed: Vec<&serde_json::Value> = phases.iter().filter(|p| p["success"] == false).collect();
+    let failed: Vec<&PhaseRecord> = phases.iter().filter(|p| !p.success).collect();
     assert!(!failed.is_empty(), "{s}");
-    assert!(failed.iter().all(|p| p["length"] == 300), "a wrong End ended a soft-End phase: {s}");
-    let resets: u64 =
-        s.split(" resets (").next().unwrap().rsplit(' ').next().unwrap().parse().unwrap();
+    assert!(failed.iter().all(|p| p.length == 300), "a wrong End ended a soft-End phase: {s}");
+    let resets = phases.iter().map(|p| p.total_resets).max().unwrap();
     // Five 300-step phases per env, nearly all failed: about one reset per two.
     assert!(resets >= 4 + 4, "the std measure did not reset: {s}");
-    assert!(failed.iter().all(|p| p["measures"].to_string().contains("std/agent")), "{s}");
+    assert!(failed.iter().all(|p| p.measures.iter().any(|m| m.name == "std/agent")), "{s}");
     // Episodic: the hard End ends a phase at the first End, so phases are short.
     let (s, phases) = train_random("episodic", "3000");
-    let short = phases.iter().filter(|p| p["length"].as_u64().unwrap() < 300).count();
+    let short = phases.iter().filter(|p| p.length < 300).count();
     assert!(short * 10 >= phases.len() * 9, "episodic training must use the hard End: {s}");
 }
 

@@ -44,17 +44,9 @@ impl ObjectNavTask {
             return;
         }
         let camera = self.camera();
-        // Front to back: lavapipe's early depth test then skips most hidden fragments.
-        let mut scene = self.house().scene.clone();
-        let eye = camera.position;
-        scene.instances.sort_by(|a, b| {
-            let da = a.transform.w_axis.truncate().distance_squared(eye);
-            let db = b.transform.w_axis.truncate().distance_squared(eye);
-            da.total_cmp(&db)
-        });
         let frames = {
             let mut r = renderer.lock().unwrap_or_else(|p| p.into_inner());
-            r.render(std::slice::from_ref(&scene), &[View { scene: 0, camera }], false)
+            r.render(std::slice::from_ref(&self.house().scene), &[View { scene: 0, camera }], false)
         };
         match frames {
             Ok(mut frames) if frames.len() == 1 => {

@@ -255,11 +255,17 @@ impl Renderer {
             for (i, v) in views.iter().enumerate() {
                 // Instances wholly outside the view's frustum would draw no pixel: skipping
                 // them saves llvmpipe their vertex and clipping work, and changes no pixel.
-                let of_kind = scenes[v.scene]
+                // The rest go nearest first, so llvmpipe's early depth test skips most hidden
+                // fragments.
+                let eye = v.camera.position;
+                let mut of_kind: Vec<(f32, &super::scene::Instance)> = scenes[v.scene]
                     .instances
                     .iter()
-                    .filter(|inst| inst.mesh == kind && may_be_visible(inst, &frusta[i]));
-                raw.extend(of_kind.map(|inst| InstanceRaw::new(inst, i as u32)));
+                    .filter(|inst| inst.mesh == kind && may_be_visible(inst, &frusta[i]))
+                    .map(|inst| (inst.transform.w_axis.truncate().distance_squared(eye), inst))
+                    .collect();
+                of_kind.sort_by(|a, b| a.0.total_cmp(&b.0));
+                raw.extend(of_kind.into_iter().map(|(_, inst)| InstanceRaw::new(inst, i as u32)));
             }
             if raw.len() as u32 > start {
                 draws.push((kind.index(), start..raw.len() as u32));
