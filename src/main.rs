@@ -1,9 +1,7 @@
 //! `spp-bench`: the command line of the reset-minimizing RL benchmark.
 
-mod agent_config;
 mod cli;
 mod progress;
-mod registry;
 mod summary;
 
 use std::process::ExitCode;

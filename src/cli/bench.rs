@@ -8,7 +8,7 @@ use spp_baselines::RandomAgent;
 use spp_benchmark::harness::{TrainConfig, Trainer};
 use spp_benchmark::results::MemoryOutput;
 
-use crate::registry::Registry;
+use spp_runner::Registry;
 
 /// What to measure.
 #[derive(Clone, Copy, Debug, ValueEnum)]

@@ -12,7 +12,7 @@ use spp_benchmark::harness::{TrainConfig, Trainer};
 use spp_benchmark::results::MemoryOutput;
 use spp_benchmark::{ObsMode, Space};
 
-use crate::registry::Registry;
+use spp_runner::Registry;
 
 /// Runs the PPO measurements: `repeat` updates per network, `steps` env steps of training
 /// (at most 64,000) on `threads` harness threads.

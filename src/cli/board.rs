@@ -10,7 +10,7 @@ use spp_leaderboard::entry::{board, entry_of, Entry, ENTRY_SCHEMA_VERSION};
 use spp_leaderboard::{load_run, LoadedRun};
 
 use super::run::CRATE_VERSION;
-use crate::registry::Registry;
+use spp_runner::Registry;
 
 /// Arguments of `spp-bench submit`.
 #[derive(Args, Debug)]

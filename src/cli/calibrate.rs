@@ -11,7 +11,7 @@ use spp_benchmark::harness::{TrainConfig, Trainer};
 use spp_benchmark::results::MemoryOutput;
 use spp_benchmark::{Agent, ObsMode};
 
-use crate::registry::Registry;
+use spp_runner::Registry;
 
 /// Arguments of `spp-bench calibrate`.
 #[derive(Args, Debug)]

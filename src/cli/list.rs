@@ -4,7 +4,7 @@ use anyhow::Result;
 use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
 use spp_baselines::regime_catalog;
 
-use crate::registry::{Registry, AGENTS};
+use spp_runner::{Registry, AGENTS};
 
 fn table(header: &[&str]) -> Table {
     let mut t = Table::new();

@@ -16,7 +16,7 @@ use spp_benchmark::{
     UnknownName,
 };
 
-use crate::registry::Registry;
+use spp_runner::Registry;
 
 /// Arguments of `spp-bench measure`.
 #[derive(Args, Debug)]

@@ -6,22 +6,18 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 use anyhow::{bail, Context, Result};
 use spp_benchmark::harness::checkpoint::latest_checkpoint;
-use spp_benchmark::harness::{HarnessError, TrainConfig, Trainer};
+use spp_benchmark::harness::{HarnessError, Trainer};
 use spp_benchmark::results::{
-    read_run, ComponentRecord, Provenance, RunDir, RunRecord, RunSettings, RunStatus,
-    RESULTS_SCHEMA_VERSION,
+    read_run, ComponentRecord, RunDir, RunRecord, RunSettings, RunStatus, RESULTS_SCHEMA_VERSION,
 };
+use spp_runner::{provenance, track, train_config, Registry};
 use spp_benchmark::{ObsMode, TaskFactory, TaskSpec};
 
 use super::RunArgs;
 use crate::progress::ProgressEvents;
-use crate::registry::Registry;
 use crate::summary::summary_table;
 
-/// The crate version written into every result record.
-pub const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
-/// Tasks evaluated in lockstep at a time.
-const EVAL_BATCH: usize = 16;
+pub use spp_runner::CRATE_VERSION;
 
 fn now() -> u64 {
     SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0)
@@ -52,7 +48,7 @@ fn new_settings(
         options: args.options.iter().cloned().collect(),
         obs_mode: args.obs_mode.parse().expect("clap restricts the values"),
         agent: args.agent.clone().unwrap_or_else(|| default_agent(factory, spec)),
-        agent_config: crate::agent_config::settings_text(
+        agent_config: spp_runner::agent_config::settings_text(
             args.agent_config.as_deref(),
             &args.agent_options,
         )?,
@@ -64,22 +60,6 @@ fn new_settings(
         eval_episodes: args.episodes,
         greedy: args.greedy,
     })
-}
-
-fn track(settings: &RunSettings, spec: &TaskSpec) -> String {
-    let d = &spec.defaults;
-    let protocol = if settings.train_steps == 0 {
-        "eval-only"
-    } else if settings.train_steps == d.lite_train_steps
-        && settings.eval_every == d.lite_eval_every
-        && settings.num_envs == d.num_envs
-        && settings.obs_mode == ObsMode::State
-    {
-        "lite"
-    } else {
-        "custom"
-    };
-    format!("{}/{protocol}", settings.obs_mode)
 }
 
 fn default_run_id(s: &RunSettings) -> String {
@@ -99,23 +79,6 @@ fn default_run_id(s: &RunSettings) -> String {
         .join("_")
         .replace(['.', ' '], "_");
     format!("{}-{split}-{agent}-{}-s{}-{}", s.task, s.regime, s.seed, stamp.trim_end_matches('Z'))
-}
-
-fn train_config(s: &RunSettings, interrupt_at_step: Option<u64>) -> TrainConfig {
-    TrainConfig {
-        seed: s.seed,
-        num_envs: s.num_envs,
-        train_steps: s.train_steps,
-        eval_every: s.eval_every,
-        eval_splits: s.eval_splits.clone(),
-        eval_episodes: s.eval_episodes,
-        eval_batch: EVAL_BATCH,
-        greedy: s.greedy,
-        obs_mode: s.obs_mode,
-        options: s.options.clone(),
-        interrupt_at_step,
-        parallelism: Default::default(),
-    }
 }
 
 /// Runs `spp-bench run`.
@@ -203,18 +166,13 @@ pub fn run(args: RunArgs) -> Result<()> {
                     name: regime_probe.name(),
                     params: regime_probe.params(),
                 },
-                provenance: Provenance {
-                    crate_version: CRATE_VERSION.to_string(),
-                    git_commit: env!("SPP_BENCH_GIT_COMMIT").to_string(),
-                    task: factory.id(),
-                    simulator: trainer.simulator_provenance(),
-                    platform: format!("{}-{}", std::env::consts::OS, std::env::consts::ARCH),
-                },
+                provenance: provenance(factory.id(), trainer.simulator_provenance()),
                 threads,
                 command_lines: vec![command_line],
                 counters: trainer.totals(),
                 started_at: now(),
                 finished_at: None,
+                driver: None,
                 settings,
             };
             (run_dir, record)

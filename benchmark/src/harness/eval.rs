@@ -92,6 +92,31 @@ impl EvalSummary {
         }
     }
 
+    /// The `eval.jsonl` record of this summary of `spec`, taken at checkpoint `checkpoint`
+    /// after `total_steps` training steps and `total_resets` resets.
+    pub fn record(
+        &self,
+        spec: &EvalSpec,
+        checkpoint: u64,
+        total_steps: u64,
+        total_resets: u64,
+    ) -> crate::results::EvalRecord {
+        crate::results::EvalRecord {
+            checkpoint,
+            total_steps,
+            total_resets,
+            split: spec.split.clone(),
+            episodes: spec.episodes,
+            successes: self.successes,
+            success_rate: self.success_rate,
+            success_ci95: self.success_ci95,
+            mean_return: self.mean_return,
+            mean_length: self.mean_length,
+            metrics: self.metrics.clone(),
+            episode_success: self.success_string(),
+        }
+    }
+
     /// Per-episode success as a string of `1`/`0` in task order.
     pub fn success_string(&self) -> String {
         self.episodes.iter().map(|e| if e.success { '1' } else { '0' }).collect()

@@ -5,6 +5,8 @@ pub mod counters;
 pub mod env_slot;
 pub mod eval;
 pub mod events;
+pub mod lockstep;
+pub mod schedule;
 pub mod train;
 pub mod workers;
 
@@ -21,6 +23,8 @@ use crate::task::TaskError;
 pub use counters::{Counters, DetectorCounts, PerGoalKind, ResetCause, ResetCounts};
 pub use eval::{evaluate, EpisodeResult, EvalSpec, EvalSummary};
 pub use events::HarnessEvents;
+pub use lockstep::{Lockstep, LockstepConfig, RegimeBuilder, ResolvedEnd};
+pub use schedule::CheckpointSchedule;
 pub use train::{RunSummary, TrainConfig, Trainer};
 pub use workers::{Parallelism, Workers};
 

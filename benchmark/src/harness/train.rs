@@ -5,19 +5,18 @@
 //! up to K - 1 steps past it), and a checkpoint falls at the first lockstep at or past each
 //! multiple of `eval_every`, and at the end.
 
-use crate::agent::{ActInput, ActMode, Agent, Transition};
+use crate::agent::{ActInput, ActMode, Agent};
 use crate::harness::counters::Counters;
-use crate::harness::env_slot::EnvSlot;
 use crate::harness::eval::{evaluate, EvalSpec};
 use crate::harness::events::HarnessEvents;
+use crate::harness::lockstep::{Lockstep, LockstepConfig, RegimeBuilder};
+use crate::harness::schedule::CheckpointSchedule;
 use crate::harness::workers::{Parallelism, Workers};
 use crate::harness::HarnessError;
-use crate::observation::{ObsMode, Observation};
+use crate::observation::ObsMode;
 use crate::record::{Recorder, Recording};
-use crate::regime::{RegimeError, ResetRegime};
 use crate::results::{EvalRecord, RunOutput};
-use crate::rng::{stream, StreamRng};
-use crate::space::Space;
+use crate::space::Action;
 use crate::split::SplitDef;
 use crate::task::{Task, TaskId, TaskMode, TaskSpec};
 use crate::task_factory::{TaskFactory, TaskOptions, TaskRequest};
@@ -91,21 +90,11 @@ pub struct Trainer<'f> {
     factory: &'f dyn TaskFactory,
     config: TrainConfig,
     spec: TaskSpec,
-    envs: Vec<EnvSlot>,
-    env_ids: Vec<usize>,
-    observations: Vec<Observation>,
-    agent_rngs: Vec<StreamRng>,
-    phase_start: Vec<bool>,
-    workers: Workers,
+    core: Lockstep,
     eval_pools: Vec<EvalPool>,
-    lockstep: u64,
-    checkpoints_done: u64,
-    next_checkpoint: u64,
+    schedule: CheckpointSchedule,
     recording: Option<(Vec<u32>, Box<dyn Recorder>)>,
 }
-
-/// Builds one regime instance per env.
-pub type RegimeBuilder<'a> = dyn Fn(&TaskSpec) -> Result<Box<dyn ResetRegime>, RegimeError> + 'a;
 
 impl<'f> Trainer<'f> {
     /// Builds the K training envs (with their initial, counted resets) and the evaluation pools.
@@ -143,38 +132,25 @@ impl<'f> Trainer<'f> {
                 .collect::<Result<Vec<_>, _>>()?;
             eval_pools.push(EvalPool { split, tasks });
         }
-        let train_split = factory.train_split();
-        let k = if config.train_steps > 0 { config.num_envs } else { 0 };
-        let mut envs = Vec::with_capacity(k);
-        let mut observations = vec![Observation::default(); k];
-        for i in 0..k {
-            let mut task = make(train_split, TaskMode::Train, i)?;
-            let regime = make_regime(task.spec())?;
-            task.use_episodic_rules(regime.resets_every_phase());
-            envs.push(EnvSlot::new(i, config.seed, task, regime));
-        }
-        let spec = match (envs.first(), eval_pools.first()) {
-            (Some(e), _) => e.task.spec().clone(),
-            (None, Some(p)) => p.tasks[0].spec().clone(),
-            (None, None) => make(train_split, TaskMode::Train, 0)?.spec().clone(),
+        let core_config = LockstepConfig {
+            seed: config.seed,
+            num_envs: if config.train_steps > 0 { config.num_envs } else { 0 },
+            obs_mode: config.obs_mode,
+            options: config.options.clone(),
         };
-        for (env, obs) in envs.iter_mut().zip(observations.iter_mut()) {
-            env.start(obs)?;
-        }
+        let core = Lockstep::new(factory, &core_config, workers, make_regime)?;
+        let spec = match (core.spec(), eval_pools.first()) {
+            (Some(s), _) => s.clone(),
+            (None, Some(p)) => p.tasks[0].spec().clone(),
+            (None, None) => make(factory.train_split(), TaskMode::Train, 0)?.spec().clone(),
+        };
         Ok(Self {
             factory,
-            agent_rngs: (0..k).map(|i| stream(config.seed, "agent", i as u64)).collect(),
-            phase_start: vec![true; k],
-            env_ids: (0..k).collect(),
-            next_checkpoint: config.eval_every,
+            schedule: CheckpointSchedule::new(config.train_steps, config.eval_every),
             config,
             spec,
-            envs,
-            observations,
-            workers,
+            core,
             eval_pools,
-            lockstep: 0,
-            checkpoints_done: 0,
             recording: None,
         })
     }
@@ -199,17 +175,17 @@ impl<'f> Trainer<'f> {
 
     /// Env steps over all envs so far.
     pub fn total_steps(&self) -> u64 {
-        self.lockstep * self.envs.len() as u64
+        self.core.total_steps()
     }
 
     /// Counters over all envs.
     pub fn totals(&self) -> Counters {
-        Counters::sum(self.envs.iter().map(|e| &e.counters))
+        self.core.totals()
     }
 
     /// Per-env counters.
     pub fn env_counters(&self) -> Vec<Counters> {
-        self.envs.iter().map(|e| e.counters.clone()).collect()
+        self.core.env_counters()
     }
 
     /// Trains to `train_steps` (evaluating at every checkpoint), or evaluates once if it is 0.
@@ -226,11 +202,10 @@ impl<'f> Trainer<'f> {
             return Ok(RunSummary { totals: self.totals(), evals });
         }
         events.train_started(self.config.train_steps, self.total_steps());
-        let action_space = self.spec.action_space.clone();
         while self.total_steps() < self.config.train_steps {
-            self.lockstep_once(agent, out, &action_space)?;
+            self.lockstep_once(agent, out)?;
             let steps = self.total_steps();
-            if self.lockstep % 64 == 0 {
+            if self.core.locksteps() % 64 == 0 {
                 events.train_progress(&self.totals());
             }
             if let Some(stop) = self.config.interrupt_at_step {
@@ -238,12 +213,7 @@ impl<'f> Trainer<'f> {
                     return Err(HarnessError::Interrupted { at_step: steps });
                 }
             }
-            if steps >= self.next_checkpoint || steps >= self.config.train_steps {
-                self.checkpoints_done += 1;
-                while self.next_checkpoint <= steps {
-                    self.next_checkpoint += self.config.eval_every;
-                }
-                let last = steps >= self.config.train_steps;
+            if let Some(last) = self.schedule.due(steps) {
                 evals.extend(self.evaluate_all(agent, out, events, last)?);
                 self.save_checkpoint(agent, out, events)?;
             }
@@ -254,102 +224,40 @@ impl<'f> Trainer<'f> {
         Ok(RunSummary { totals: self.totals(), evals })
     }
 
+    /// One lockstep driven by `agent`: act, step every env, resolve the phase ends at once
+    /// (asking the agent for reset requests), then let the agent learn.
     fn lockstep_once(
         &mut self,
         agent: &mut dyn Agent,
         out: &mut dyn RunOutput,
-        action_space: &Space,
     ) -> Result<(), HarnessError> {
-        let k = self.envs.len();
         let privileged: Vec<Vec<f32>> = if agent.uses_privileged_state() {
-            self.envs.iter().map(|e| e.task.privileged_state()).collect()
+            self.core.privileged_states()
         } else {
             Vec::new()
         };
+        let (observations, envs, phase_start, rngs) = self.core.act_view();
         let actions = agent
             .act(ActInput {
-                observations: &self.observations,
-                envs: &self.env_ids,
-                phase_start: &self.phase_start,
-                rngs: &mut self.agent_rngs,
+                observations,
+                envs,
+                phase_start,
+                rngs,
                 privileged: &privileged,
                 mode: ActMode::Train,
             })
             .map_err(HarnessError::Agent)?;
-        if actions.len() != k {
-            return Err(HarnessError::ActionCount { got: actions.len(), expected: k });
-        }
-        for (i, a) in actions.iter().enumerate() {
-            action_space
-                .validate(a)
-                .map_err(|e| HarnessError::invalid_action(i, e, action_space))?;
-        }
-        let phase_len = self.spec.phase_len;
-        let results = self.workers.map3(
-            &mut self.envs,
-            &mut self.observations,
-            &actions,
-            |_, env, obs, a| env.step(a, obs, phase_len),
-        );
-        self.lockstep += 1;
-        let mut transitions = Vec::with_capacity(k);
-        let mut any_end = false;
-        for (i, r) in results.into_iter().enumerate() {
-            let r = r?;
-            let phase_end = self.envs[i].pending.is_some();
-            any_end |= phase_end;
-            transitions.push(Transition {
-                env: i,
-                reward: r.reward,
-                terminated: r.terminated,
-                truncated: r.truncated,
-                success: r.success,
-                failed_action: r.failed_action,
-                phase_end,
-                reset: false,
-                goal_kind: self.envs[i].phase.goal_kind,
-                final_observation: None,
-            });
-            self.phase_start[i] = false;
-        }
-        if any_end {
-            self.resolve_phase_ends(agent, out, &mut transitions)?;
+        let actions: Vec<Option<Action>> = actions.into_iter().map(Some).collect();
+        let mut transitions = self.core.step(&actions)?;
+        let recorder = self.recording.as_mut().map(|(_, r)| r.as_mut() as &mut dyn Recorder);
+        let resolved =
+            self.core.resolve_phase_ends(&|_| true, &mut |i| agent.wants_reset(i), out, recorder)?;
+        for end in resolved {
+            let t = &mut transitions[end.env];
+            t.reset = end.record.reset.is_some();
+            t.final_observation = Some(end.final_observation);
         }
         agent.observe(&transitions).map_err(HarnessError::Agent)
-    }
-
-    fn resolve_phase_ends(
-        &mut self,
-        agent: &mut dyn Agent,
-        out: &mut dyn RunOutput,
-        transitions: &mut [Transition],
-    ) -> Result<(), HarnessError> {
-        let requests: Vec<bool> = (0..self.envs.len())
-            .map(|i| self.envs[i].pending.is_some() && agent.wants_reset(i))
-            .collect();
-        let before: Vec<u64> = self.envs.iter().map(|e| e.counters.resets).collect();
-        let mut running_resets: u64 = before.iter().sum();
-        let outcomes = self.workers.map3(
-            &mut self.envs,
-            &mut self.observations,
-            &requests,
-            |_, env, obs, &req| env.finish_phase(req, obs),
-        );
-        let total_steps = self.total_steps();
-        for (i, outcome) in outcomes.into_iter().enumerate() {
-            let Some(mut phase) = outcome? else { continue };
-            running_resets += self.envs[i].counters.resets - before[i];
-            phase.record.total_steps = total_steps;
-            phase.record.total_resets = running_resets;
-            out.phase(&phase.record)?;
-            if let Some((_, r)) = self.recording.as_mut() {
-                r.training_phase(&phase.record).map_err(|e| HarnessError::Config(e.to_string()))?;
-            }
-            transitions[i].reset = phase.record.reset.is_some();
-            transitions[i].final_observation = Some(phase.final_observation);
-            self.phase_start[i] = true;
-        }
-        Ok(())
     }
 
     fn evaluate_all(
@@ -375,22 +283,16 @@ impl<'f> Trainer<'f> {
                 }
                 _ => None,
             };
-            let summary =
-                evaluate(&mut pool.tasks, agent, &spec, &self.workers, events, recording.as_mut())?;
-            let record = EvalRecord {
-                checkpoint: self.checkpoints_done,
-                total_steps: self.lockstep * self.envs.len() as u64,
-                total_resets: totals.resets,
-                split: spec.split.clone(),
-                episodes: spec.episodes,
-                successes: summary.successes,
-                success_rate: summary.success_rate,
-                success_ci95: summary.success_ci95,
-                mean_return: summary.mean_return,
-                mean_length: summary.mean_length,
-                metrics: summary.metrics.clone(),
-                episode_success: summary.success_string(),
-            };
+            let summary = evaluate(
+                &mut pool.tasks,
+                agent,
+                &spec,
+                self.core.workers(),
+                events,
+                recording.as_mut(),
+            )?;
+            let record =
+                summary.record(&spec, self.schedule.done, self.core.total_steps(), totals.resets);
             out.eval(&record)?;
             if let Some((_, r)) = self.recording.as_mut() {
                 r.evaluation(&record).map_err(|e| HarnessError::Config(e.to_string()))?;
@@ -403,10 +305,10 @@ impl<'f> Trainer<'f> {
 
     /// Simulator provenance reported by the first task instance.
     pub fn simulator_provenance(&self) -> std::collections::BTreeMap<String, String> {
-        match (self.envs.first(), self.eval_pools.first()) {
-            (Some(e), _) => e.task.provenance(),
-            (None, Some(p)) => p.tasks[0].provenance(),
-            (None, None) => Default::default(),
+        match (self.core.num_envs(), self.eval_pools.first()) {
+            (1.., _) => self.core.simulator_provenance(),
+            (0, Some(p)) => p.tasks[0].provenance(),
+            (0, None) => Default::default(),
         }
     }
 

@@ -29,27 +29,28 @@ impl Trainer<'_> {
                 state.task, self.spec.id
             )));
         }
-        if state.envs.len() != self.envs.len() {
+        let core = &mut self.core;
+        if state.envs.len() != core.envs.len() {
             return Err(mismatch(format!(
                 "has {} envs, this run has {}",
                 state.envs.len(),
-                self.envs.len()
+                core.envs.len()
             )));
         }
-        for (i, (env, saved)) in self.envs.iter_mut().zip(state.envs).enumerate() {
+        for (i, (env, saved)) in core.envs.iter_mut().zip(state.envs).enumerate() {
             env.task.restore(&snaps[i]).map_err(|e| HarnessError::task(i, e))?;
             env.regime.load_state(&saved.regime)?;
             env.counters = saved.counters;
             env.phase = saved.phase;
             env.streams = saved.streams;
-            self.agent_rngs[i] = saved.agent_rng;
-            self.phase_start[i] = saved.phase_start;
-            env.task.observe(&mut self.observations[i]);
+            core.agent_rngs[i] = saved.agent_rng;
+            core.phase_start[i] = saved.phase_start;
+            env.task.observe(&mut core.observations[i]);
         }
         agent.load(&dir.join("agent")).map_err(HarnessError::Agent)?;
-        self.lockstep = state.lockstep;
-        self.checkpoints_done = state.checkpoints_done;
-        self.next_checkpoint = state.next_checkpoint;
+        core.lockstep = state.lockstep;
+        self.schedule.done = state.checkpoints_done;
+        self.schedule.next = state.next_checkpoint;
         Ok((state.train_log_bytes, state.eval_log_bytes))
     }
 
@@ -61,25 +62,26 @@ impl Trainer<'_> {
     ) -> Result<(), HarnessError> {
         let Some(root) = out.checkpoint_dir() else { return Ok(()) };
         let (train_log_bytes, eval_log_bytes) = out.log_sizes();
-        let mut snapshots = Vec::with_capacity(self.envs.len());
-        let mut envs = Vec::with_capacity(self.envs.len());
-        for (i, env) in self.envs.iter().enumerate() {
+        let core = &self.core;
+        let mut snapshots = Vec::with_capacity(core.envs.len());
+        let mut envs = Vec::with_capacity(core.envs.len());
+        for (i, env) in core.envs.iter().enumerate() {
             snapshots.push(env.task.snapshot().map_err(|e| HarnessError::task(i, e))?);
             envs.push(EnvCheckpoint {
                 counters: env.counters.clone(),
                 phase: env.phase.clone(),
                 streams: env.streams.clone(),
-                agent_rng: self.agent_rngs[i].clone(),
-                phase_start: self.phase_start[i],
+                agent_rng: core.agent_rngs[i].clone(),
+                phase_start: core.phase_start[i],
                 regime: env.regime.save_state(),
             });
         }
         let state = CheckpointState {
             version: CHECKPOINT_VERSION,
             task: self.spec.id.clone(),
-            lockstep: self.lockstep,
-            checkpoints_done: self.checkpoints_done,
-            next_checkpoint: self.next_checkpoint,
+            lockstep: core.lockstep,
+            checkpoints_done: self.schedule.done,
+            next_checkpoint: self.schedule.next,
             train_log_bytes,
             eval_log_bytes,
             envs,

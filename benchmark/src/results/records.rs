@@ -196,4 +196,8 @@ pub struct RunRecord {
     pub started_at: u64,
     /// Seconds since the Unix epoch when it finished.
     pub finished_at: Option<u64>,
+    /// What drove the harness when it was not the CLI's trainer (`python`: the Python
+    /// package's vector env with a Python agent); absent for CLI runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub driver: Option<String>,
 }

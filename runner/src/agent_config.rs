@@ -4,9 +4,12 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
 use spp_baselines::PpoConfig;
 use spp_benchmark::TaskSpec;
+
+use crate::RunnerError;
+
+type Result<T, E = RunnerError> = std::result::Result<T, E>;
 
 /// The TOML text of the agent settings of `file` with `overrides` applied (None if neither).
 pub fn settings_text(
@@ -18,10 +21,12 @@ pub fn settings_text(
     }
     let mut table = match file {
         Some(f) => {
-            let text = std::fs::read_to_string(f)
-                .with_context(|| format!("cannot read agent config {}", f.display()))?;
-            toml::from_str::<toml::Table>(&text)
-                .with_context(|| format!("agent config {} is not valid TOML", f.display()))?
+            let text = std::fs::read_to_string(f).map_err(|e| {
+                RunnerError::Invalid(format!("cannot read agent config {}: {e}", f.display()))
+            })?;
+            toml::from_str::<toml::Table>(&text).map_err(|e| {
+                RunnerError::Invalid(format!("agent config {} is not valid TOML: {e}", f.display()))
+            })?
         }
         None => toml::Table::new(),
     };
@@ -32,7 +37,9 @@ pub fn settings_text(
             .unwrap_or_else(|| toml::Value::String(v.clone()));
         table.insert(k.clone(), value);
     }
-    Ok(Some(toml::to_string(&table)?))
+    let text = toml::to_string(&table)
+        .map_err(|e| RunnerError::Invalid(format!("agent settings: {e}")))?;
+    Ok(Some(text))
 }
 
 /// PPO's settings for a task: the paper's defaults for it, the learning rate decaying over the
@@ -42,15 +49,14 @@ pub fn ppo_config(spec: &TaskSpec, settings: Option<&str>, train_steps: u64) -> 
     let mut config = PpoConfig::for_task(&spec.id.name);
     config.lr_decay_steps = train_steps.max(1);
     if let Some(text) = settings {
-        let table: toml::Table = toml::from_str(text).context("agent settings")?;
+        let table: toml::Table = toml::from_str(text)
+            .map_err(|e| RunnerError::Invalid(format!("agent settings: {e}")))?;
         for (k, v) in &table {
             let value = match v {
                 toml::Value::String(s) => s.clone(),
                 other => other.to_string(),
             };
-            if let Err(e) = config.apply(k, &value) {
-                bail!("{e}");
-            }
+            config.apply(k, &value).map_err(|e| RunnerError::Invalid(e.to_string()))?;
         }
     }
     Ok(config)

@@ -1,8 +1,11 @@
 //! The registry: tasks, splits, regimes and agents by their stable names.
 
-use anyhow::{bail, Context, Result};
 use spp_baselines::{build_regime, PpoAgent, RandomAgent};
 use spp_benchmark::{Agent, RegimeError, ResetRegime, TaskFactory, TaskSpec, UnknownName};
+
+use crate::RunnerError;
+
+type Result<T, E = RunnerError> = std::result::Result<T, E>;
 
 /// A registered agent, for `spp-bench list`.
 pub struct AgentInfo {
@@ -35,7 +38,8 @@ pub struct Registry {
 impl Registry {
     /// Loads every task and its split files.
     pub fn load() -> Result<Self> {
-        let tasks = spp_tasks::task_factories().context("loading the task registry")?;
+        let tasks = spp_tasks::task_factories()
+            .map_err(|e| RunnerError::Invalid(format!("loading the task registry: {e}")))?;
         Ok(Self { tasks })
     }
 
@@ -67,7 +71,7 @@ impl Registry {
             return Ok(factory);
         }
         if splits.is_empty() {
-            bail!("give at least one --split");
+            return Err(RunnerError::Invalid("give at least one --split".into()));
         }
         let has = |t: &dyn TaskFactory, s: &str| t.splits().iter().any(|sp| sp.name == s);
         for s in splits {
@@ -90,16 +94,18 @@ impl Registry {
             .collect();
         match owners.as_slice() {
             [one] => Ok(*one),
-            [] => bail!("splits {splits:?} belong to different tasks; evaluate one task per run"),
+            [] => Err(RunnerError::Invalid(format!(
+                "splits {splits:?} belong to different tasks; evaluate one task per run"
+            ))),
             many => {
                 let names: Vec<String> = many.iter().map(|t| t.id().name.clone()).collect();
-                bail!(
+                Err(RunnerError::Invalid(format!(
                     "split{} {} belong{} to several tasks ({}); choose one with --task",
                     if splits.len() > 1 { "s" } else { "" },
                     splits.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", "),
                     if splits.len() > 1 { "" } else { "s" },
                     names.join(", ")
-                )
+                )))
             }
         }
     }
@@ -122,11 +128,13 @@ impl Registry {
             "random" => Ok(Box::new(RandomAgent::new(spec.action_space.clone()))),
             "ppo" => {
                 let config = crate::agent_config::ppo_config(spec, settings, train_steps)?;
-                Ok(Box::new(PpoAgent::new(spec, config)?))
+                let agent = PpoAgent::new(spec, config)
+                    .map_err(|e| RunnerError::Invalid(format!("ppo: {e}")))?;
+                Ok(Box::new(agent))
             }
-            "oracle" => factory
-                .oracle(spec)
-                .with_context(|| format!("task `{}` has no scripted oracle", factory.id())),
+            "oracle" => factory.oracle(spec).ok_or_else(|| {
+                RunnerError::Invalid(format!("task `{}` has no scripted oracle", factory.id()))
+            }),
             other => {
                 let names: Vec<&str> = AGENTS.iter().map(|a| a.name).collect();
                 Err(UnknownName::new("agent", other, &names).into())

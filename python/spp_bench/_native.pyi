@@ -1,0 +1,67 @@
+"""Type stubs of the native core (``spp_bench._native``). Use the Python classes instead."""
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+class NativeVecEnv:
+    def __init__(
+        self,
+        task: str,
+        regime: str,
+        obs_mode: str,
+        options: dict[str, str],
+        num_envs: int,
+        seed: int,
+        threads: int,
+        autoreset: str,
+        privileged: bool,
+    ) -> None: ...
+    def spec_json(self) -> str: ...
+    def bounds(self) -> dict[str, tuple[np.ndarray, np.ndarray]]: ...
+    def reset(self, seed: int) -> tuple[dict[str, np.ndarray], list[str | None]]: ...
+    def request_reset(self, env_ids: list[int]) -> None: ...
+    def step(
+        self, actions: np.ndarray
+    ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]: ...
+    def resolve(
+        self,
+    ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, list[str | None]]: ...
+    def sample_agent_actions(self) -> np.ndarray: ...
+    def counters_json(self) -> str: ...
+    def env_counters_json(self) -> str: ...
+    def total_steps(self) -> int: ...
+    def privileged_states(self) -> np.ndarray: ...
+    def attach_run(
+        self,
+        out: Any,
+        run_id: str | None,
+        agent_name: str,
+        agent_params_json: str | None,
+        splits: list[str],
+        train_steps: int,
+        eval_every: int,
+        episodes: int | None,
+        greedy: bool,
+        command_line: list[str],
+    ) -> str: ...
+    def run_after_step(self, policy: Callable[..., Any] | str) -> list[str]: ...
+    def finish_run(self) -> bool: ...
+    def close(self) -> None: ...
+
+def evaluate(
+    policy: Callable[..., Any] | str,
+    task: str,
+    split: str,
+    episodes: int | None,
+    obs_mode: str,
+    options: dict[str, str],
+    greedy: bool,
+    threads: int,
+    privileged: bool,
+    agent_name: str,
+) -> str: ...
+def tasks_json() -> str: ...
+def rust_agents() -> list[tuple[str, str]]: ...
+def build_info() -> tuple[str, str]: ...

@@ -1,0 +1,352 @@
+"""``VectorEnv``: K envs of one spp-bench task in lockstep, as a Gymnasium vector env.
+
+The envs step in Rust (the GIL is released); observations arrive as numpy arrays with a
+leading ``num_envs`` axis. A Gymnasium *episode* here is a **phase**: one goal, at most the
+task's phase budget of steps. A phase end is not a reset: the reset regime decides whether a
+reset follows, and every reset is counted (``counters``), as in ``spp-bench run``.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.error import ClosedEnvironmentError
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
+
+from spp_bench import _actions, _native
+from spp_bench._spaces import GOAL_KINDS, RESET_CAUSES, TaskInfo, task_info
+
+_GOAL_KIND_NAMES = np.array(GOAL_KINDS, dtype=object)
+_CAUSE_NAMES = np.array((None, *RESET_CAUSES), dtype=object)
+
+
+def _options(options: dict[str, Any] | None) -> dict[str, str]:
+    if options is None:
+        return {}
+    if not isinstance(options, dict):
+        raise TypeError(f"options must be a dict of task options, got {type(options).__name__}")
+    return {str(k): str(v).lower() if isinstance(v, bool) else str(v) for k, v in options.items()}
+
+
+def _autoreset(mode: AutoresetMode | str) -> AutoresetMode:
+    try:
+        mode = AutoresetMode(mode)
+    except ValueError:
+        raise ValueError(
+            f"autoreset_mode {mode!r}; accepted: {AutoresetMode.NEXT_STEP.value!r}, "
+            f"{AutoresetMode.SAME_STEP.value!r}"
+        ) from None
+    if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
+        raise ValueError(
+            f"autoreset_mode {mode.value!r} is not supported: the harness decides resets; "
+            f"accepted: {AutoresetMode.NEXT_STEP.value!r}, {AutoresetMode.SAME_STEP.value!r}"
+        )
+    return mode
+
+
+def _seed(seed: Any) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or not 0 <= seed < 2**64:
+        raise ValueError(f"seed {seed!r}; accepted: one integer in 0..2**64-1 for all envs")
+    return int(seed)
+
+
+class VectorEnv(gym.vector.VectorEnv):
+    """K envs of one task under a reset regime, stepped together in Rust.
+
+    Args:
+        task: task name (``spp``, ``sawyer-peg``, ``objectnav``, ``line``).
+        num_envs: K; defaults to the task's protocol value (SPP 16, Sawyer-Peg 8,
+            RM-ObjectNav 60). K is part of the protocol: each env's initial reset counts.
+        split: the training split (training always draws from the task's training split;
+            evaluation splits are given to ``Run`` or ``evaluate``).
+        regime: any ``spp-bench run --regime`` value (``episodic``, ``periodic-10k``,
+            ``fb-rl-gt``, ``ours-std``, ``ours-l2:threshold=0.1``...).
+        obs_mode: ``state`` or ``rgb``.
+        seed: run seed (every env's named RNG streams derive from it and the env index).
+        options: task options (``{"budget": 2}``), as ``spp-bench run --option``.
+        threads: worker threads for stepping and rendering (results never depend on it).
+        autoreset_mode: ``NEXT_STEP`` (default; RLlib, CleanRL) or ``SAME_STEP`` (SB3).
+        privileged: add ``obs["privileged"]`` (object poses; state mode only). Results of
+            an agent that reads it are marked privileged.
+
+    Observations (``obs``, a dict): one ``uint8 (num_envs, H, W, 3)`` array per camera (rgb
+    mode), ``proprio`` and ``goal`` ``float32 (num_envs, D)``, ``goal_kind`` ``int64
+    (num_envs,)`` (0 task, 1 random, 2 backward), and ``privileged`` when asked for.
+
+    ``info`` keys (each with a boolean ``_key`` mask): ``success``, ``failed_action``,
+    ``phase_end`` (envs that stepped); ``reset`` (a phase end was resolved: did a reset
+    follow?), ``reset_cause`` (``initial``, ``regime``, ``agent``, ``ground-truth``,
+    ``fault``), ``prompt`` (the new phase's instruction); ``goal_kind`` (names, all envs);
+    ``final_obs`` in ``SAME_STEP`` mode.
+    """
+
+    def __init__(
+        self,
+        task: str,
+        num_envs: int | None = None,
+        *,
+        split: str = "train",
+        regime: str = "episodic",
+        obs_mode: str = "state",
+        seed: int = 0,
+        options: dict[str, Any] | None = None,
+        threads: int = 1,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        privileged: bool = False,
+        render_mode: str | None = None,
+    ) -> None:
+        if render_mode is not None:
+            raise ValueError(
+                f"render_mode {render_mode!r}; accepted: None (camera images are observations "
+                "in obs_mode='rgb'; episodes are visualised with spp-bench --record-rerun)"
+            )
+        mode = _autoreset(autoreset_mode)
+        tasks = {t["name"]: t for t in json.loads(_native.tasks_json())}
+        tasks.update({t["id"]: t for t in list(tasks.values())})
+        if task not in tasks:
+            # The native layer words the did-you-mean error.
+            _native.NativeVecEnv(task, regime, obs_mode, {}, 1, 0, 1, "next-step", False)
+        train = [s["name"] for s in tasks[task]["splits"] if s["role"] == "train"]
+        if split not in train:
+            raise ValueError(
+                f"split {split!r}: training draws from the task's training split; accepted: "
+                f"{', '.join(train)} (evaluation splits go to spp_bench.Run or evaluate)"
+            )
+        if num_envs is None:
+            probe = _native.NativeVecEnv(
+                task, regime, obs_mode, _options(options), 1, 0, 1, "next-step", False
+            )
+            num_envs = int(json.loads(probe.spec_json())["defaults"]["num_envs"])
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer):
+            raise TypeError(f"num_envs must be an integer, got {num_envs!r}")
+        if isinstance(threads, bool) or not isinstance(threads, int | np.integer):
+            raise TypeError(f"threads must be an integer, got {threads!r}")
+        if not 0 <= int(num_envs) <= 4096:
+            raise ValueError(f"num_envs = {num_envs}; accepted: 1..=4096")
+        if not 0 <= int(threads) <= 256:
+            raise ValueError(f"threads = {threads}; accepted: 1..=256")
+        self._seed_value = _seed(seed)
+        self._native = _native.NativeVecEnv(
+            task,
+            regime,
+            obs_mode,
+            _options(options),
+            int(num_envs),
+            self._seed_value,
+            int(threads),
+            "next-step" if mode == AutoresetMode.NEXT_STEP else "same-step",
+            bool(privileged),
+        )
+        info = task_info(self._native.spec_json(), self._bounds(bool(privileged)))
+        self.task_info: TaskInfo = info
+        """The task's ID, spec and single-env spaces."""
+        self.task = task
+        self.regime = regime
+        self.obs_mode = obs_mode
+        self.privileged = bool(privileged)
+        self.num_envs = int(num_envs)
+        self.single_observation_space = info.observation_space
+        self.single_action_space = info.action_space
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.metadata = {"autoreset_mode": mode, "render_modes": []}
+        self.render_mode = None
+        self._started = False
+        self._closed = False
+        self._last_obs: dict[str, np.ndarray] | None = None
+
+    def _bounds(self, privileged: bool) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        bounds = dict(self._native.bounds())
+        if not privileged:
+            bounds.pop("privileged", None)
+        return bounds
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise ClosedEnvironmentError(f"this {self.task} vector env is closed")
+
+    @property
+    def autoreset_mode(self) -> AutoresetMode:
+        """How ended phases are resolved (``NEXT_STEP`` or ``SAME_STEP``)."""
+        return self.metadata["autoreset_mode"]
+
+    @property
+    def seed(self) -> int:
+        """The run seed of the current run (the last ``reset(seed=...)``)."""
+        return self._seed_value
+
+    @property
+    def started(self) -> bool:
+        """Whether ``reset`` has built the envs."""
+        return self._started
+
+    def reset(
+        self,
+        *,
+        seed: int | list[int] | None = None,
+        options: dict[str, Any] | None = None,
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """Starts a run, or asks for agent resets.
+
+        ``reset(seed=s)`` (and the first ``reset()``) builds the K envs with run seed ``s``:
+        a new run whose counters start at K initial resets. A later ``reset()`` or
+        ``reset(options={"reset_mask": mask})`` is an **agent reset request** for all or the
+        masked envs, answered at each env's next phase end and counted as an ``agent`` reset;
+        it returns the current observations.
+
+        Returns:
+            ``(obs, info)``; at a new run ``info["reset_cause"]`` is ``initial`` for every
+            env and ``info["prompt"]`` holds each env's instruction.
+        """
+        self._check_open()
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        if options:
+            raise ValueError(f"unknown reset options {sorted(options)}; accepted: reset_mask")
+        if isinstance(seed, list):
+            raise ValueError("one run seed for all envs: give an int (env i derives its own)")
+        if seed is not None or not self._started:
+            if mask is not None:
+                raise ValueError("reset_mask needs a started run; call reset(seed=...) first")
+            run_seed = self._seed_value if seed is None else _seed(seed)
+            super().reset(seed=run_seed)
+            obs, prompts = self._native.reset(run_seed)
+            self._seed_value = run_seed
+            self._started = True
+            self._last_obs = obs
+            everyone = np.ones(self.num_envs, dtype=bool)
+            info = {
+                "reset": everyone.copy(),
+                "_reset": everyone.copy(),
+                "reset_cause": np.full(self.num_envs, "initial", dtype=object),
+                "_reset_cause": everyone.copy(),
+                "prompt": np.array(prompts, dtype=object),
+                "_prompt": everyone.copy(),
+            }
+            return obs, info
+        if mask is None:
+            ids = np.arange(self.num_envs)
+        else:
+            m = np.asarray(mask)
+            if m.dtype != np.bool_ or m.shape != (self.num_envs,):
+                raise ValueError(
+                    f"reset_mask must be a bool array of shape ({self.num_envs},), got "
+                    f"{m.dtype} {m.shape}"
+                )
+            ids = np.flatnonzero(m)
+        self.request_reset(ids)
+        requested = np.zeros(self.num_envs, dtype=bool)
+        requested[ids] = True
+        assert self._last_obs is not None
+        return self._last_obs, {"reset_requested": requested, "_reset_requested": requested.copy()}
+
+    def request_reset(self, env_ids: Any) -> None:
+        """Asks for a reset of envs ``env_ids`` at their next phase end (counted as agent
+        resets). In ``NEXT_STEP`` mode, asking right after a phase ended (before the next
+        ``step``) answers that phase end."""
+        self._check_open()
+        ids = np.asarray(env_ids).reshape(-1)
+        if ids.size and (ids.dtype == np.bool_ or not np.issubdtype(ids.dtype, np.integer)):
+            raise TypeError(f"env_ids must be integers, got dtype {ids.dtype}")
+        self._native.request_reset([int(i) for i in ids])
+
+    def step(
+        self, actions: Any
+    ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """Steps every env once.
+
+        Args:
+            actions: ``int (num_envs,)`` for a discrete action space, ``int (num_envs, n)``
+                for multi-discrete, ``float (num_envs, d)`` for a box.
+
+        Returns:
+            ``(obs, rewards float64 (num_envs,), terminated bool, truncated bool, info)``.
+            ``terminated``: the phase reached its goal or a hard End; ``truncated``: it ran
+            out of budget or the regime ended it (ground truth, fault). In ``NEXT_STEP`` mode
+            the step after an end does not step that env: it resolves the end (reward 0) and
+            returns the next phase's first observation.
+        """
+        self._check_open()
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        batch = _actions.batch(actions, self.single_action_space, self.num_envs)
+        obs, rewards, terminated, truncated, raw = self._native.step(batch)
+        self._last_obs = obs
+        return obs, rewards, terminated, truncated, self._info(raw, terminated, truncated)
+
+    def _info(
+        self, raw: dict[str, Any], terminated: np.ndarray, truncated: np.ndarray
+    ) -> dict[str, Any]:
+        stepped = raw["stepped"]
+        resolved = raw["resolved"]
+        cause = raw["reset_cause"]
+        reset = cause >= 0
+        info: dict[str, Any] = {
+            "success": raw["success"],
+            "_success": stepped,
+            "failed_action": raw["failed_action"],
+            "_failed_action": stepped,
+            "phase_end": terminated | truncated,
+            "_phase_end": stepped,
+            "goal_kind": _GOAL_KIND_NAMES[raw["goal_kind"]],
+            "_goal_kind": np.ones(self.num_envs, dtype=bool),
+        }
+        if resolved.any():
+            info["reset"] = reset
+            info["_reset"] = resolved
+            info["reset_cause"] = _CAUSE_NAMES[cause + 1]
+            info["_reset_cause"] = reset
+            info["prompt"] = np.array(raw["prompt"], dtype=object)
+            info["_prompt"] = resolved
+        finals = raw.get("final_obs")
+        if finals:
+            array = np.full(self.num_envs, None, dtype=object)
+            mask = np.zeros(self.num_envs, dtype=bool)
+            for i, o in finals.items():
+                array[i] = o
+                mask[i] = True
+            info["final_obs"] = array
+            info["_final_obs"] = mask
+        return info
+
+    @property
+    def counters(self) -> dict[str, Any]:
+        """Counters over all envs: the same fields and values as ``run.json``'s
+        ``counters`` (``resets``, ``resets_by_cause``, ``env_steps``, ``phases``...)."""
+        self._check_open()
+        return json.loads(self._native.counters_json())
+
+    @property
+    def env_counters(self) -> list[dict[str, Any]]:
+        """Per-env counters (a list of ``counters``-shaped dicts)."""
+        self._check_open()
+        return json.loads(self._native.env_counters_json())
+
+    @property
+    def total_steps(self) -> int:
+        """Env steps over all envs in this run."""
+        self._check_open()
+        return int(self._native.total_steps())
+
+    def sample_agent_actions(self) -> np.ndarray:
+        """Actions drawn as the Rust ``random`` agent draws them (each env's seeded
+        ``agent`` stream): stepping with them reproduces ``spp-bench run --agent random``."""
+        self._check_open()
+        if not self._started:
+            raise RuntimeError("call reset() first")
+        return self._native.sample_agent_actions()
+
+    def privileged_states(self) -> np.ndarray:
+        """Each env's privileged state, ``float32 (num_envs, D)`` (scripted agents)."""
+        self._check_open()
+        return self._native.privileged_states()
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Releases the envs; later calls raise ``ClosedEnvironmentError``."""
+        if not self._closed:
+            self._native.close()
+            self._closed = True

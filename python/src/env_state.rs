@@ -1,0 +1,119 @@
+//! The state behind one Python vector env: the lockstep core, its settings, the pending
+//! reset requests and where phase records go.
+
+use spp_benchmark::harness::{Lockstep, LockstepConfig, ResolvedEnd, Workers};
+use spp_benchmark::results::{MemoryOutput, RunOutput};
+use spp_benchmark::{Action, ObsMode, TaskFactory, TaskOptions, TaskSpec, Transition};
+
+use crate::obs::ObsLayout;
+use crate::run_folder::RunState;
+
+/// When an ended phase is resolved (Gymnasium's autoreset modes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Autoreset {
+    /// The step after a phase end resolves it: that env is not stepped, its reward is 0.
+    NextStep,
+    /// The ending step resolves it; the ended phase's last observation is in the info.
+    SameStep,
+}
+
+/// What the envs are built from.
+#[derive(Clone, Debug)]
+pub struct EnvSettings {
+    pub regime: String,
+    pub obs_mode: ObsMode,
+    pub options: TaskOptions,
+    pub num_envs: usize,
+    pub seed: u64,
+    pub threads: usize,
+    pub autoreset: Autoreset,
+}
+
+/// What one call of `step` produced.
+pub struct StepOutput {
+    pub transitions: Vec<Transition>,
+    pub resolved: Vec<ResolvedEnd>,
+}
+
+/// The vector env's state.
+pub struct EnvState {
+    pub factory: &'static dyn TaskFactory,
+    pub settings: EnvSettings,
+    pub spec: TaskSpec,
+    pub layout: ObsLayout,
+    pub core: Option<Lockstep>,
+    pub requests: Vec<bool>,
+    pub out: Box<dyn RunOutput + Send>,
+    pub run: Option<RunState>,
+    pub closed: bool,
+}
+
+impl EnvState {
+    /// (Re)builds the K envs with `seed`: a new run of K initial resets.
+    pub fn start(&mut self, seed: u64) -> Result<(), spp_benchmark::harness::HarnessError> {
+        let s = &self.settings;
+        let workers = Workers::new(s.threads)
+            .map_err(|e| spp_benchmark::harness::HarnessError::Config(format!("threads: {e}")))?;
+        let config = LockstepConfig {
+            seed,
+            num_envs: s.num_envs,
+            obs_mode: s.obs_mode,
+            options: s.options.clone(),
+        };
+        let regime = s.regime.clone();
+        let core = Lockstep::new(self.factory, &config, workers, &|spec| {
+            spp_baselines::build_regime(&regime, spec)
+        })?;
+        self.settings.seed = seed;
+        self.core = Some(core);
+        self.requests = vec![false; self.settings.num_envs];
+        if self.run.is_none() {
+            self.out = Box::new(MemoryOutput::default());
+        }
+        Ok(())
+    }
+
+    /// One call of the vector env's `step` (with the GIL released): resolves and steps per
+    /// the autoreset mode.
+    pub fn step(
+        &mut self,
+        actions: Vec<Action>,
+    ) -> Result<StepOutput, spp_benchmark::harness::HarnessError> {
+        let core = self.core.as_mut().expect("checked by the caller");
+        let requests = &mut self.requests;
+        let mut wants = |i: usize| std::mem::take(&mut requests[i]);
+        match self.settings.autoreset {
+            Autoreset::NextStep => {
+                let pending: Vec<bool> = (0..core.num_envs()).map(|i| core.is_pending(i)).collect();
+                let resolved =
+                    core.resolve_phase_ends(&|i| pending[i], &mut wants, self.out.as_mut(), None)?;
+                let actions: Vec<Option<Action>> = actions
+                    .into_iter()
+                    .zip(&pending)
+                    .map(|(a, &p)| if p { None } else { Some(a) })
+                    .collect();
+                let transitions = core.step(&actions)?;
+                Ok(StepOutput { transitions, resolved })
+            }
+            Autoreset::SameStep => {
+                let transitions = core.step(&actions.into_iter().map(Some).collect::<Vec<_>>())?;
+                let resolved =
+                    core.resolve_phase_ends(&|_| true, &mut wants, self.out.as_mut(), None)?;
+                Ok(StepOutput { transitions, resolved })
+            }
+        }
+    }
+
+    /// Resolves every pending phase end without stepping (the single env's `reset()` after
+    /// a phase end).
+    pub fn resolve(&mut self) -> Result<Vec<ResolvedEnd>, spp_benchmark::harness::HarnessError> {
+        let core = self.core.as_mut().expect("checked by the caller");
+        let requests = &mut self.requests;
+        core.resolve_phase_ends(
+            &|_| true,
+            &mut |i| std::mem::take(&mut requests[i]),
+            self.out.as_mut(),
+            None,
+        )
+    }
+}

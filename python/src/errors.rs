@@ -1,0 +1,53 @@
+//! Rust errors as Python exceptions: bad requests are `ValueError`, file problems `OSError`,
+//! simulator failures `RuntimeError`, each with the Rust message (which names the bad value
+//! and the accepted ones).
+
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::PyErr;
+use spp_benchmark::harness::HarnessError;
+use spp_benchmark::results::ResultsError;
+use spp_benchmark::TaskError;
+use spp_runner::RunnerError;
+
+/// A harness error as the Python exception a user can act on.
+pub fn harness(e: HarnessError) -> PyErr {
+    match &e {
+        HarnessError::InvalidAction { .. }
+        | HarnessError::ActionCount { .. }
+        | HarnessError::Config(_)
+        | HarnessError::Regime(_) => PyValueError::new_err(e.to_string()),
+        HarnessError::Task { source: TaskError::Config(_) | TaskError::InvalidAction(_), .. } => {
+            PyValueError::new_err(e.to_string())
+        }
+        HarnessError::Results(_) | HarnessError::Checkpoint { .. } => {
+            PyOSError::new_err(e.to_string())
+        }
+        _ => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// A result-file error.
+pub fn results(e: ResultsError) -> PyErr {
+    match &e {
+        ResultsError::Io { .. } => PyOSError::new_err(e.to_string()),
+        _ => PyValueError::new_err(e.to_string()),
+    }
+}
+
+/// A name-resolution error (unknown task, split, agent, regime; bad settings).
+pub fn runner(e: RunnerError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// A task that could not be built.
+pub fn task(e: TaskError) -> PyErr {
+    match &e {
+        TaskError::Config(_) => PyValueError::new_err(e.to_string()),
+        _ => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// A `ValueError` with `message`.
+pub fn value(message: impl Into<String>) -> PyErr {
+    PyValueError::new_err(message.into())
+}

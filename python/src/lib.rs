@@ -1,0 +1,63 @@
+//! `spp_bench._native`: the Rust core of the `spp_bench` Python package.
+//!
+//! A thin layer over the spp-bench harness: [`vec_env::NativeVecEnv`] drives the same
+//! lockstep core as the CLI's trainer, [`evaluate::evaluate`] runs the official seeded
+//! evaluation, and run folders are written by the same result code. The Python package adds
+//! Gymnasium's spaces, masks and docstrings on top.
+
+mod actions;
+mod env_state;
+mod errors;
+mod evaluate;
+mod obs;
+mod policy;
+mod registry;
+mod run_folder;
+mod vec_env;
+
+use pyo3::prelude::*;
+
+/// The registered tasks as JSON: id, description, splits (name, role, episodes), modes,
+/// options.
+#[pyfunction]
+fn tasks_json() -> PyResult<String> {
+    let tasks: Vec<serde_json::Value> = registry::registry()?
+        .tasks()
+        .iter()
+        .map(|t| {
+            serde_json::json!({
+                "id": t.id().to_string(),
+                "name": t.id().name,
+                "description": t.description(),
+                "splits": t.splits().iter().map(|s| serde_json::json!({
+                    "name": s.name, "role": s.role, "episodes": s.episodes,
+                })).collect::<Vec<_>>(),
+                "obs_modes": t.obs_modes().iter().map(|m| m.as_str()).collect::<Vec<_>>(),
+                "options": t.options().iter().map(|o| o.name.clone()).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    Ok(serde_json::Value::Array(tasks).to_string())
+}
+
+/// The Rust agents `policy="..."` accepts, as (name, description) pairs.
+#[pyfunction]
+fn rust_agents() -> Vec<(String, String)> {
+    spp_runner::AGENTS.iter().map(|a| (a.name.to_string(), a.description.to_string())).collect()
+}
+
+/// Versions and provenance of this build: (crate version, git commit).
+#[pyfunction]
+fn build_info() -> (String, String) {
+    (spp_runner::CRATE_VERSION.to_string(), spp_runner::GIT_COMMIT.to_string())
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<vec_env::NativeVecEnv>()?;
+    m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(tasks_json, m)?)?;
+    m.add_function(wrap_pyfunction!(rust_agents, m)?)?;
+    m.add_function(wrap_pyfunction!(build_info, m)?)?;
+    Ok(())
+}

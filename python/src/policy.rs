@@ -1,0 +1,124 @@
+//! Policies for evaluation: a Python callable as an [`Agent`], or a Rust agent by name.
+
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use rand::RngCore;
+use spp_benchmark::{ActInput, Action, Agent, AgentError, Space, TaskFactory, TaskSpec};
+
+use crate::obs::{ObsLayout, PackedObs};
+use crate::{actions, errors, registry};
+
+/// A Python callable `policy(obs, seeds, episode_start) -> actions` acting as an agent.
+///
+/// `obs` is the batched observation dict, `seeds` one uint64 per episode drawn from the
+/// episode's seeded `agent` stream (for reproducible sampling), `episode_start` a bool per
+/// episode. A Python exception inside the policy is kept and re-raised by the caller.
+pub struct PyPolicy {
+    name: String,
+    callable: Py<PyAny>,
+    layout: ObsLayout,
+    space: Space,
+    /// The exception the policy raised, if it did.
+    pub error: Option<PyErr>,
+}
+
+impl PyPolicy {
+    /// Wraps `callable` for `spec`'s observations (`privileged`: include privileged state).
+    pub fn new(name: String, callable: Py<PyAny>, spec: &TaskSpec, privileged: bool) -> Self {
+        Self {
+            name,
+            callable,
+            layout: ObsLayout::new(spec, privileged),
+            space: spec.action_space.clone(),
+            error: None,
+        }
+    }
+
+    fn call(&self, py: Python<'_>, input: &mut ActInput<'_>) -> PyResult<Vec<Action>> {
+        let packed = PackedObs::pack(&self.layout, input.observations.iter());
+        let obs = packed.into_dict(py, &self.layout, true)?;
+        let seeds: Vec<u64> = input.rngs.iter_mut().map(|r| r.next_u64()).collect();
+        let first = input.phase_start.to_vec();
+        let out =
+            self.callable.bind(py).call1((obs, seeds.into_pyarray(py), first.into_pyarray(py)))?;
+        actions::read(&out, &self.space, input.observations.len())
+    }
+}
+
+impl Agent for PyPolicy {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn act(&mut self, mut input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
+        Python::attach(|py| self.call(py, &mut input)).map_err(|e| {
+            let message = e.to_string();
+            self.error = Some(e);
+            AgentError::Other(format!("the Python policy raised: {message}"))
+        })
+    }
+}
+
+/// The evaluation agent for `policy`: a Rust agent if it is a name (`random`, `oracle`) or a
+/// checkpoint path, else the Python callable.
+pub enum EvalAgent {
+    /// A Rust agent from the registry.
+    Rust(Box<dyn Agent>),
+    /// A Python callable.
+    Python(PyPolicy),
+}
+
+impl EvalAgent {
+    /// Resolves `policy` for `factory`'s task with `spec`.
+    pub fn resolve(
+        policy: &Bound<'_, PyAny>,
+        name: &str,
+        factory: &dyn TaskFactory,
+        spec: &TaskSpec,
+        privileged: bool,
+    ) -> PyResult<Self> {
+        if let Ok(agent) = policy.extract::<String>() {
+            let agent = registry::registry()?
+                .agent(&agent, factory, spec, None, 0)
+                .map_err(errors::runner)?;
+            return Ok(EvalAgent::Rust(agent));
+        }
+        if !policy.is_callable() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(
+                "policy must be a callable (obs, seeds, episode_start) -> actions, or a Rust agent \
+                 name such as 'random' or 'oracle'",
+            ));
+        }
+        Ok(EvalAgent::Python(PyPolicy::new(name.to_string(), policy.clone().unbind(), spec, privileged)))
+    }
+
+    /// The agent to hand to the harness.
+    pub fn agent(&mut self) -> &mut dyn Agent {
+        match self {
+            EvalAgent::Rust(a) => a.as_mut(),
+            EvalAgent::Python(p) => p,
+        }
+    }
+
+    /// The Python exception behind a failed evaluation, else `fallback`.
+    pub fn error_or(&mut self, fallback: PyErr) -> PyErr {
+        match self {
+            EvalAgent::Python(p) => p.error.take().unwrap_or(fallback),
+            EvalAgent::Rust(_) => fallback,
+        }
+    }
+
+    /// Whether the agent reads privileged state.
+    pub fn privileged(&self) -> bool {
+        match self {
+            EvalAgent::Rust(a) => a.uses_privileged_state(),
+            EvalAgent::Python(p) => p.layout_has_privileged(),
+        }
+    }
+}
+
+impl PyPolicy {
+    fn layout_has_privileged(&self) -> bool {
+        self.layout.has_privileged()
+    }
+}

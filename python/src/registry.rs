@@ -1,0 +1,56 @@
+//! The process-wide registry (loaded once) and the specs of its tasks.
+
+use std::sync::OnceLock;
+
+use pyo3::prelude::*;
+use spp_benchmark::{ObsMode, TaskFactory, TaskMode, TaskOptions, TaskRequest, TaskSpec};
+use spp_runner::Registry;
+
+use crate::errors;
+
+static REGISTRY: OnceLock<Registry> = OnceLock::new();
+
+/// The registry of tasks (split files are embedded, so loading cannot depend on the cwd).
+pub fn registry() -> PyResult<&'static Registry> {
+    if let Some(r) = REGISTRY.get() {
+        return Ok(r);
+    }
+    let loaded = Registry::load().map_err(errors::runner)?;
+    Ok(REGISTRY.get_or_init(|| loaded))
+}
+
+/// The task called `name` (`spp` or `spp-v1`).
+pub fn factory(name: &str) -> PyResult<&'static dyn TaskFactory> {
+    registry()?.task(name).map_err(|e| errors::value(e.to_string()))
+}
+
+/// Parses an observation mode name.
+pub fn obs_mode(name: &str) -> PyResult<ObsMode> {
+    name.parse().map_err(errors::value)
+}
+
+/// The spec of a training instance of `factory` in `obs_mode` with `options` (this also
+/// checks the options).
+pub fn spec(
+    factory: &dyn TaskFactory,
+    obs_mode: ObsMode,
+    options: &TaskOptions,
+) -> PyResult<TaskSpec> {
+    if !factory.obs_modes().contains(&obs_mode) {
+        return Err(errors::value(format!(
+            "task {} has no `{obs_mode}` observation mode; accepted: {}",
+            factory.id(),
+            factory.obs_modes().iter().map(|m| m.as_str()).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    let task = factory
+        .make(&TaskRequest {
+            split: factory.train_split(),
+            mode: TaskMode::Train,
+            obs_mode,
+            options,
+            env: 0,
+        })
+        .map_err(errors::task)?;
+    Ok(task.spec().clone())
+}

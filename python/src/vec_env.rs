@@ -1,0 +1,392 @@
+//! `NativeVecEnv`: K envs of one task in lockstep under a reset regime, driven from Python.
+//!
+//! The Python class `spp_bench.VectorEnv` wraps it with Gymnasium's spaces and info masks.
+//! Every method releases the GIL while Rust steps, renders or writes.
+
+use std::collections::BTreeMap;
+use std::sync::{Mutex, MutexGuard};
+
+use numpy::IntoPyArray;
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use spp_benchmark::harness::ResolvedEnd;
+use spp_benchmark::results::MemoryOutput;
+use spp_benchmark::ResetCause;
+
+use crate::env_state::{Autoreset, EnvSettings, EnvState};
+use crate::obs::{ObsLayout, PackedObs};
+use crate::{actions, errors, registry, run_folder};
+
+/// The code of a reset cause in `info["reset_cause"]` (-1: no reset).
+fn cause_code(cause: Option<ResetCause>) -> i64 {
+    match cause {
+        None => -1,
+        Some(ResetCause::Initial) => 0,
+        Some(ResetCause::Regime) => 1,
+        Some(ResetCause::Agent) => 2,
+        Some(ResetCause::GroundTruth) => 3,
+        Some(ResetCause::Fault) => 4,
+    }
+}
+
+/// K envs of one task in lockstep (see the module docs).
+#[pyclass(module = "spp_bench._native")]
+pub struct NativeVecEnv {
+    state: Mutex<EnvState>,
+}
+
+impl NativeVecEnv {
+    /// The state, or an error if another thread is using the env right now (waiting for the
+    /// lock while holding the GIL could deadlock).
+    pub(crate) fn lock(&self) -> PyResult<MutexGuard<'_, EnvState>> {
+        let guard = self.state.try_lock().map_err(|_| {
+            PyRuntimeError::new_err("this env is in use by another thread; an env is not shared")
+        })?;
+        if guard.closed {
+            return Err(PyRuntimeError::new_err("this env is closed"));
+        }
+        Ok(guard)
+    }
+
+    fn started(state: &EnvState) -> PyResult<()> {
+        if state.core.is_none() {
+            return Err(PyRuntimeError::new_err("call reset() before step()"));
+        }
+        Ok(())
+    }
+}
+
+fn pack_current(state: &EnvState) -> PackedObs {
+    let core = state.core.as_ref().expect("started");
+    PackedObs::pack(&state.layout, core.observations().iter())
+}
+
+fn prompts(state: &EnvState, only: &[bool]) -> Vec<Option<String>> {
+    let core = state.core.as_ref().expect("started");
+    core.observations()
+        .iter()
+        .zip(only)
+        .map(|(o, &take)| take.then(|| o.prompt.to_string()))
+        .collect()
+}
+
+fn final_observations<'py>(
+    py: Python<'py>,
+    layout: &ObsLayout,
+    resolved: Vec<ResolvedEnd>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    for end in resolved {
+        let packed = PackedObs::pack(layout, std::iter::once(&end.final_observation));
+        dict.set_item(end.env, packed.into_dict(py, layout, false)?)?;
+    }
+    Ok(dict)
+}
+
+#[pymethods]
+impl NativeVecEnv {
+    /// Builds (without resetting) `num_envs` envs of `task` under `regime`.
+    #[new]
+    #[pyo3(signature = (task, regime, obs_mode, options, num_envs, seed, threads, autoreset, privileged))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        task: &str,
+        regime: &str,
+        obs_mode: &str,
+        options: BTreeMap<String, String>,
+        num_envs: usize,
+        seed: u64,
+        threads: usize,
+        autoreset: &str,
+        privileged: bool,
+    ) -> PyResult<Self> {
+        let factory = registry::factory(task)?;
+        let obs_mode = registry::obs_mode(obs_mode)?;
+        if num_envs == 0 || num_envs > 4096 {
+            return Err(errors::value(format!("num_envs = {num_envs}; accepted: 1..=4096")));
+        }
+        if threads == 0 || threads > 256 {
+            return Err(errors::value(format!("threads = {threads}; accepted: 1..=256")));
+        }
+        let autoreset = match autoreset {
+            "next-step" => Autoreset::NextStep,
+            "same-step" => Autoreset::SameStep,
+            other => {
+                return Err(errors::value(format!(
+                    "autoreset mode `{other}`; accepted: next-step, same-step"
+                )))
+            }
+        };
+        let spec = registry::spec(factory, obs_mode, &options)?;
+        spp_baselines::build_regime(regime, &spec).map_err(|e| errors::value(e.to_string()))?;
+        if privileged && spec.observation_space.privileged.is_none() {
+            return Err(errors::value(format!(
+                "privileged state exists only in state mode; this env is `{obs_mode}`"
+            )));
+        }
+        let layout = ObsLayout::new(&spec, privileged);
+        let settings =
+            EnvSettings { regime: regime.to_string(), obs_mode, options, num_envs, seed, threads, autoreset };
+        Ok(Self {
+            state: Mutex::new(EnvState {
+                factory,
+                settings,
+                spec,
+                layout,
+                core: None,
+                requests: vec![false; num_envs],
+                out: Box::new(MemoryOutput::default()),
+                run: None,
+                closed: false,
+            }),
+        })
+    }
+
+    /// The task spec as JSON (spaces, phase budget, protocol defaults).
+    fn spec_json(&self) -> PyResult<String> {
+        let state = self.lock()?;
+        serde_json::to_string(&state.spec).map_err(|e| errors::value(e.to_string()))
+    }
+
+    /// The bounds of each vector field: `{name: (low, high)}` as float32 arrays.
+    fn bounds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let state = self.lock()?;
+        let space = &state.spec.observation_space;
+        let dict = PyDict::new(py);
+        let mut fields = vec![("proprio", &space.proprio), ("goal", &space.goal)];
+        if let Some(p) = &space.privileged {
+            fields.push(("privileged", p));
+        }
+        for (name, b) in fields {
+            let pair = (b.low.clone().into_pyarray(py), b.high.clone().into_pyarray(py));
+            dict.set_item(name, pair)?;
+        }
+        Ok(dict)
+    }
+
+    /// Starts a new run with `seed` (K initial, counted resets); returns `(obs, prompts)`.
+    fn reset<'py>(&self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyTuple>> {
+        let mut guard = self.lock()?;
+        if guard.run.is_some() {
+            return Err(PyRuntimeError::new_err(
+                "this env writes a run folder: it cannot be re-seeded (make a new env)",
+            ));
+        }
+        let state: &mut EnvState = &mut guard;
+        let packed = py.detach(|| {
+            state.start(seed)?;
+            Ok::<_, spp_benchmark::harness::HarnessError>(pack_current(state))
+        });
+        let packed = packed.map_err(errors::harness)?;
+        let all = vec![true; state.settings.num_envs];
+        let obs = packed.into_dict(py, &state.layout, true)?;
+        PyTuple::new(py, [obs.into_any(), prompts(state, &all).into_pyobject(py)?.into_any()])
+    }
+
+    /// Asks for a reset of each env in `env_ids` at its next phase end (counted as agent
+    /// resets; an env asked twice before its phase ends resets once).
+    fn request_reset(&self, env_ids: Vec<i64>) -> PyResult<()> {
+        let mut state = self.lock()?;
+        Self::started(&state)?;
+        let k = state.settings.num_envs;
+        for &i in &env_ids {
+            let i = usize::try_from(i).ok().filter(|&i| i < k).ok_or_else(|| {
+                errors::value(format!("env id {i} is out of range; accepted: 0..{}", k - 1))
+            })?;
+            state.requests[i] = true;
+        }
+        Ok(())
+    }
+
+    /// One lockstep: `(obs, rewards, terminated, truncated, info)` with per-env arrays.
+    fn step<'py>(&self, py: Python<'py>, actions: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+        let mut guard = self.lock()?;
+        Self::started(&guard)?;
+        let k = guard.settings.num_envs;
+        let parsed = actions::read(actions, &guard.spec.action_space, k)?;
+        let state: &mut EnvState = &mut guard;
+        let result = py.detach(|| {
+            let out = state.step(parsed)?;
+            Ok::<_, spp_benchmark::harness::HarnessError>((out, pack_current(state)))
+        });
+        let (out, packed) = result.map_err(errors::harness)?;
+        let mut reward = vec![0.0f64; k];
+        let mut terminated = vec![false; k];
+        let mut truncated = vec![false; k];
+        let mut success = vec![false; k];
+        let mut failed = vec![false; k];
+        let mut stepped = vec![false; k];
+        for t in &out.transitions {
+            reward[t.env] = f64::from(t.reward);
+            terminated[t.env] = t.terminated;
+            truncated[t.env] = t.truncated;
+            success[t.env] = t.success;
+            failed[t.env] = t.failed_action;
+            stepped[t.env] = true;
+        }
+        let mut resolved = vec![false; k];
+        let mut cause = vec![-1i64; k];
+        for end in &out.resolved {
+            resolved[end.env] = true;
+            cause[end.env] = cause_code(end.reset());
+        }
+        let core = state.core.as_ref().expect("started");
+        let goal_kind: Vec<i64> = (0..k).map(|i| crate::obs::goal_kind_code(core.observations()[i].goal_kind)).collect();
+        let info = PyDict::new(py);
+        info.set_item("stepped", stepped.into_pyarray(py))?;
+        info.set_item("success", success.into_pyarray(py))?;
+        info.set_item("failed_action", failed.into_pyarray(py))?;
+        info.set_item("resolved", resolved.clone().into_pyarray(py))?;
+        info.set_item("reset_cause", cause.into_pyarray(py))?;
+        info.set_item("goal_kind", goal_kind.into_pyarray(py))?;
+        info.set_item("prompt", prompts(state, &resolved))?;
+        info.set_item("pending", (0..k).map(|i| core.is_pending(i)).collect::<Vec<_>>().into_pyarray(py))?;
+        if state.settings.autoreset == Autoreset::SameStep {
+            info.set_item("final_obs", final_observations(py, &state.layout, out.resolved)?)?;
+        }
+        let obs = packed.into_dict(py, &state.layout, true)?;
+        PyTuple::new(
+            py,
+            [
+                obs.into_any(),
+                reward.into_pyarray(py).into_any(),
+                terminated.into_pyarray(py).into_any(),
+                truncated.into_pyarray(py).into_any(),
+                info.into_any(),
+            ],
+        )
+    }
+
+    /// Resolves every pending phase end without stepping; returns `(obs, resolved, reset_cause,
+    /// prompts)` (the single env's `reset()` after a phase end).
+    fn resolve<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let mut guard = self.lock()?;
+        Self::started(&guard)?;
+        let k = guard.settings.num_envs;
+        let state: &mut EnvState = &mut guard;
+        let result = py.detach(|| {
+            let ends = state.resolve()?;
+            Ok::<_, spp_benchmark::harness::HarnessError>((ends, pack_current(state)))
+        });
+        let (ends, packed) = result.map_err(errors::harness)?;
+        let mut resolved = vec![false; k];
+        let mut cause = vec![-1i64; k];
+        for end in &ends {
+            resolved[end.env] = true;
+            cause[end.env] = cause_code(end.reset());
+        }
+        let prompts = prompts(state, &resolved);
+        PyTuple::new(
+            py,
+            [
+                packed.into_dict(py, &state.layout, true)?.into_any(),
+                resolved.into_pyarray(py).into_any(),
+                cause.into_pyarray(py).into_any(),
+                prompts.into_pyobject(py)?.into_any(),
+            ],
+        )
+    }
+
+    /// Actions drawn exactly as the Rust `random` agent draws them in training (from each
+    /// env's seeded `agent` stream): replaying them reproduces `spp-bench run --agent random`.
+    fn sample_agent_actions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let mut guard = self.lock()?;
+        Self::started(&guard)?;
+        let space = guard.spec.action_space.clone();
+        let core = guard.core.as_mut().expect("started");
+        let (_, _, _, rngs) = core.act_view();
+        let sampled: Vec<_> = rngs.iter_mut().map(|r| space.sample(r)).collect();
+        actions::write(py, &sampled, &space)
+    }
+
+    /// Counters over all envs, as JSON (the same fields as `run.json`'s `counters`).
+    fn counters_json(&self) -> PyResult<String> {
+        let state = self.lock()?;
+        let totals = state.core.as_ref().map(|c| c.totals()).unwrap_or_default();
+        serde_json::to_string(&totals).map_err(|e| errors::value(e.to_string()))
+    }
+
+    /// Per-env counters, as a JSON list.
+    fn env_counters_json(&self) -> PyResult<String> {
+        let state = self.lock()?;
+        let per = state.core.as_ref().map(|c| c.env_counters()).unwrap_or_default();
+        serde_json::to_string(&per).map_err(|e| errors::value(e.to_string()))
+    }
+
+    /// Env steps over all envs since the last `reset(seed)`.
+    fn total_steps(&self) -> PyResult<u64> {
+        let state = self.lock()?;
+        Ok(state.core.as_ref().map_or(0, |c| c.total_steps()))
+    }
+
+    /// Privileged state of every env (float32, `(K, D)`), for scripted agents.
+    fn privileged_states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let state = self.lock()?;
+        Self::started(&state)?;
+        let rows = state.core.as_ref().expect("started").privileged_states();
+        let d = rows.first().map_or(0, Vec::len);
+        let flat: Vec<f32> = rows.iter().flat_map(|r| r.iter().copied()).collect();
+        Ok(numpy::PyArrayMethods::reshape(&flat.into_pyarray(py), [rows.len(), d])?.into_any())
+    }
+
+    /// Attaches a run folder (see `spp_bench.Run`); returns its path.
+    #[pyo3(signature = (out, run_id, agent_name, agent_params_json, splits, train_steps, eval_every, episodes, greedy, command_line))]
+    #[allow(clippy::too_many_arguments)]
+    fn attach_run(
+        &self,
+        py: Python<'_>,
+        out: std::path::PathBuf,
+        run_id: Option<String>,
+        agent_name: String,
+        agent_params_json: Option<String>,
+        splits: Vec<String>,
+        train_steps: u64,
+        eval_every: u64,
+        episodes: Option<u32>,
+        greedy: bool,
+        command_line: Vec<String>,
+    ) -> PyResult<String> {
+        let mut guard = self.lock()?;
+        Self::started(&guard)?;
+        let request = run_folder::RunRequest {
+            out,
+            run_id,
+            agent_name,
+            agent_params_json,
+            splits,
+            train_steps,
+            eval_every,
+            episodes,
+            greedy,
+            command_line,
+        };
+        let state: &mut EnvState = &mut guard;
+        py.detach(|| run_folder::attach(state, request))
+    }
+
+    /// After a step: evaluates `policy` when a checkpoint is due; returns the evaluation
+    /// records written (JSON lines; empty when none was due).
+    fn run_after_step(&self, py: Python<'_>, policy: Bound<'_, PyAny>) -> PyResult<Vec<String>> {
+        let mut guard = self.lock()?;
+        let state: &mut EnvState = &mut guard;
+        run_folder::after_step(py, state, policy)
+    }
+
+    /// Writes the final `run.json` (complete when training reached its steps).
+    fn finish_run(&self, py: Python<'_>) -> PyResult<bool> {
+        let mut guard = self.lock()?;
+        let state: &mut EnvState = &mut guard;
+        py.detach(|| run_folder::finish(state))
+    }
+
+    /// Closes the env: later calls raise (an attached run keeps its last `run.json`).
+    fn close(&self) -> PyResult<()> {
+        let mut state = self.state.try_lock().map_err(|_| {
+            PyRuntimeError::new_err("this env is in use by another thread")
+        })?;
+        state.core = None;
+        state.closed = true;
+        Ok(())
+    }
+}

@@ -1,0 +1,38 @@
+//! # spp-runner
+//!
+//! What turns the names a user types into a run: the registry of tasks, agents and regimes
+//! (with did-you-mean errors), agent settings, and the settings, track and provenance of a new
+//! run. The `spp-bench` CLI and the Python package both call it, so there is one registry.
+
+pub mod agent_config;
+pub mod registry;
+pub mod run_settings;
+
+use spp_benchmark::{AgentError, RegimeError, UnknownName};
+use thiserror::Error;
+
+pub use registry::{AgentInfo, Registry, AGENTS};
+pub use run_settings::{provenance, track, train_config, EVAL_BATCH};
+
+/// The crate version written into every result record.
+pub const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The git commit this build comes from (`unknown` outside a checkout).
+pub const GIT_COMMIT: &str = env!("SPP_BENCH_GIT_COMMIT");
+
+/// Why a name or a setting could not be resolved.
+#[derive(Debug, Error)]
+pub enum RunnerError {
+    /// An unknown task, split or agent (with the closest name and the accepted ones).
+    #[error(transparent)]
+    Unknown(#[from] UnknownName),
+    /// An agent could not be built (bad settings, unreadable checkpoint).
+    #[error(transparent)]
+    Agent(#[from] AgentError),
+    /// A regime could not be built.
+    #[error(transparent)]
+    Regime(#[from] RegimeError),
+    /// Any other invalid request, with what is wrong.
+    #[error("{0}")]
+    Invalid(String),
+}
