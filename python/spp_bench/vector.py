@@ -33,17 +33,20 @@ def _options(options: dict[str, Any] | None) -> dict[str, str]:
 
 
 def _autoreset(mode: AutoresetMode | str) -> AutoresetMode:
-    try:
-        mode = AutoresetMode(mode)
-    except ValueError:
-        raise ValueError(
-            f"autoreset_mode {mode!r}; accepted: {AutoresetMode.NEXT_STEP.value!r}, "
-            f"{AutoresetMode.SAME_STEP.value!r}"
-        ) from None
+    """Accepts the enum or its name in any spelling (``"same-step"``, ``"SameStep"``)."""
+    if not isinstance(mode, AutoresetMode):
+        key = str(mode).replace("-", "").replace("_", "").lower()
+        named = {m.value.lower(): m for m in AutoresetMode}
+        if key not in named:
+            raise ValueError(
+                f"autoreset_mode {mode!r}; accepted: AutoresetMode.NEXT_STEP ('next-step'), "
+                "AutoresetMode.SAME_STEP ('same-step')"
+            )
+        mode = named[key]
     if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
         raise ValueError(
-            f"autoreset_mode {mode.value!r} is not supported: the harness decides resets; "
-            f"accepted: {AutoresetMode.NEXT_STEP.value!r}, {AutoresetMode.SAME_STEP.value!r}"
+            f"autoreset_mode {mode.value!r} is not supported (the harness decides resets); "
+            "accepted: AutoresetMode.NEXT_STEP ('next-step'), AutoresetMode.SAME_STEP ('same-step')"
         )
     return mode
 
@@ -61,8 +64,8 @@ class VectorEnv(gym.vector.VectorEnv):
         task: task name (``spp``, ``sawyer-peg``, ``objectnav``, ``line``).
         num_envs: K; defaults to the task's protocol value (SPP 16, Sawyer-Peg 8,
             RM-ObjectNav 60). K is part of the protocol: each env's initial reset counts.
-        split: the training split (training always draws from the task's training split;
-            evaluation splits are given to ``Run`` or ``evaluate``).
+        split: the training split (default: the task's, ``train`` or ``in-domain``); training
+            always draws from it, evaluation splits are given to ``Run`` or ``evaluate``.
         regime: any ``spp-bench run --regime`` value (``episodic``, ``periodic-10k``,
             ``fb-rl-gt``, ``ours-std``, ``ours-l2:threshold=0.1``...).
         obs_mode: ``state`` or ``rgb``.
@@ -89,7 +92,7 @@ class VectorEnv(gym.vector.VectorEnv):
         task: str,
         num_envs: int | None = None,
         *,
-        split: str = "train",
+        split: str | None = None,
         regime: str = "episodic",
         obs_mode: str = "state",
         seed: int = 0,
@@ -111,7 +114,7 @@ class VectorEnv(gym.vector.VectorEnv):
             # The native layer words the did-you-mean error.
             _native.NativeVecEnv(task, regime, obs_mode, {}, 1, 0, 1, "next-step", False)
         train = [s["name"] for s in tasks[task]["splits"] if s["role"] == "train"]
-        if split not in train:
+        if split is not None and split not in train:
             raise ValueError(
                 f"split {split!r}: training draws from the task's training split; accepted: "
                 f"{', '.join(train)} (evaluation splits go to spp_bench.Run or evaluate)"

@@ -107,18 +107,5 @@ impl EvalAgent {
             EvalAgent::Rust(_) => fallback,
         }
     }
-
-    /// Whether the agent reads privileged state.
-    pub fn privileged(&self) -> bool {
-        match self {
-            EvalAgent::Rust(a) => a.uses_privileged_state(),
-            EvalAgent::Python(p) => p.layout_has_privileged(),
-        }
-    }
 }
 
-impl PyPolicy {
-    fn layout_has_privileged(&self) -> bool {
-        self.layout.has_privileged()
-    }
-}

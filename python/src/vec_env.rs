@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use spp_benchmark::harness::ResolvedEnd;
 use spp_benchmark::results::MemoryOutput;
-use spp_benchmark::ResetCause;
+use spp_benchmark::harness::ResetCause;
 
 use crate::env_state::{Autoreset, EnvSettings, EnvState};
 use crate::obs::{ObsLayout, PackedObs};

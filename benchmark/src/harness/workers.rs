@@ -1,6 +1,6 @@
 //! Worker threads: the same per-env work on one thread or on a rayon pool, in env order.
 
-use std::cell::Cell;
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -31,7 +31,9 @@ pub struct Workers {
     pool: Option<rayon::ThreadPool>,
     threads: usize,
     policy: Parallelism,
-    probe: Cell<(u32, u128)>,
+    /// Calls timed so far and their total nanoseconds (atomics: a `&Workers` may cross
+    /// threads, as when the Python bindings release the GIL).
+    probe: (AtomicU32, AtomicU64),
 }
 
 impl Workers {
@@ -51,7 +53,7 @@ impl Workers {
         } else {
             Some(rayon::ThreadPoolBuilder::new().num_threads(threads).build()?)
         };
-        Ok(Self { pool, threads, policy, probe: Cell::new((0, 0)) })
+        Ok(Self { pool, threads, policy, probe: (AtomicU32::new(0), AtomicU64::new(0)) })
     }
 
     /// Number of threads.
@@ -63,7 +65,8 @@ impl Workers {
         if self.policy == Parallelism::Always {
             return true;
         }
-        let (calls, nanos) = self.probe.get();
+        let calls = self.probe.0.load(Ordering::Relaxed);
+        let nanos = u128::from(self.probe.1.load(Ordering::Relaxed));
         calls >= PROBE_CALLS && nanos / u128::from(PROBE_CALLS) >= MIN_PARALLEL_NANOS
     }
 
@@ -96,9 +99,10 @@ impl Workers {
                     .map(|(i, ((a, b), c))| f(i, a, b, c))
                     .collect();
                 if let Some(t) = start {
-                    let (calls, nanos) = self.probe.get();
-                    if calls < PROBE_CALLS {
-                        self.probe.set((calls + 1, nanos + t.elapsed().as_nanos()));
+                    if self.probe.0.load(Ordering::Relaxed) < PROBE_CALLS {
+                        let nanos = u64::try_from(t.elapsed().as_nanos()).unwrap_or(u64::MAX);
+                        self.probe.1.fetch_add(nanos, Ordering::Relaxed);
+                        self.probe.0.fetch_add(1, Ordering::Relaxed);
                     }
                 }
                 out

@@ -1,0 +1,73 @@
+"""Gymnasium's own checks and registration."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import spp_bench
+
+
+def test_import_registers_every_task_with_its_rust_version() -> None:
+    ids = spp_bench.env_ids()
+    assert set(ids) == {
+        "spp_bench/SPP-v1",
+        "spp_bench/SawyerPeg-v1",
+        "spp_bench/ObjectNav-v1",
+        "spp_bench/Line-v1",
+    }
+    for gym_id in ids:
+        assert gym_id in gym.registry
+
+
+@pytest.mark.parametrize(
+    "gym_id", ["spp_bench/Line-v1", "spp_bench/SPP-v1", "spp_bench/SawyerPeg-v1",
+               "spp_bench/ObjectNav-v1"]
+)
+def test_check_env_passes_in_state_mode(gym_id: str) -> None:
+    env = gym.make(gym_id, regime="ours-std")
+    check_env(env.unwrapped, skip_render_check=True)
+    env.close()
+
+
+def test_check_env_passes_with_cameras() -> None:
+    env = gym.make("spp_bench/SawyerPeg-v1", obs_mode="rgb")
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, _ = env.reset(seed=3)
+    for cam in ("third_person", "wrist"):
+        assert obs[cam].shape == (84, 84, 3) and obs[cam].dtype == np.uint8
+        assert obs[cam].std() > 5, f"{cam} image is blank"
+    env.close()
+
+
+def test_make_vec_builds_k_envs_in_rust_with_batched_spaces() -> None:
+    envs = gym.make_vec("spp_bench/SPP-v1", num_envs=16, split="train", regime="ours-std")
+    assert isinstance(envs, spp_bench.VectorEnv) and envs.num_envs == 16
+    assert envs.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP
+    obs, info = envs.reset(seed=1)
+    assert obs in envs.observation_space
+    assert (info["reset_cause"] == "initial").all() and info["prompt"][0].startswith("P")
+    assert envs.counters["resets_by_cause"]["initial"] == 16
+    obs, rewards, terminated, truncated, info = envs.step(envs.action_space.sample())
+    assert obs["proprio"].shape == (16, 5) and rewards.dtype == np.float64
+    assert terminated.shape == truncated.shape == (16,)
+    assert info["_success"].all() and info["goal_kind"][0] == "task"
+    envs.close()
+
+
+def test_default_num_envs_is_the_task_protocol_k() -> None:
+    envs = spp_bench.VectorEnv("sawyer-peg")
+    assert envs.num_envs == 8
+    envs.close()
+
+
+def test_privileged_state_only_when_asked_and_only_in_state_mode() -> None:
+    plain = spp_bench.VectorEnv("line", 2)
+    assert "privileged" not in plain.single_observation_space.spaces
+    with_state = spp_bench.VectorEnv("line", 2, privileged=True)
+    obs, _ = with_state.reset(seed=0)
+    assert obs["privileged"].shape[0] == 2
+    with pytest.raises(ValueError, match="state mode"):
+        spp_bench.VectorEnv("sawyer-peg", 1, obs_mode="rgb", privileged=True)
