@@ -32,7 +32,9 @@ def batch(actions: Any, space: spaces.Space[Any], num_envs: int) -> np.ndarray:
                 f"actions have dtype {array.dtype}; the action space {space} takes "
                 f"{_describe(space)} (any integer dtype)"
             )
-        expected = (num_envs,) if isinstance(space, spaces.Discrete) else (num_envs, len(space.nvec))
+        expected = (
+            (num_envs,) if isinstance(space, spaces.Discrete) else (num_envs, len(space.nvec))
+        )
         array = np.ascontiguousarray(array, dtype=np.int64)
     elif isinstance(space, spaces.Box):
         if not np.issubdtype(array.dtype, np.floating):

@@ -187,6 +187,13 @@ class VectorEnv(gym.vector.VectorEnv):
         """Whether ``reset`` has built the envs."""
         return self._started
 
+    @property
+    def last_observation(self) -> dict[str, np.ndarray]:
+        """The observations returned by the last ``reset`` or ``step``."""
+        if self._last_obs is None:
+            raise RuntimeError("call reset() first")
+        return self._last_obs
+
     def reset(
         self,
         *,

@@ -32,7 +32,11 @@ pub fn read(array: &Bound<'_, PyAny>, space: &Space, num_envs: usize) -> PyResul
                 return Err(shape_error(ro.shape(), &format!("({num_envs},)")));
             }
             let values = ro.as_array();
-            values.iter().enumerate().map(|(i, &v)| Ok(Action::Discrete(index(v, i, 0, *n)?))).collect()
+            values
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| Ok(Action::Discrete(index(v, i, 0, *n)?)))
+                .collect()
         }
         Space::MultiDiscrete { nvec } => {
             let a = array.cast::<PyArrayDyn<i64>>().map_err(|_| {
@@ -55,9 +59,9 @@ pub fn read(array: &Bound<'_, PyAny>, space: &Space, num_envs: usize) -> PyResul
                 .collect()
         }
         Space::Box(b) => {
-            let a = array.cast::<PyArrayDyn<f32>>().map_err(|_| {
-                PyTypeError::new_err("a box action space takes a float32 array")
-            })?;
+            let a = array
+                .cast::<PyArrayDyn<f32>>()
+                .map_err(|_| PyTypeError::new_err("a box action space takes a float32 array"))?;
             let ro = a.readonly();
             if ro.shape() != [num_envs, b.dim()] {
                 return Err(shape_error(ro.shape(), &format!("({num_envs}, {})", b.dim())));
@@ -80,7 +84,11 @@ pub fn read(array: &Bound<'_, PyAny>, space: &Space, num_envs: usize) -> PyResul
 }
 
 /// `actions` as a numpy array of the dtype and shape `read` accepts.
-pub fn write<'py>(py: Python<'py>, actions: &[Action], space: &Space) -> PyResult<Bound<'py, PyAny>> {
+pub fn write<'py>(
+    py: Python<'py>,
+    actions: &[Action],
+    space: &Space,
+) -> PyResult<Bound<'py, PyAny>> {
     use numpy::IntoPyArray;
     let n = actions.len();
     Ok(match space {

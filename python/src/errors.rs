@@ -16,9 +16,9 @@ pub fn harness(e: HarnessError) -> PyErr {
         | HarnessError::ActionCount { .. }
         | HarnessError::Config(_)
         | HarnessError::Regime(_) => PyValueError::new_err(e.to_string()),
-        HarnessError::Task { source: TaskError::Config(_) | TaskError::InvalidAction(_), .. } => {
-            PyValueError::new_err(e.to_string())
-        }
+        HarnessError::Task {
+            source: TaskError::Config(_) | TaskError::InvalidAction(_), ..
+        } => PyValueError::new_err(e.to_string()),
         HarnessError::Results(_) | HarnessError::Checkpoint { .. } => {
             PyOSError::new_err(e.to_string())
         }

@@ -89,7 +89,12 @@ impl EvalAgent {
                  name such as 'random' or 'oracle'",
             ));
         }
-        Ok(EvalAgent::Python(PyPolicy::new(name.to_string(), policy.clone().unbind(), spec, privileged)))
+        Ok(EvalAgent::Python(PyPolicy::new(
+            name.to_string(),
+            policy.clone().unbind(),
+            spec,
+            privileged,
+        )))
     }
 
     /// The agent to hand to the harness.
@@ -108,4 +113,3 @@ impl EvalAgent {
         }
     }
 }
-

@@ -208,8 +208,13 @@ pub fn after_step(
     }
     let totals = core.totals();
     let privileged = state.layout.has_privileged();
-    let mut agent =
-        EvalAgent::resolve(&policy, &run.record.agent.name, state.factory, &state.spec, privileged)?;
+    let mut agent = EvalAgent::resolve(
+        &policy,
+        &run.record.agent.name,
+        state.factory,
+        &state.spec,
+        privileged,
+    )?;
     let task = state.factory.id();
     let (episodes, greedy) = (run.record.settings.eval_episodes, run.record.settings.greedy);
     let episode_len = state.spec.defaults.eval_episode_len;

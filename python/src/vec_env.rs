@@ -10,9 +10,9 @@ use numpy::IntoPyArray;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use spp_benchmark::harness::ResetCause;
 use spp_benchmark::harness::ResolvedEnd;
 use spp_benchmark::results::MemoryOutput;
-use spp_benchmark::harness::ResetCause;
 
 use crate::env_state::{Autoreset, EnvSettings, EnvState};
 use crate::obs::{ObsLayout, PackedObs};
@@ -126,8 +126,15 @@ impl NativeVecEnv {
             )));
         }
         let layout = ObsLayout::new(&spec, privileged);
-        let settings =
-            EnvSettings { regime: regime.to_string(), obs_mode, options, num_envs, seed, threads, autoreset };
+        let settings = EnvSettings {
+            regime: regime.to_string(),
+            obs_mode,
+            options,
+            num_envs,
+            seed,
+            threads,
+            autoreset,
+        };
         Ok(Self {
             state: Mutex::new(EnvState {
                 factory,
@@ -200,7 +207,11 @@ impl NativeVecEnv {
     }
 
     /// One lockstep: `(obs, rewards, terminated, truncated, info)` with per-env arrays.
-    fn step<'py>(&self, py: Python<'py>, actions: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        actions: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
         let mut guard = self.lock()?;
         Self::started(&guard)?;
         let k = guard.settings.num_envs;
@@ -232,7 +243,8 @@ impl NativeVecEnv {
             cause[end.env] = cause_code(end.reset());
         }
         let core = state.core.as_ref().expect("started");
-        let goal_kind: Vec<i64> = (0..k).map(|i| crate::obs::goal_kind_code(core.observations()[i].goal_kind)).collect();
+        let goal_kind: Vec<i64> =
+            (0..k).map(|i| crate::obs::goal_kind_code(core.observations()[i].goal_kind)).collect();
         let info = PyDict::new(py);
         info.set_item("stepped", stepped.into_pyarray(py))?;
         info.set_item("success", success.into_pyarray(py))?;
@@ -241,7 +253,10 @@ impl NativeVecEnv {
         info.set_item("reset_cause", cause.into_pyarray(py))?;
         info.set_item("goal_kind", goal_kind.into_pyarray(py))?;
         info.set_item("prompt", prompts(state, &resolved))?;
-        info.set_item("pending", (0..k).map(|i| core.is_pending(i)).collect::<Vec<_>>().into_pyarray(py))?;
+        info.set_item(
+            "pending",
+            (0..k).map(|i| core.is_pending(i)).collect::<Vec<_>>().into_pyarray(py),
+        )?;
         if state.settings.autoreset == Autoreset::SameStep {
             info.set_item("final_obs", final_observations(py, &state.layout, out.resolved)?)?;
         }
@@ -382,9 +397,10 @@ impl NativeVecEnv {
 
     /// Closes the env: later calls raise (an attached run keeps its last `run.json`).
     fn close(&self) -> PyResult<()> {
-        let mut state = self.state.try_lock().map_err(|_| {
-            PyRuntimeError::new_err("this env is in use by another thread")
-        })?;
+        let mut state = self
+            .state
+            .try_lock()
+            .map_err(|_| PyRuntimeError::new_err("this env is in use by another thread"))?;
         state.core = None;
         state.closed = true;
         Ok(())

@@ -91,8 +91,9 @@ def test_a_refused_run_leaves_no_folder(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match=r"did you mean `far`"):
         run.reset(seed=0)
     assert not (tmp_path / "bad").exists()
-    run = spp_bench.Run(tmp_path, spp_bench.VectorEnv("line", 2), "x", ["far"], 100, 200,
-                        run_id="a/b")
+    run = spp_bench.Run(
+        tmp_path, spp_bench.VectorEnv("line", 2), "x", ["far"], 100, 200, run_id="a/b"
+    )
     with pytest.raises(ValueError, match=r"run id `a/b`"):
         run.reset(seed=0)
     assert list(tmp_path.iterdir()) == []

@@ -23,8 +23,8 @@ def test_import_registers_every_task_with_its_rust_version() -> None:
 
 
 @pytest.mark.parametrize(
-    "gym_id", ["spp_bench/Line-v1", "spp_bench/SPP-v1", "spp_bench/SawyerPeg-v1",
-               "spp_bench/ObjectNav-v1"]
+    "gym_id",
+    ["spp_bench/Line-v1", "spp_bench/SPP-v1", "spp_bench/SawyerPeg-v1", "spp_bench/ObjectNav-v1"],
 )
 def test_check_env_passes_in_state_mode(gym_id: str) -> None:
     env = gym.make(gym_id, regime="ours-std")

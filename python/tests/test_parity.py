@@ -32,9 +32,7 @@ def replay_random_agent(out: Path, case: tuple) -> Path:
     envs = spp_bench.VectorEnv(
         task, k, regime=regime, seed=seed, threads=threads, autoreset_mode="same-step"
     )
-    run = spp_bench.Run(
-        out, envs, "random", splits, every, steps, run_id=run_id, episodes=episodes
-    )
+    run = spp_bench.Run(out, envs, "random", splits, every, steps, run_id=run_id, episodes=episodes)
     run.reset(seed=seed)
     while not run.done:
         envs.step(envs.sample_agent_actions())
@@ -71,16 +69,27 @@ def test_spp_bench_submit_and_report_accept_a_python_run(
     path = replay_random_agent(tmp_path / "runs", official)
     entries = tmp_path / "entries"
     submit = subprocess.run(
-        [str(spp_bench_bin), "submit", "--name", "python-random", "--entries", str(entries),
-         str(path)],
-        capture_output=True, text=True, check=False,
+        [
+            str(spp_bench_bin),
+            "submit",
+            "--name",
+            "python-random",
+            "--entries",
+            str(entries),
+            str(path),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
     )
     assert submit.returncode == 0, submit.stderr
     entry = json.loads((entries / "python-random.json").read_text())
     assert entry, "empty leaderboard entry"
     report = subprocess.run(
         [str(spp_bench_bin), "report", str(path), "--out", str(tmp_path / "report")],
-        capture_output=True, text=True, check=False,
+        capture_output=True,
+        text=True,
+        check=False,
     )
     assert report.returncode == 0, report.stderr
     assert any((tmp_path / "report").iterdir())

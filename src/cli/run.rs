@@ -10,8 +10,8 @@ use spp_benchmark::harness::{HarnessError, Trainer};
 use spp_benchmark::results::{
     read_run, ComponentRecord, RunDir, RunRecord, RunSettings, RunStatus, RESULTS_SCHEMA_VERSION,
 };
-use spp_runner::{provenance, track, train_config, Registry};
 use spp_benchmark::{ObsMode, TaskFactory, TaskSpec};
+use spp_runner::{provenance, track, train_config, Registry};
 
 use super::RunArgs;
 use crate::progress::ProgressEvents;

@@ -201,12 +201,10 @@ impl Lockstep {
             space.validate(a).map_err(|e| HarnessError::invalid_action(i, e, space))?;
         }
         let phase_len = self.spec().map_or(0, |s| s.phase_len);
-        let results = self.workers.map3(
-            &mut self.envs,
-            &mut self.observations,
-            actions,
-            |_, env, obs, a| a.as_ref().map(|a| env.step(a, obs, phase_len)).transpose(),
-        );
+        let results =
+            self.workers.map3(&mut self.envs, &mut self.observations, actions, |_, env, obs, a| {
+                a.as_ref().map(|a| env.step(a, obs, phase_len)).transpose()
+            });
         self.lockstep += 1;
         let mut transitions = Vec::with_capacity(k);
         for (i, r) in results.into_iter().enumerate() {

@@ -231,11 +231,8 @@ impl<'f> Trainer<'f> {
         agent: &mut dyn Agent,
         out: &mut dyn RunOutput,
     ) -> Result<(), HarnessError> {
-        let privileged: Vec<Vec<f32>> = if agent.uses_privileged_state() {
-            self.core.privileged_states()
-        } else {
-            Vec::new()
-        };
+        let privileged: Vec<Vec<f32>> =
+            if agent.uses_privileged_state() { self.core.privileged_states() } else { Vec::new() };
         let (observations, envs, phase_start, rngs) = self.core.act_view();
         let actions = agent
             .act(ActInput {
@@ -250,8 +247,12 @@ impl<'f> Trainer<'f> {
         let actions: Vec<Option<Action>> = actions.into_iter().map(Some).collect();
         let mut transitions = self.core.step(&actions)?;
         let recorder = self.recording.as_mut().map(|(_, r)| r.as_mut() as &mut dyn Recorder);
-        let resolved =
-            self.core.resolve_phase_ends(&|_| true, &mut |i| agent.wants_reset(i), out, recorder)?;
+        let resolved = self.core.resolve_phase_ends(
+            &|_| true,
+            &mut |i| agent.wants_reset(i),
+            out,
+            recorder,
+        )?;
         for end in resolved {
             let t = &mut transitions[end.env];
             t.reset = end.record.reset.is_some();

@@ -1,0 +1,220 @@
+"""Single-file PPO in PyTorch on spp_bench (CleanRL's style), writing an spp-bench run folder.
+
+    pip install './python[torch]'
+    python python/examples/ppo_torch.py --regime ours-std --train-steps 500000 --out runs
+
+Vector env in lockstep (K = the task's protocol value), GAE, clipped surrogate and value
+losses, normalised advantages, a linearly decaying learning rate. Envs run in ``SAME_STEP``
+mode so a truncated phase bootstraps from its final observation (``info["final_obs"]``).
+The run folder is the CLI's format: ``spp-bench report runs/<id>`` and ``spp-bench submit``
+read it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import gymnasium as gym
+import numpy as np
+import torch
+from torch import nn
+from torch.distributions import Categorical
+
+import spp_bench
+
+GYM_IDS = {
+    "spp": "spp_bench/SPP-v1",
+    "sawyer-peg": "spp_bench/SawyerPeg-v1",
+    "objectnav": "spp_bench/ObjectNav-v1",
+    "line": "spp_bench/Line-v1",
+}
+
+
+def flatten(obs: dict[str, np.ndarray]) -> torch.Tensor:
+    """proprio, goal and the one-hot goal kind side by side (state mode)."""
+    kind = np.eye(3, dtype=np.float32)[obs["goal_kind"]]
+    return torch.as_tensor(np.concatenate([obs["proprio"], obs["goal"], kind], axis=1))
+
+
+class ActorCritic(nn.Module):
+    """Two tanh MLPs (64-64), one per head; a categorical head per action dimension."""
+
+    def __init__(self, obs_dim: int, nvec: list[int]) -> None:
+        super().__init__()
+        self.nvec = nvec
+
+        def mlp(out: int, std: float) -> nn.Sequential:
+            layers = [
+                nn.Linear(obs_dim, 64),
+                nn.Tanh(),
+                nn.Linear(64, 64),
+                nn.Tanh(),
+                nn.Linear(64, out),
+            ]
+            for layer in layers:
+                if isinstance(layer, nn.Linear):
+                    nn.init.orthogonal_(layer.weight, np.sqrt(2))
+                    nn.init.zeros_(layer.bias)
+            nn.init.orthogonal_(layers[-1].weight, std)
+            return nn.Sequential(*layers)
+
+        self.critic = mlp(1, 1.0)
+        self.actor = mlp(sum(nvec), 0.01)
+
+    def value(self, x: torch.Tensor) -> torch.Tensor:
+        return self.critic(x).squeeze(-1)
+
+    def dists(self, x: torch.Tensor) -> list[Categorical]:
+        return [Categorical(logits=lg) for lg in torch.split(self.actor(x), self.nvec, dim=-1)]
+
+    def act(self, x: torch.Tensor, action: torch.Tensor | None = None):
+        ds = self.dists(x)
+        if action is None:
+            action = torch.stack([d.sample() for d in ds], dim=-1)
+        logp = sum(d.log_prob(action[:, i]) for i, d in enumerate(ds))
+        entropy = sum(d.entropy() for d in ds)
+        return action, logp, entropy, self.value(x)
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description="PPO (PyTorch) on an spp_bench task")
+    p.add_argument("--task", default="spp", choices=sorted(GYM_IDS))
+    p.add_argument("--regime", default="ours-std")
+    p.add_argument("--splits", default=None, help="comma-separated eval splits")
+    p.add_argument("--train-steps", type=int, default=500_000)
+    p.add_argument("--eval-every", type=int, default=50_000)
+    p.add_argument("--episodes", type=int, default=None)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--num-envs", type=int, default=None)
+    p.add_argument("--rollout", type=int, default=128, help="steps per env per update")
+    p.add_argument("--lr", type=float, default=3e-4)
+    p.add_argument("--lr-final", type=float, default=2e-4)
+    p.add_argument("--gamma", type=float, default=0.99)
+    p.add_argument("--gae-lambda", type=float, default=0.95)
+    p.add_argument("--epochs", type=int, default=4)
+    p.add_argument("--minibatches", type=int, default=4)
+    p.add_argument("--clip", type=float, default=0.2)
+    p.add_argument("--ent-coef", type=float, default=0.01)
+    p.add_argument("--vf-coef", type=float, default=0.5)
+    p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--out", default="runs")
+    p.add_argument("--run-id", default=None)
+    a = p.parse_args()
+    torch.manual_seed(a.seed)
+    torch.set_num_threads(1)
+
+    kwargs = dict(regime=a.regime, seed=a.seed, threads=a.threads, autoreset_mode="same-step")
+    if a.num_envs:
+        envs = gym.make_vec(GYM_IDS[a.task], num_envs=a.num_envs, **kwargs)
+    else:
+        envs = spp_bench.VectorEnv(a.task, **kwargs)
+    k = envs.num_envs
+    space = envs.single_action_space
+    nvec = [int(space.n)] if hasattr(space, "n") else [int(n) for n in space.nvec]
+    if a.splits:
+        splits = a.splits.split(",")
+    else:  # the training split and the first evaluation split
+        task = next(t for t in spp_bench.tasks() if t["name"] == a.task)
+        splits = [s["name"] for s in task["splits"]][:2]
+    params = {k2: v for k2, v in vars(a).items() if k2 not in ("out", "run_id", "threads")}
+    run = spp_bench.Run(
+        a.out,
+        envs,
+        "ppo-torch",
+        splits,
+        a.eval_every,
+        a.train_steps,
+        run_id=a.run_id,
+        episodes=a.episodes,
+        agent_params=params,
+    )
+    obs, _ = run.reset(seed=a.seed)
+    x = flatten(obs)
+    net = ActorCritic(x.shape[1], nvec)
+    opt = torch.optim.Adam(net.parameters(), lr=a.lr, eps=1e-5)
+
+    @torch.no_grad()
+    def policy(o: dict[str, np.ndarray], seeds: np.ndarray, first: np.ndarray) -> np.ndarray:
+        logits = [d.logits for d in net.dists(flatten(o))]
+        out = []
+        for i, s in enumerate(seeds):
+            g = torch.Generator().manual_seed(int(s) % 2**63)
+            out.append([int(torch.multinomial(lg[i].softmax(-1), 1, generator=g)) for lg in logits])
+        arr = np.asarray(out, dtype=np.int64)
+        return arr[:, 0] if len(nvec) == 1 else arr
+
+    T = a.rollout
+    buf_x = torch.zeros((T, k, x.shape[1]))
+    buf_a = torch.zeros((T, k, len(nvec)), dtype=torch.long)
+    buf_logp, buf_r, buf_done, buf_v = (torch.zeros((T, k)) for _ in range(4))
+    start = time.time()
+    while not run.done:
+        frac = min(run.total_steps / a.train_steps, 1.0)
+        for group in opt.param_groups:
+            group["lr"] = a.lr + frac * (a.lr_final - a.lr)
+        for t in range(T):
+            with torch.no_grad():
+                action, logp, _, value = net.act(x)
+            act = action.numpy()
+            obs, reward, term, trunc, info = envs.step(act[:, 0] if len(nvec) == 1 else act)
+            r = torch.as_tensor(reward, dtype=torch.float32)
+            if "_final_obs" in info and trunc.any():
+                # Bootstrap truncated phases from their last observation.
+                idx = np.flatnonzero(trunc & info["_final_obs"])
+                finals = {
+                    key: np.stack([info["final_obs"][i][key] for i in idx])
+                    for key in ("proprio", "goal", "goal_kind")
+                }
+                with torch.no_grad():
+                    r[idx] += a.gamma * net.value(flatten(finals))
+            buf_x[t], buf_a[t], buf_logp[t], buf_v[t], buf_r[t] = x, action, logp, value, r
+            buf_done[t] = torch.as_tensor(term | trunc, dtype=torch.float32)
+            x = flatten(obs)
+            for rec in run.after_step(policy):
+                print(
+                    f"[{run.total_steps:>9,}] {rec['split']}: success {rec['success_rate']:.3f}"
+                    f" ({rec['successes']}/{rec['episodes']}), resets {rec['total_resets']}"
+                )
+            if run.done:
+                break
+        with torch.no_grad():
+            next_v = net.value(x)
+            adv = torch.zeros_like(buf_r)
+            last = torch.zeros(k)
+            for t in reversed(range(T)):
+                nv = next_v if t == T - 1 else buf_v[t + 1]
+                nonterminal = 1.0 - buf_done[t]
+                delta = buf_r[t] + a.gamma * nv * nonterminal - buf_v[t]
+                last = delta + a.gamma * a.gae_lambda * nonterminal * last
+                adv[t] = last
+            ret = adv + buf_v
+        bx, ba, blogp = buf_x.reshape(T * k, -1), buf_a.reshape(T * k, -1), buf_logp.reshape(-1)
+        badv, bret, bv = adv.reshape(-1), ret.reshape(-1), buf_v.reshape(-1)
+        n = T * k
+        mb = n // a.minibatches
+        for _ in range(a.epochs):
+            perm = torch.randperm(n)
+            for i in range(0, n, mb):
+                j = perm[i : i + mb]
+                _, logp, ent, v = net.act(bx[j], ba[j])
+                ratio = (logp - blogp[j]).exp()
+                ad = (badv[j] - badv[j].mean()) / (badv[j].std() + 1e-8)
+                pg = torch.max(-ad * ratio, -ad * ratio.clamp(1 - a.clip, 1 + a.clip)).mean()
+                v_clip = bv[j] + (v - bv[j]).clamp(-a.clip, a.clip)
+                vl = 0.5 * torch.max((v - bret[j]) ** 2, (v_clip - bret[j]) ** 2).mean()
+                loss = pg + a.vf_coef * vl - a.ent_coef * ent.mean()
+                opt.zero_grad()
+                loss.backward()
+                nn.utils.clip_grad_norm_(net.parameters(), 0.5)
+                opt.step()
+    complete = run.close()
+    c = envs.counters
+    print(
+        f"done in {time.time() - start:.0f} s: {run.total_steps:,} steps, {c['resets']} resets "
+        f"({c['resets_by_cause']}), run folder {run.path} ({'complete' if complete else 'partial'})"
+    )
+
+
+if __name__ == "__main__":
+    main()
