@@ -211,3 +211,57 @@ fn submit_validates_runs_and_leaderboard_ranks_the_entries() {
     assert!(oracle_at < random_at, "the oracle scores higher and comes first:\n{text}");
     assert!(text.contains("| yes |"));
 }
+
+#[test]
+fn runs_of_older_semantics_are_labelled_refused_by_submit_and_not_resumed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let runs = tmp.path().join("runs");
+    let make = |id: &str, steps: &str| {
+        let o = bench(&[
+            "run",
+            "--split",
+            "far",
+            "--agent",
+            "random",
+            "--regime",
+            "ours-std",
+            "--train-steps",
+            steps,
+            "--eval-every",
+            "200",
+            "--out",
+            runs.to_str().unwrap(),
+            "--run-id",
+            id,
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        runs.join(id)
+    };
+    let dir = make("old", "400");
+    let path = dir.join("run.json");
+    let mut record: serde_json::Value = serde_json::from_slice(&fs::read(&path).unwrap()).unwrap();
+    assert_eq!(record["semantics_version"], 2);
+    // A run.json from before the field existed reads as semantics version 1.
+    record.as_object_mut().unwrap().remove("semantics_version");
+    fs::write(&path, serde_json::to_vec_pretty(&record).unwrap()).unwrap();
+    let dir_s = dir.to_str().unwrap();
+    let entries = tmp.path().join("entries");
+    let submit = bench(&["submit", dir_s, "--name", "old", "--entries", entries.to_str().unwrap()]);
+    assert!(
+        !submit.status.success() && stderr(&submit).contains("semantics version 1"),
+        "{}",
+        stderr(&submit)
+    );
+    let new = make("new", "400");
+    let report_dir = tmp.path().join("report");
+    let report =
+        bench(&["report", dir_s, new.to_str().unwrap(), "--out", report_dir.to_str().unwrap()]);
+    assert!(report.status.success(), "{}", stderr(&report));
+    let index = fs::read_to_string(report_dir.join("index.md")).unwrap();
+    assert!(index.contains("ours-std [semantics v1]"), "old runs are labelled:\n{index}");
+    record["status"] = "running".into();
+    fs::write(&path, serde_json::to_vec_pretty(&record).unwrap()).unwrap();
+    let resume = bench(&["run", "--resume", dir_s, "--quiet"]);
+    assert!(stderr(&resume).contains("semantics version 1"), "{}", stderr(&resume));
+}

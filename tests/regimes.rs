@@ -29,19 +29,56 @@ fn ours_std_resets_after_two_low_phases_in_the_pit() {
 }
 
 #[test]
-fn ours_l2_and_dtw_wait_for_a_full_history_then_reset() {
+fn ours_l2_and_dtw_reset_at_the_first_low_check_of_a_full_history() {
     for regime in ["ours-l2", "ours-dtw", "ours-dtw-window", "ours-ent"] {
         let out = run(regime, 0, 1, 1400);
         let resets: Vec<u64> =
             out.phases.iter().filter(|p| p.reset.is_some()).map(|p| p.env_steps).collect();
         assert!(!resets.is_empty(), "{regime} never reset in the pit");
         if regime != "ours-ent" {
-            assert_eq!(
-                resets[0], 650,
-                "{regime}: first check at 600 states, second low phase at 650"
-            );
+            // No n_tol counting for distance measures: the first check (600 states) is low
+            // and resets; the reset clears the history, so the next check needs 600 more.
+            assert_eq!(resets, [600, 1200], "{regime}");
         }
     }
+}
+
+#[test]
+fn a_distance_check_that_is_not_low_clears_the_history() {
+    // Walking right and staying at the wall: failed phases after 600 states are checked; a
+    // check clears the history, low or not, so two checks are at least 600 steps apart (the
+    // old semantics checked the overlapping history again one phase later).
+    let f = line();
+    let mut t = trainer(f.as_ref(), config(1, 2400, 2400, &[]), 1, "ours-l2");
+    let mut out = MemoryOutput { keep_phases: true, ..Default::default() };
+    t.run(&mut Constant(2), &mut out, &mut ()).unwrap();
+    let checks: Vec<u64> = out
+        .phases
+        .iter()
+        .filter(|p| p.measures.iter().any(|m| m.name == "l2/agent"))
+        .map(|p| p.env_steps)
+        .collect();
+    assert!(checks.len() >= 2, "{checks:?}");
+    assert!(checks.windows(2).all(|w| w[1] - w[0] >= 600), "checks overlap: {checks:?}");
+}
+
+#[test]
+fn the_task_decides_how_low_phases_count_and_a_suffix_overrides_it() {
+    let factories = spp_tasks::task_factories().unwrap();
+    let mode = |task: &str, regime: &str| {
+        let f = factories.iter().find(|f| f.id().name == task).unwrap();
+        let spec = t_spec(f.as_ref());
+        let r = spp_baselines::build_regime(regime, &spec).unwrap();
+        (r.params()["n_tol_mode"].as_str().unwrap().to_string(), r.params()["n_tol"].clone())
+    };
+    assert_eq!(mode("objectnav", "ours-std").0, "consecutive");
+    assert_eq!(mode("spp", "ours-std").0, "since-success");
+    assert_eq!(mode("sawyer-peg", "ours-ent").0, "since-success");
+    assert_eq!(mode("objectnav", "ours-std-since-success").0, "since-success");
+    assert_eq!(mode("spp", "ours-std-consecutive").0, "consecutive");
+    assert_eq!(mode("spp", "ours-std").1, 2);
+    assert_eq!(mode("spp", "ours-l2").1, 1);
+    assert_eq!(mode("spp", "ours-dtw:n_tol=3").1, 3, "n_tol stays a parameter");
 }
 
 #[test]

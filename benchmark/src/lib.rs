@@ -33,7 +33,7 @@ pub mod task_factory;
 pub use agent::{ActInput, ActMode, Agent, AgentError, Transition};
 pub use checker::{check_task, CheckFailure, CheckReport};
 pub use goal::{Goal, GoalKind};
-pub use measure_config::{EntropyKey, KeyThreshold, MeasureThresholds};
+pub use measure_config::{EntropyKey, KeyThreshold, MeasureThresholds, NTolMode};
 pub use measure_state::MeasureState;
 pub use names::UnknownName;
 pub use observation::{

@@ -29,6 +29,29 @@ pub struct EntropyKey {
     pub threshold: f64,
 }
 
+/// How `ours-{std,ent}` count low phases toward `n_tol` (a task's default, overridable per
+/// regime with the `-consecutive` / `-since-success` suffixes).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NTolMode {
+    /// Low phases since the last success (the reference's SPP and Sawyer-Peg samplers).
+    #[default]
+    SinceSuccess,
+    /// Consecutive low phases: a failed phase that is not low clears the count (the
+    /// reference's ObjectNav sampler, and the paper's text).
+    Consecutive,
+}
+
+impl NTolMode {
+    /// Stable name (`since-success`, `consecutive`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NTolMode::SinceSuccess => "since-success",
+            NTolMode::Consecutive => "consecutive",
+        }
+    }
+}
+
 /// Every measure's groups for one task.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeasureThresholds {
@@ -42,4 +65,7 @@ pub struct MeasureThresholds {
     pub dtw: Vec<KeyThreshold>,
     /// `dtw-window`: DTW between the last window and past windows, per step.
     pub dtw_window: Vec<KeyThreshold>,
+    /// How low phases are counted by default on this task.
+    #[serde(default)]
+    pub n_tol_mode: NTolMode,
 }

@@ -56,6 +56,14 @@ pub struct Entry {
     pub commands: Vec<String>,
     /// Results per split.
     pub splits: BTreeMap<String, SplitResult>,
+    /// Semantics version of the runs (1 for entries made before the field existed); the board
+    /// marks entries of older semantics.
+    #[serde(default = "semantics_v1")]
+    pub semantics_version: u32,
+}
+
+fn semantics_v1() -> u32 {
+    1
 }
 
 /// The reset-efficiency score of runs' eval records of one split.
@@ -95,6 +103,14 @@ pub fn entry_of(
                 "run {id}: task, track, agent and regime must match the other runs ({:?} vs {:?})",
                 key(r),
                 key(first)
+            ));
+        }
+        if r.run.semantics_version != spp_benchmark::results::SEMANTICS_VERSION {
+            return Err(format!(
+                "run {id}: made under semantics version {} (this spp-bench has {}): re-run it; \
+                 results of other semantics are not comparable",
+                r.run.semantics_version,
+                spp_benchmark::results::SEMANTICS_VERSION
             ));
         }
         if r.run.status != spp_benchmark::results::RunStatus::Complete {
@@ -158,6 +174,7 @@ pub fn entry_of(
             .flat_map(|r| r.run.command_lines.iter().map(|c| c.join(" ")))
             .collect(),
         splits,
+        semantics_version: first.run.semantics_version,
     })
 }
 
@@ -194,10 +211,15 @@ pub fn board(entries: &[Entry]) -> String {
         for ((e, r), on_front) in rows.iter().zip(front) {
             let agent =
                 if e.privileged { format!("{} (privileged)", e.agent) } else { e.agent.clone() };
+            let regime = if e.semantics_version == spp_benchmark::results::SEMANTICS_VERSION {
+                e.regime.clone()
+            } else {
+                format!("{} [semantics v{}]", e.regime, e.semantics_version)
+            };
             s.push_str(&format!(
                 "| {} | {agent} | {} | {} | {:.3} | {:.3} | {:.0} | {} |\n",
                 e.name,
-                e.regime,
+                regime,
                 r.seeds,
                 r.score,
                 r.final_success,

@@ -34,6 +34,21 @@ pub struct GroupKey {
     pub regime: String,
     /// Agent name.
     pub agent: String,
+    /// Semantics version of the runs (`run.json`'s `semantics_version`): runs made under
+    /// other semantics are never mixed into one curve.
+    pub semantics: u32,
+}
+
+impl GroupKey {
+    /// The regime as tables and plots show it: marked when the runs were made under older
+    /// semantics (`ours-std [semantics v1]`), so old and new numbers are never read as one.
+    pub fn regime_label(&self) -> String {
+        if self.semantics == spp_benchmark::results::SEMANTICS_VERSION {
+            self.regime.clone()
+        } else {
+            format!("{} [semantics v{}]", self.regime, self.semantics)
+        }
+    }
 }
 
 /// Reads a run folder written by spp-bench `crate_version`, refusing other versions.
@@ -58,6 +73,7 @@ pub fn group_evals(runs: &[LoadedRun]) -> BTreeMap<GroupKey, Vec<Vec<EvalRecord>
                 split: split.to_string(),
                 regime: r.run.regime.name.clone(),
                 agent: r.run.agent.name.clone(),
+                semantics: r.run.semantics_version,
             };
             groups.entry(key).or_default().push(evals);
         }

@@ -61,7 +61,7 @@ pub fn series(groups: &BTreeMap<GroupKey, Vec<Vec<EvalRecord>>>, axis: Axis) -> 
                     Some((xs.iter().sum::<f64>() / xs.len() as f64, e.value, e.low, e.high))
                 })
                 .collect();
-            Series { label: format!("{} · {}", key.regime, key.agent), points }
+            Series { label: format!("{} · {}", key.regime_label(), key.agent), points }
         })
         .collect()
 }

@@ -104,7 +104,7 @@ pub fn markdown(rows: &[Row], budgets: &[u64]) -> String {
         let mut cells = vec![
             r.key.task.clone(),
             r.key.split.clone(),
-            r.key.regime.clone(),
+            r.key.regime_label(),
             r.key.agent.clone(),
             n.to_string(),
         ];
@@ -135,7 +135,13 @@ pub fn csv(rows: &[Row], budgets: &[u64]) -> String {
     };
     for r in rows {
         let n = r.final_success.map_or(0, |e| e.n);
-        s.push_str(&format!("{},{},{},{},{n}", r.key.task, r.key.split, r.key.regime, r.key.agent));
+        s.push_str(&format!(
+            "{},{},{},{},{n}",
+            r.key.task,
+            r.key.split,
+            r.key.regime_label(),
+            r.key.agent
+        ));
         for e in &r.at_budget {
             s.push_str(&format!(",{}", trip(e)));
         }

@@ -79,7 +79,7 @@ impl EvalAgent {
     ) -> PyResult<Self> {
         if let Ok(agent) = policy.extract::<String>() {
             let agent = registry::registry()?
-                .agent(&agent, factory, spec, None, 0)
+                .agent(&agent, factory, spec, None, 0, "episodic")
                 .map_err(errors::runner)?;
             return Ok(EvalAgent::Rust(agent));
         }

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use spp_benchmark::harness::{evaluate, CheckpointSchedule, EvalSpec};
 use spp_benchmark::results::{
     names, write_json_atomic, ComponentRecord, RunDir, RunRecord, RunSettings, RunStatus,
-    RESULTS_SCHEMA_VERSION,
+    RESULTS_SCHEMA_VERSION, SEMANTICS_VERSION,
 };
 use spp_benchmark::{SplitDef, Task, TaskFactory, TaskMode, TaskOptions, TaskRequest};
 
@@ -178,6 +178,7 @@ pub fn attach(state: &mut EnvState, req: RunRequest) -> PyResult<String> {
         counters: core.totals(),
         started_at: now(),
         finished_at: None,
+        semantics_version: SEMANTICS_VERSION,
         driver: Some("python".into()),
         settings,
     };

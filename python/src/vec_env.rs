@@ -4,7 +4,7 @@
 //! Every method releases the GIL while Rust steps, renders or writes.
 
 use std::collections::BTreeMap;
-use std::sync::{Mutex, MutexGuard};
+use std::sync::{Mutex, MutexGuard, TryLockError};
 
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyRuntimeError;
@@ -40,8 +40,14 @@ impl NativeVecEnv {
     /// The state, or an error if another thread is using the env right now (waiting for the
     /// lock while holding the GIL could deadlock).
     pub(crate) fn lock(&self) -> PyResult<MutexGuard<'_, EnvState>> {
-        let guard = self.state.try_lock().map_err(|_| {
-            PyRuntimeError::new_err("this env is in use by another thread; an env is not shared")
+        let guard = self.state.try_lock().map_err(|e| match e {
+            TryLockError::WouldBlock => PyRuntimeError::new_err(
+                "this env is in use by another thread; an env is not shared between threads",
+            ),
+            TryLockError::Poisoned(_) => PyRuntimeError::new_err(
+                "this env failed inside Rust (a panic, reported when it happened) and cannot \
+                 be used any more; make a new one",
+            ),
         })?;
         if guard.closed {
             return Err(PyRuntimeError::new_err("this env is closed"));
@@ -397,10 +403,13 @@ impl NativeVecEnv {
 
     /// Closes the env: later calls raise (an attached run keeps its last `run.json`).
     fn close(&self) -> PyResult<()> {
-        let mut state = self
-            .state
-            .try_lock()
-            .map_err(|_| PyRuntimeError::new_err("this env is in use by another thread"))?;
+        let mut state = match self.state.try_lock() {
+            Ok(guard) => guard,
+            Err(TryLockError::Poisoned(poisoned)) => poisoned.into_inner(),
+            Err(TryLockError::WouldBlock) => {
+                return Err(PyRuntimeError::new_err("this env is in use by another thread"))
+            }
+        };
         state.core = None;
         state.closed = true;
         Ok(())

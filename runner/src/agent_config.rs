@@ -42,15 +42,28 @@ pub fn settings_text(
     Ok(Some(text))
 }
 
-/// PPO's settings for a task: the paper's defaults for it, the learning rate decaying over the
-/// run's `train_steps`, then the given settings (unknown names and bad values are errors that
-/// list the accepted ones).
-pub fn ppo_config(spec: &TaskSpec, settings: Option<&str>, train_steps: u64) -> Result<PpoConfig> {
+/// PPO's settings for a task under `regime`: the paper's defaults for it, the learning rate
+/// decaying over the run's `train_steps`, two policies (forward and backward, as the paper
+/// trains FB-RL) under `fb-rl-gt*`, then the given settings (unknown names and bad values are
+/// errors that list the accepted ones; `two_policy = false` turns the FB default off).
+pub fn ppo_config(
+    spec: &TaskSpec,
+    settings: Option<&str>,
+    train_steps: u64,
+    regime: &str,
+) -> Result<PpoConfig> {
     let mut config = PpoConfig::for_task(&spec.id.name);
     config.lr_decay_steps = train_steps.max(1);
+    config.two_policy = regime.starts_with("fb-rl-gt");
     if let Some(text) = settings {
         let table: toml::Table = toml::from_str(text)
             .map_err(|e| RunnerError::Invalid(format!("agent settings: {e}")))?;
+        if table.get("recurrent").is_some_and(|v| v.as_integer().unwrap_or(0) > 0)
+            && !table.contains_key("two_policy")
+        {
+            // A recurrent policy is one network; FB's default of two yields to it.
+            config.two_policy = false;
+        }
         for (k, v) in &table {
             let value = match v {
                 toml::Value::String(s) => s.clone(),
@@ -67,4 +80,36 @@ pub fn ppo_config(spec: &TaskSpec, settings: Option<&str>, train_steps: u64) -> 
 pub fn checkpoint_dir(name: &str) -> Option<PathBuf> {
     let p = Path::new(name);
     [p.join("agent"), p.to_path_buf()].into_iter().find(|d| d.join("ppo.json").is_file())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec() -> TaskSpec {
+        let factories = spp_tasks::task_factories().unwrap();
+        let f = factories.iter().find(|f| f.id().name == "spp").unwrap();
+        let task = f
+            .make(&spp_benchmark::TaskRequest {
+                split: f.train_split(),
+                mode: spp_benchmark::TaskMode::Train,
+                obs_mode: spp_benchmark::ObsMode::State,
+                options: &Default::default(),
+                env: 0,
+            })
+            .unwrap();
+        task.spec().clone()
+    }
+
+    #[test]
+    fn ppo_trains_two_policies_under_fb_rl_gt_unless_told_otherwise() {
+        let s = spec();
+        assert!(ppo_config(&s, None, 1000, "fb-rl-gt").unwrap().two_policy);
+        assert!(ppo_config(&s, None, 1000, "fb-rl-gt-25k").unwrap().two_policy);
+        assert!(!ppo_config(&s, None, 1000, "ours-std").unwrap().two_policy);
+        let off = ppo_config(&s, Some("two_policy = false"), 1000, "fb-rl-gt").unwrap();
+        assert!(!off.two_policy);
+        let gru = ppo_config(&s, Some("recurrent = 64"), 1000, "fb-rl-gt").unwrap();
+        assert!(!gru.two_policy && gru.recurrent == 64, "a recurrent policy is one network");
+    }
 }

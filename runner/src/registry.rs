@@ -111,8 +111,9 @@ impl Registry {
     }
 
     /// Builds the agent called `name` (or saved in the checkpoint folder `name`) for
-    /// `factory`'s task with `spec`; `settings` is TOML of agent settings (PPO's), and
-    /// `train_steps` the run's training length (PPO's learning-rate decay).
+    /// `factory`'s task with `spec`; `settings` is TOML of agent settings (PPO's),
+    /// `train_steps` the run's training length (PPO's learning-rate decay) and `regime` the
+    /// run's regime (PPO trains two policies under FB-RL+GT).
     pub fn agent(
         &self,
         name: &str,
@@ -120,6 +121,7 @@ impl Registry {
         spec: &TaskSpec,
         settings: Option<&str>,
         train_steps: u64,
+        regime: &str,
     ) -> Result<Box<dyn Agent>> {
         if let Some(dir) = crate::agent_config::checkpoint_dir(name) {
             return Ok(Box::new(PpoAgent::from_checkpoint(spec, &dir)?));
@@ -127,7 +129,7 @@ impl Registry {
         match name {
             "random" => Ok(Box::new(RandomAgent::new(spec.action_space.clone()))),
             "ppo" => {
-                let config = crate::agent_config::ppo_config(spec, settings, train_steps)?;
+                let config = crate::agent_config::ppo_config(spec, settings, train_steps, regime)?;
                 let agent = PpoAgent::new(spec, config)
                     .map_err(|e| RunnerError::Invalid(format!("ppo: {e}")))?;
                 Ok(Box::new(agent))
@@ -183,7 +185,7 @@ mod tests {
             .unwrap()
             .spec(),
         );
-        let err = r.agent("randon", f, &spec, None, 0).err().unwrap().to_string();
+        let err = r.agent("randon", f, &spec, None, 0, "episodic").err().unwrap().to_string();
         assert!(err.contains("did you mean `random`?") && err.contains("oracle"), "{err}");
     }
 }

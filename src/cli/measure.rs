@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use spp_baselines::regimes::{build_measure, NTolMode, Ours, MEASURES};
+use spp_baselines::regimes::{build_measure, default_n_tol, NTolMode, Ours, MEASURES};
 use spp_benchmark::{
     GoalKind, KeyThreshold, MeasureState, PhaseDecision, PhaseSummary, ResetRegime, StepView,
     UnknownName,
@@ -77,8 +77,8 @@ pub fn measure(args: MeasureArgs) -> Result<()> {
         }
     }
     let m = build_measure(&args.measure, &spec)?.expect("checked above");
-    let mode = if args.consecutive { NTolMode::Consecutive } else { NTolMode::SinceSuccess };
-    let mut regime = Ours::new(m, 2, mode);
+    let mode = if args.consecutive { NTolMode::Consecutive } else { spec.measures.n_tol_mode };
+    let mut regime = Ours::new(m, default_n_tol(&args.measure), mode);
     let file = std::fs::File::open(&args.file)
         .with_context(|| format!("cannot open {}", args.file.display()))?;
     let mut state = MeasureState::default();

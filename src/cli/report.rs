@@ -162,7 +162,7 @@ pub fn report(args: ReportArgs) -> Result<()> {
     for r in &rows {
         let mut cells = vec![
             r.key.split.clone(),
-            r.key.regime.clone(),
+            r.key.regime_label(),
             r.key.agent.clone(),
             r.final_success.map_or(0, |e| e.n).to_string(),
         ];

@@ -9,6 +9,7 @@ use spp_benchmark::harness::checkpoint::latest_checkpoint;
 use spp_benchmark::harness::{HarnessError, Trainer};
 use spp_benchmark::results::{
     read_run, ComponentRecord, RunDir, RunRecord, RunSettings, RunStatus, RESULTS_SCHEMA_VERSION,
+    SEMANTICS_VERSION,
 };
 use spp_benchmark::{ObsMode, TaskFactory, TaskSpec};
 use spp_runner::{provenance, track, train_config, Registry};
@@ -90,6 +91,15 @@ pub fn run(args: RunArgs) -> Result<()> {
         Some(dir) => {
             let record = read_run(dir, CRATE_VERSION)
                 .with_context(|| format!("cannot resume {}", dir.display()))?;
+            if record.semantics_version != SEMANTICS_VERSION {
+                bail!(
+                    "{} was run under semantics version {}; this spp-bench has {} and cannot \
+                     continue it with the same meaning: start a new run",
+                    dir.display(),
+                    record.semantics_version,
+                    SEMANTICS_VERSION
+                );
+            }
             if record.status == RunStatus::Complete {
                 bail!("{} is a complete run; nothing to resume", dir.display());
             }
@@ -116,8 +126,14 @@ pub fn run(args: RunArgs) -> Result<()> {
         None => args.train_steps.unwrap_or(spec.defaults.lite_train_steps),
     };
     let agent_settings = settings.agent_config.clone();
-    let mut agent =
-        registry.agent(&settings.agent, factory, &spec, agent_settings.as_deref(), steps_hint)?;
+    let mut agent = registry.agent(
+        &settings.agent,
+        factory,
+        &spec,
+        agent_settings.as_deref(),
+        steps_hint,
+        &settings.regime,
+    )?;
     if resume_from.is_none() {
         settings = new_settings(&args, factory, &spec, agent.learns())?;
     }
@@ -172,6 +188,7 @@ pub fn run(args: RunArgs) -> Result<()> {
                 counters: trainer.totals(),
                 started_at: now(),
                 finished_at: None,
+                semantics_version: SEMANTICS_VERSION,
                 driver: None,
                 settings,
             };

@@ -1,5 +1,5 @@
 //! Distance measures (`l2`, `dtw`, `dtw-window`) on a sliding history kept across phases until
-//! a success or a reset (DESIGN "Protocol").
+//! a check, a success or a reset (DESIGN "Protocol").
 //!
 //! At a failed phase's end, once the history holds `history` (600) states `h`: for `i` in
 //! `0..window` (100), `p = h[history - window + i]` and `past = h[0 .. history - window - gap + i]`
@@ -144,11 +144,16 @@ impl NearIrreversibility for DistanceMeasure {
         }
     }
 
+    /// Checks the full history, then clears it: every check, low or not, starts a new
+    /// history (paper Alg. "Distance-Based Measure"), so the next check sees 600 new states
+    /// and no window is counted twice.
     fn evaluate(&mut self) -> Option<Evaluation> {
         if self.history.iter().any(|h| h.len() < self.params.history) {
             return None;
         }
-        Some(self.groups.evaluation(|g| self.value(&self.history[g]), false))
+        let evaluation = self.groups.evaluation(|g| self.value(&self.history[g]), false);
+        self.clear();
+        Some(evaluation)
     }
 
     fn params(&self) -> serde_json::Value {
@@ -199,7 +204,7 @@ mod tests {
                 e.low && e.values[0].value < 0.05,
                 "{kind:?}: periodic motion revisits its past: {e:?}"
             );
-            m.clear();
+            assert!(m.evaluate().is_none(), "{kind:?}: a check clears the history");
             feed(&mut m, (0..600).map(|i| i as f32 * 0.01));
             let e = m.evaluate().unwrap();
             assert!(

@@ -56,8 +56,8 @@ pub fn regime_catalog() -> Vec<RegimeInfo> {
         },
         RegimeInfo {
             name: "ours-{std,ent,l2,dtw,dtw-window}",
-            description: "random goals; a reset only when the near-irreversibility measure is low in n_tol failed phases",
-            params: "suffix -consecutive counts consecutive low phases; `:n_tol=2,history=600,window=100,gap=100,threshold.<group>=x` override the defaults and the task's thresholds",
+            description: "random goals; a reset only when the near-irreversibility measure is low at n_tol failed-phase checks (std/ent: 2 phases; l2/dtw: 1 check of a 600-step history, cleared by every check)",
+            params: "suffix -consecutive / -since-success sets how low phases are counted (default: the task's); `:n_tol=N,history=600,window=100,gap=100,threshold.<group>=x` override the defaults and the task's thresholds",
         },
         RegimeInfo {
             name: "probe-N",
@@ -93,6 +93,16 @@ fn suggestions(spec: &TaskSpec) -> Vec<String> {
 
 /// Every measure's name.
 pub const MEASURES: [&str; 5] = ["std", "ent", "l2", "dtw", "dtw-window"];
+
+/// Low checks before `ours-{measure}` resets: 2 phases for the dispersion measures (std,
+/// ent); 1 check for the distance measures, which the paper runs "without the consecutive
+/// phases check" (each check already spans 600 steps).
+pub fn default_n_tol(measure: &str) -> u32 {
+    match measure {
+        "std" | "ent" => 2,
+        _ => 1,
+    }
+}
 
 /// The measure called `name` with the task's thresholds.
 pub fn build_measure(
@@ -154,16 +164,22 @@ pub fn build_regime(full_name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetReg
                     .collect::<Result<Vec<_>, _>>()?;
                 Box::new(Probe::new(measures, steps(rest)?))
             } else if let Some(rest) = name.strip_prefix("ours-") {
-                let (measure, mode) = match rest.strip_suffix("-consecutive") {
-                    Some(m) => (m, NTolMode::Consecutive),
-                    None => (rest, NTolMode::SinceSuccess),
+                let (measure, mode) = if let Some(m) = rest.strip_suffix("-consecutive") {
+                    (m, NTolMode::Consecutive)
+                } else if let Some(m) = rest.strip_suffix("-since-success") {
+                    (m, NTolMode::SinceSuccess)
+                } else {
+                    (rest, spec.measures.n_tol_mode)
                 };
                 let p = params::OursParams::parse(name, &pairs)?;
                 let known = MEASURES.contains(&measure);
                 let thresholds =
                     if known { p.apply(measure, &spec.measures)? } else { spec.measures.clone() };
                 match build_measure_with(measure, &thresholds, p.distance)? {
-                    Some(m) => Box::new(Ours::new(m, p.n_tol, mode)),
+                    Some(m) => {
+                        let n_tol = p.n_tol.unwrap_or(default_n_tol(measure));
+                        Box::new(Ours::new(m, n_tol, mode))
+                    }
                     None => {
                         return Err(RegimeError::Config(
                             UnknownName::new("regime", name, &suggestions(spec)).to_string(),

@@ -3,9 +3,10 @@
 //!
 //! The measure sees every step's measure states and decides only at the end of a failed phase;
 //! a success clears its history and the count of low phases. A reset comes when the count of low
-//! phases reaches `n_tol` (2), then the count restarts. The reference counts low phases since
-//! the last success (`since-success`, the default); `consecutive` restarts the count at every
-//! phase that is not low, as the paper's text says.
+//! checks reaches `n_tol` (2 for std/ent, 1 for the distance measures), then the count
+//! restarts. How low phases are counted is the task's default (`since-success` on SPP and
+//! Sawyer-Peg, `consecutive` on RM-ObjectNav, as the reference's samplers); `consecutive`
+//! restarts the count at every failed phase that is not low.
 
 use serde_json::json;
 use spp_benchmark::{
@@ -16,14 +17,7 @@ use spp_benchmark::{
 use super::goals::random_goal_kind;
 use crate::measures::NearIrreversibility;
 
-/// How low phases are counted toward `n_tol`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum NTolMode {
-    /// Low phases since the last success (the reference implementation).
-    SinceSuccess,
-    /// Consecutive low phases (the paper's text).
-    Consecutive,
-}
+pub use spp_benchmark::NTolMode;
 
 /// The measure-triggered regime.
 pub struct Ours {
@@ -104,10 +98,7 @@ impl ResetRegime for Ours {
     }
 
     fn params(&self) -> serde_json::Value {
-        let mode = match self.mode {
-            NTolMode::SinceSuccess => "since-success",
-            NTolMode::Consecutive => "consecutive",
-        };
+        let mode = self.mode.as_str();
         json!({ "measure": self.measure.name(), "n_tol": self.n_tol, "n_tol_mode": mode, "task_goal_probability": super::goals::TASK_GOAL_PROBABILITY, "measure_params": self.measure.params() })
     }
 

@@ -7,20 +7,15 @@ use spp_benchmark::{MeasureThresholds, RegimeError};
 use crate::measures::DistanceParams;
 
 /// Parameters of an `ours-*` regime, with their defaults.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct OursParams {
-    /// Low phases before a reset.
-    pub n_tol: u32,
+    /// Low checks before a reset (`None`: the measure's default, 2 for std/ent, 1 for the
+    /// distance measures).
+    pub n_tol: Option<u32>,
     /// History, window and gap of the distance measures.
     pub distance: DistanceParams,
     /// Thresholds overriding the task's, by group name (`hand`, `tcp+peg`).
     pub thresholds: BTreeMap<String, f64>,
-}
-
-impl Default for OursParams {
-    fn default() -> Self {
-        Self { n_tol: 2, distance: DistanceParams::default(), thresholds: BTreeMap::new() }
-    }
 }
 
 /// `key=value` pairs of a regime name.
@@ -57,7 +52,7 @@ impl OursParams {
             };
             let int = || v.parse::<usize>().ok().filter(|&x| x > 0).ok_or_else(bad);
             match k.as_str() {
-                "n_tol" => p.n_tol = int()? as u32,
+                "n_tol" => p.n_tol = Some(u32::try_from(int()?).map_err(|_| bad())?),
                 "history" => p.distance.history = int()?,
                 "window" => p.distance.window = int()?,
                 "gap" => p.distance.gap = v.parse().map_err(|_| bad())?,
@@ -116,7 +111,7 @@ mod tests {
             split_params("ours-l2:n_tol=3,history=800,threshold.hand=0.15").unwrap();
         assert_eq!(base, "ours-l2");
         let p = OursParams::parse(base, &pairs).unwrap();
-        assert_eq!((p.n_tol, p.distance.history, p.thresholds["hand"]), (3, 800, 0.15));
+        assert_eq!((p.n_tol, p.distance.history, p.thresholds["hand"]), (Some(3), 800, 0.15));
         let (_, pairs) = split_params("ours-std:ntol=3").unwrap();
         let e = OursParams::parse("ours-std", &pairs).unwrap_err().to_string();
         assert!(e.contains("`ntol=3` is not valid; accepted: n_tol"), "{e}");

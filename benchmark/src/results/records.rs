@@ -13,6 +13,20 @@ use crate::task::TaskId;
 /// Version of the record format; a reader refuses records of another version.
 pub const RESULTS_SCHEMA_VERSION: u32 = 1;
 
+/// Version of the semantics that decide the numbers (regimes, measures, reference agents'
+/// protocol defaults), recorded in every `run.json`. Runs of different versions are never
+/// grouped together, and `submit` takes only the current one.
+///
+/// - 1: up to the fidelity audit (run.json without the field).
+/// - 2: distance measures check once per 600 new states and reset at the first low check
+///   (n_tol 1); RM-ObjectNav counts consecutive low phases; SPP's entropy grid covers the
+///   random-goal box; PPO under `fb-rl-gt` trains two policies.
+pub const SEMANTICS_VERSION: u32 = 2;
+
+fn semantics_v1() -> u32 {
+    1
+}
+
 /// Why a phase ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -196,6 +210,9 @@ pub struct RunRecord {
     pub started_at: u64,
     /// Seconds since the Unix epoch when it finished.
     pub finished_at: Option<u64>,
+    /// [`SEMANTICS_VERSION`] of the build that started the run (1 when absent: older runs).
+    #[serde(default = "semantics_v1")]
+    pub semantics_version: u32,
     /// What drove the harness when it was not the CLI's trainer (`python`: the Python
     /// package's vector env with a Python agent); absent for CLI runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -131,6 +131,8 @@ fn line_measures() -> MeasureThresholds {
         l2: agent(0.5),
         dtw: agent(0.5),
         dtw_window: agent(0.5),
+        // As SPP (the reference's default).
+        n_tol_mode: spp_benchmark::NTolMode::SinceSuccess,
     }
 }
 

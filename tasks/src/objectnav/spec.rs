@@ -38,6 +38,8 @@ fn measures() -> MeasureThresholds {
         l2: agent(0.3),
         dtw: agent(0.3),
         dtw_window: agent(0.3),
+        // The reference counts low phases consecutively on ObjectNav (robothor_task_samplers.py).
+        n_tol_mode: spp_benchmark::NTolMode::Consecutive,
     }
 }
 

@@ -44,6 +44,8 @@ fn measures() -> MeasureThresholds {
         l2: merged(0.01),
         dtw: merged(0.05),
         dtw_window: merged(DTW_WINDOW),
+        // The reference counts low phases since the last success on this task.
+        n_tol_mode: spp_benchmark::NTolMode::SinceSuccess,
     }
 }
 

@@ -58,6 +58,6 @@ pub const MIN_SEPARATION: f32 = 0.3;
 /// Placement tries before a reset gives up with a typed error.
 pub const PLACEMENT_TRIES: u32 = 1000;
 
-/// The occupancy grid of the entropy measure: the volume above the table (40 x 20 x 20 cells).
-pub const ENTROPY_GRID: Region =
-    Region { min: [-0.7, -0.8, TABLE_TOP], max: [0.7, -0.2, TABLE_TOP + 0.6] };
+/// The occupancy grid of the entropy measure (40 x 20 x 20 cells): the random-goal box, as the
+/// reference's grid (states outside it fall into its border cells).
+pub const ENTROPY_GRID: Region = RANDOM_TARGET_BOX;

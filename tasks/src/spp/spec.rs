@@ -41,6 +41,8 @@ fn spp_measures() -> MeasureThresholds {
         l2: pair(0.2, 0.005),
         dtw: pair(0.2, 0.015),
         dtw_window: pair(DTW_WINDOW_HAND, DTW_WINDOW_OBJ),
+        // The reference counts low phases since the last success on this task.
+        n_tol_mode: spp_benchmark::NTolMode::SinceSuccess,
     }
 }
 
@@ -99,5 +101,22 @@ pub fn spp_spec(obs_mode: ObsMode) -> TaskSpec {
             lite_eval_every: 12_500,
             eval_episode_len: 300,
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spp::layout::RANDOM_TARGET_BOX;
+
+    #[test]
+    fn the_entropy_grid_covers_the_random_goal_box() {
+        let m = spp_measures();
+        for key in &m.ent {
+            assert_eq!(key.low, RANDOM_TARGET_BOX.min.to_vec());
+            assert_eq!(key.high, RANDOM_TARGET_BOX.max.to_vec());
+        }
+        assert_eq!(RANDOM_TARGET_BOX.min, [-0.4, -0.56, 0.64 + 0.05]);
+        assert_eq!(RANDOM_TARGET_BOX.max, [0.4, -0.28, 0.64 + 0.35]);
     }
 }
