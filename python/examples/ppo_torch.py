@@ -32,9 +32,11 @@ GYM_IDS = {
 
 
 def flatten(obs: dict[str, np.ndarray]) -> torch.Tensor:
-    """proprio, goal and the one-hot goal kind side by side (state mode)."""
+    """proprio, goal, the state-mode object poses and the one-hot goal kind side by side (the
+    vector the Rust PPO reads in state mode)."""
     kind = np.eye(3, dtype=np.float32)[obs["goal_kind"]]
-    return torch.as_tensor(np.concatenate([obs["proprio"], obs["goal"], kind], axis=1))
+    parts = [obs["proprio"], obs["goal"], obs["privileged"], kind]
+    return torch.as_tensor(np.concatenate(parts, axis=1))
 
 
 class ActorCritic(nn.Module):
@@ -87,14 +89,16 @@ def main() -> None:
     p.add_argument("--episodes", type=int, default=None)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--num-envs", type=int, default=None)
-    p.add_argument("--rollout", type=int, default=128, help="steps per env per update")
+    # Defaults: the Rust PPO's SPP settings (baselines/src/agents/ppo/config.rs).
+    p.add_argument("--rollout", type=int, default=200, help="steps per env per update")
+    p.add_argument("--hidden", type=int, default=128)
     p.add_argument("--lr", type=float, default=3e-4)
     p.add_argument("--lr-final", type=float, default=2e-4)
     p.add_argument("--gamma", type=float, default=0.99)
     p.add_argument("--gae-lambda", type=float, default=0.95)
-    p.add_argument("--epochs", type=int, default=4)
+    p.add_argument("--epochs", type=int, default=10)
     p.add_argument("--minibatches", type=int, default=4)
-    p.add_argument("--clip", type=float, default=0.2)
+    p.add_argument("--clip", type=float, default=0.1)
     p.add_argument("--ent-coef", type=float, default=0.01)
     p.add_argument("--vf-coef", type=float, default=0.5)
     p.add_argument("--threads", type=int, default=1)
@@ -104,7 +108,8 @@ def main() -> None:
     torch.manual_seed(a.seed)
     torch.set_num_threads(1)
 
-    kwargs = dict(regime=a.regime, seed=a.seed, threads=a.threads, autoreset_mode="same-step")
+    kwargs = dict(regime=a.regime, seed=a.seed, threads=a.threads, autoreset_mode="same-step",
+                  privileged=True)
     if a.num_envs:
         envs = gym.make_vec(GYM_IDS[a.task], num_envs=a.num_envs, **kwargs)
     else:
@@ -131,7 +136,7 @@ def main() -> None:
     )
     obs, _ = run.reset(seed=a.seed)
     x = flatten(obs)
-    net = ActorCritic(x.shape[1], nvec)
+    net = ActorCritic(x.shape[1], nvec, a.hidden)
     opt = torch.optim.Adam(net.parameters(), lr=a.lr, eps=1e-5)
 
     @torch.no_grad()

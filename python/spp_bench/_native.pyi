@@ -44,6 +44,7 @@ class NativeVecEnv:
         eval_every: int,
         episodes: int | None,
         greedy: bool,
+        privileged_agent: bool,
         command_line: list[str],
     ) -> str: ...
     def run_after_step(self, policy: Callable[..., Any] | str) -> list[str]: ...

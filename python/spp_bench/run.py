@@ -61,6 +61,10 @@ class Run:
         episodes: episodes per split (default: each split's own number).
         greedy: recorded in the settings (a policy decides itself how it acts).
         agent_params: JSON-serialisable hyper-parameters, recorded in ``run.json``.
+        privileged_agent: say ``True`` when the agent reads the oracle channel
+            ``VectorEnv.privileged_states()``; results are then marked privileged. (The
+            state-mode ``obs["privileged"]`` object poses are part of the ``state`` track, as
+            for the Rust PPO, and need no mark.)
     """
 
     def __init__(
@@ -76,6 +80,7 @@ class Run:
         episodes: int | None = None,
         greedy: bool = False,
         agent_params: dict[str, Any] | None = None,
+        privileged_agent: bool = False,
     ) -> None:
         if isinstance(splits, str):
             splits = [splits]
@@ -92,6 +97,7 @@ class Run:
             eval_every=int(eval_every),
             episodes=None if episodes is None else int(episodes),
             greedy=bool(greedy),
+            privileged_agent=bool(privileged_agent),
         )
         self.train_steps = int(train_steps)
         self.path: Path | None = None

@@ -73,8 +73,8 @@ class VectorEnv(gym.vector.VectorEnv):
         options: task options (``{"budget": 2}``), as ``spp-bench run --option``.
         threads: worker threads for stepping and rendering (results never depend on it).
         autoreset_mode: ``NEXT_STEP`` (default; RLlib, CleanRL) or ``SAME_STEP`` (SB3).
-        privileged: add ``obs["privileged"]`` (object poses; state mode only). Results of
-            an agent that reads it are marked privileged.
+        privileged: add ``obs["privileged"]`` (object poses; state mode only), the vector the
+            Rust PPO reads in state mode (part of the ``state`` track, not an oracle channel).
 
     Observations (``obs``, a dict): one ``uint8 (num_envs, H, W, 3)`` array per camera (rgb
     mode), ``proprio`` and ``goal`` ``float32 (num_envs, D)``, ``goal_kind`` ``int64

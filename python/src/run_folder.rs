@@ -28,6 +28,7 @@ pub struct RunRequest {
     pub eval_every: u64,
     pub episodes: Option<u32>,
     pub greedy: bool,
+    pub privileged_agent: bool,
     pub command_line: Vec<String>,
 }
 
@@ -170,7 +171,7 @@ pub fn attach(state: &mut EnvState, req: RunRequest) -> PyResult<String> {
         status: RunStatus::Running,
         track: spp_runner::track(&settings, &state.spec),
         agent: ComponentRecord { name: req.agent_name, params },
-        privileged_agent: state.layout.has_privileged(),
+        privileged_agent: req.privileged_agent,
         regime: ComponentRecord { name: regime.name(), params: regime.params() },
         provenance: spp_runner::provenance(state.factory.id(), core.simulator_provenance()),
         threads: s.threads,

@@ -352,7 +352,7 @@ impl NativeVecEnv {
     }
 
     /// Attaches a run folder (see `spp_bench.Run`); returns its path.
-    #[pyo3(signature = (out, run_id, agent_name, agent_params_json, splits, train_steps, eval_every, episodes, greedy, command_line))]
+    #[pyo3(signature = (out, run_id, agent_name, agent_params_json, splits, train_steps, eval_every, episodes, greedy, privileged_agent, command_line))]
     #[allow(clippy::too_many_arguments)]
     fn attach_run(
         &self,
@@ -366,6 +366,7 @@ impl NativeVecEnv {
         eval_every: u64,
         episodes: Option<u32>,
         greedy: bool,
+        privileged_agent: bool,
         command_line: Vec<String>,
     ) -> PyResult<String> {
         let mut guard = self.lock()?;
@@ -380,6 +381,7 @@ impl NativeVecEnv {
             eval_every,
             episodes,
             greedy,
+            privileged_agent,
             command_line,
         };
         let state: &mut EnvState = &mut guard;

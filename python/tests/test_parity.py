@@ -93,3 +93,17 @@ def test_spp_bench_submit_and_report_accept_a_python_run(
     )
     assert report.returncode == 0, report.stderr
     assert any((tmp_path / "report").iterdir())
+
+
+def test_an_agent_reading_the_oracle_channel_is_marked_privileged(tmp_path: Path) -> None:
+    envs = spp_bench.VectorEnv("line", 2, autoreset_mode="same-step", privileged=True)
+    run = spp_bench.Run(tmp_path, envs, "peeker", ["far"], 100, 100, run_id="p",
+                        episodes=2, privileged_agent=True)
+    run.reset(seed=0)
+    while not run.done:
+        envs.privileged_states()
+        envs.step(envs.sample_agent_actions())
+        run.after_step("random")
+    run.close()
+    record = json.loads((tmp_path / "p" / "run.json").read_text())
+    assert record["privileged_agent"] is True and record["status"] == "complete"
