@@ -40,19 +40,19 @@ def flatten(obs: dict[str, np.ndarray]) -> torch.Tensor:
 
 
 class ActorCritic(nn.Module):
-    """Two tanh MLPs (64-64), one per head; a categorical head per action dimension."""
+    """Two tanh MLPs (hidden-hidden), one per head; a categorical head per action dimension."""
 
-    def __init__(self, obs_dim: int, nvec: list[int]) -> None:
+    def __init__(self, obs_dim: int, nvec: list[int], hidden: int) -> None:
         super().__init__()
         self.nvec = nvec
 
         def mlp(out: int, std: float) -> nn.Sequential:
             layers = [
-                nn.Linear(obs_dim, 64),
+                nn.Linear(obs_dim, hidden),
                 nn.Tanh(),
-                nn.Linear(64, 64),
+                nn.Linear(hidden, hidden),
                 nn.Tanh(),
-                nn.Linear(64, out),
+                nn.Linear(hidden, out),
             ]
             for layer in layers:
                 if isinstance(layer, nn.Linear):
@@ -108,8 +108,9 @@ def main() -> None:
     torch.manual_seed(a.seed)
     torch.set_num_threads(1)
 
-    kwargs = dict(regime=a.regime, seed=a.seed, threads=a.threads, autoreset_mode="same-step",
-                  privileged=True)
+    kwargs = dict(
+        regime=a.regime, seed=a.seed, threads=a.threads, autoreset_mode="same-step", privileged=True
+    )
     if a.num_envs:
         envs = gym.make_vec(GYM_IDS[a.task], num_envs=a.num_envs, **kwargs)
     else:
@@ -169,7 +170,7 @@ def main() -> None:
                 idx = np.flatnonzero(trunc & info["_final_obs"])
                 finals = {
                     key: np.stack([info["final_obs"][i][key] for i in idx])
-                    for key in ("proprio", "goal", "goal_kind")
+                    for key in info["final_obs"][idx[0]]
                 }
                 with torch.no_grad():
                     r[idx] += a.gamma * net.value(flatten(finals))
