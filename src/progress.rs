@@ -1,29 +1,22 @@
 //! Progress bars (indicatif) on training and evaluation, hidden when stdout is not a terminal.
 
 use std::io::IsTerminal;
-use std::path::Path;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use spp_benchmark::harness::{Counters, HarnessEvents};
 use spp_benchmark::results::EvalRecord;
 
-/// Draws progress bars and keeps `run.json`'s counters current at each checkpoint.
-pub struct ProgressEvents<'a> {
+/// Draws progress bars.
+pub struct ProgressEvents {
     visible: bool,
     train: Option<ProgressBar>,
     eval: Option<ProgressBar>,
-    on_checkpoint: Box<dyn FnMut(&Counters) + 'a>,
 }
 
-impl<'a> ProgressEvents<'a> {
-    /// Bars unless `quiet` or stdout is not a terminal; `on_checkpoint` runs at each checkpoint.
-    pub fn new(quiet: bool, on_checkpoint: Box<dyn FnMut(&Counters) + 'a>) -> Self {
-        Self {
-            visible: !quiet && std::io::stdout().is_terminal(),
-            train: None,
-            eval: None,
-            on_checkpoint,
-        }
+impl ProgressEvents {
+    /// Bars unless `quiet` or stdout is not a terminal.
+    pub fn new(quiet: bool) -> Self {
+        Self { visible: !quiet && std::io::stdout().is_terminal(), train: None, eval: None }
     }
 
     fn bar(&self, len: u64, template: &str) -> ProgressBar {
@@ -38,7 +31,7 @@ impl<'a> ProgressEvents<'a> {
     }
 }
 
-impl HarnessEvents for ProgressEvents<'_> {
+impl HarnessEvents for ProgressEvents {
     fn train_started(&mut self, total: u64, done: u64) {
         let bar = self.bar(
             total,
@@ -73,10 +66,6 @@ impl HarnessEvents for ProgressEvents<'_> {
         if let Some(b) = self.eval.take() {
             b.finish_and_clear();
         }
-    }
-
-    fn checkpoint_saved(&mut self, _path: &Path, totals: &Counters) {
-        (self.on_checkpoint)(totals);
     }
 
     fn train_finished(&mut self) {

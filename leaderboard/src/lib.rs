@@ -7,6 +7,7 @@
 pub mod entry;
 pub mod plots;
 pub mod report;
+pub mod report_files;
 pub mod stats;
 
 use std::collections::BTreeMap;

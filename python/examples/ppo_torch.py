@@ -8,20 +8,24 @@ losses, normalised advantages, a linearly decaying learning rate. Envs run in ``
 mode so a truncated phase bootstraps from its final observation (``info["final_obs"]``).
 The run folder is the CLI's format: ``spp-bench report runs/<id>`` and ``spp-bench submit``
 read it.
+
+``train(trial)`` is also a sweep trainer: ``agent = "python:python/examples/ppo_torch.py:train"``
+in a grid (``examples/sweeps/spp_torch.toml``); hyper-parameters are ``agent_options``.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 import torch
 from torch import nn
 from torch.distributions import Categorical
 
 import spp_bench
+from spp_bench.sweep import Point, Trial
 
 GYM_IDS = {
     "spp": "spp_bench/SPP-v1",
@@ -79,66 +83,47 @@ class ActorCritic(nn.Module):
         return action, logp, entropy, self.value(x)
 
 
-def main() -> None:
-    p = argparse.ArgumentParser(description="PPO (PyTorch) on an spp_bench task")
-    p.add_argument("--task", default="spp", choices=sorted(GYM_IDS))
-    p.add_argument("--regime", default="ours-std")
-    p.add_argument("--splits", default=None, help="comma-separated eval splits")
-    p.add_argument("--train-steps", type=int, default=500_000)
-    p.add_argument("--eval-every", type=int, default=50_000)
-    p.add_argument("--episodes", type=int, default=None)
-    p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--num-envs", type=int, default=None)
-    # Defaults: the Rust PPO's SPP settings (baselines/src/agents/ppo/config.rs).
-    p.add_argument("--rollout", type=int, default=200, help="steps per env per update")
-    p.add_argument("--hidden", type=int, default=128)
-    p.add_argument("--lr", type=float, default=3e-4)
-    p.add_argument("--lr-final", type=float, default=2e-4)
-    p.add_argument("--gamma", type=float, default=0.99)
-    p.add_argument("--gae-lambda", type=float, default=0.95)
-    p.add_argument("--epochs", type=int, default=10)
-    p.add_argument("--minibatches", type=int, default=4)
-    p.add_argument("--clip", type=float, default=0.1)
-    p.add_argument("--ent-coef", type=float, default=0.01)
-    p.add_argument("--vf-coef", type=float, default=0.5)
-    p.add_argument("--threads", type=int, default=1)
-    p.add_argument("--out", default="runs")
-    p.add_argument("--run-id", default=None)
-    a = p.parse_args()
-    torch.manual_seed(a.seed)
-    torch.set_num_threads(1)
+# The Rust PPO's SPP settings (baselines/src/agents/ppo/config.rs).
+DEFAULTS: dict[str, float | int] = {
+    "rollout": 200,  # steps per env per update
+    "hidden": 128,
+    "lr": 3e-4,
+    "lr_final": 2e-4,
+    "gamma": 0.99,
+    "gae_lambda": 0.95,
+    "epochs": 10,
+    "minibatches": 4,
+    "clip": 0.1,
+    "ent_coef": 0.01,
+    "vf_coef": 0.5,
+}
 
-    kwargs = dict(
-        regime=a.regime, seed=a.seed, threads=a.threads, autoreset_mode="same-step", privileged=True
+
+def hyper_parameters(options: dict[str, str]) -> argparse.Namespace:
+    """``DEFAULTS`` with ``options`` (strings, as a grid's ``agent_options``) over them."""
+    unknown = sorted(set(options) - set(DEFAULTS))
+    if unknown:
+        raise ValueError(f"unknown PPO options {unknown}; accepted: {', '.join(DEFAULTS)}")
+    return argparse.Namespace(
+        **{k: type(v)(options[k]) if k in options else v for k, v in DEFAULTS.items()}
     )
-    if a.num_envs:
-        envs = gym.make_vec(GYM_IDS[a.task], num_envs=a.num_envs, **kwargs)
-    else:
-        envs = spp_bench.VectorEnv(a.task, **kwargs)
+
+
+def train(trial: Trial) -> None:
+    """Trains PPO on ``trial``'s grid point until its run is done (the sweep-trainer protocol
+    of ``spp_bench.sweep.Trial``)."""
+    hp = hyper_parameters(trial.agent_options)
+    torch.manual_seed(trial.seed)
+    torch.set_num_threads(1)
+    envs = trial.make_envs(autoreset_mode="same-step", privileged=True)
     k = envs.num_envs
     space = envs.single_action_space
     nvec = [int(space.n)] if hasattr(space, "n") else [int(n) for n in space.nvec]
-    if a.splits:
-        splits = a.splits.split(",")
-    else:  # the training split and the first evaluation split
-        task = next(t for t in spp_bench.tasks() if t["name"] == a.task)
-        splits = [s["name"] for s in task["splits"]][:2]
-    params = {k2: v for k2, v in vars(a).items() if k2 not in ("out", "run_id", "threads")}
-    run = spp_bench.Run(
-        a.out,
-        envs,
-        "ppo-torch",
-        splits,
-        a.eval_every,
-        a.train_steps,
-        run_id=a.run_id,
-        episodes=a.episodes,
-        agent_params=params,
-    )
-    obs, _ = run.reset(seed=a.seed)
+    run = trial.make_run(envs, "ppo-torch", agent_params=vars(hp))
+    obs, _ = run.reset(seed=trial.seed)
     x = flatten(obs)
-    net = ActorCritic(x.shape[1], nvec, a.hidden)
-    opt = torch.optim.Adam(net.parameters(), lr=a.lr, eps=1e-5)
+    net = ActorCritic(x.shape[1], nvec, hp.hidden)
+    opt = torch.optim.Adam(net.parameters(), lr=hp.lr, eps=1e-5)
 
     @torch.no_grad()
     def policy(o: dict[str, np.ndarray], seeds: np.ndarray, first: np.ndarray) -> np.ndarray:
@@ -150,15 +135,14 @@ def main() -> None:
         arr = np.asarray(out, dtype=np.int64)
         return arr[:, 0] if len(nvec) == 1 else arr
 
-    T = a.rollout
+    T = hp.rollout
     buf_x = torch.zeros((T, k, x.shape[1]))
     buf_a = torch.zeros((T, k, len(nvec)), dtype=torch.long)
     buf_logp, buf_r, buf_done, buf_v = (torch.zeros((T, k)) for _ in range(4))
-    start = time.time()
     while not run.done:
-        frac = min(run.total_steps / a.train_steps, 1.0)
+        frac = min(run.total_steps / run.train_steps, 1.0)
         for group in opt.param_groups:
-            group["lr"] = a.lr + frac * (a.lr_final - a.lr)
+            group["lr"] = hp.lr + frac * (hp.lr_final - hp.lr)
         for t in range(T):
             with torch.no_grad():
                 action, logp, _, value = net.act(x)
@@ -173,15 +157,11 @@ def main() -> None:
                     for key in info["final_obs"][idx[0]]
                 }
                 with torch.no_grad():
-                    r[idx] += a.gamma * net.value(flatten(finals))
+                    r[idx] += hp.gamma * net.value(flatten(finals))
             buf_x[t], buf_a[t], buf_logp[t], buf_v[t], buf_r[t] = x, action, logp, value, r
             buf_done[t] = torch.as_tensor(term | trunc, dtype=torch.float32)
             x = flatten(obs)
-            for rec in run.after_step(policy):
-                print(
-                    f"[{run.total_steps:>9,}] {rec['split']}: success {rec['success_rate']:.3f}"
-                    f" ({rec['successes']}/{rec['episodes']}), resets {rec['total_resets']}"
-                )
+            run.after_step(policy)  # evaluates at checkpoints (reported to trial.report)
             if run.done:
                 break
         with torch.no_grad():
@@ -191,31 +171,78 @@ def main() -> None:
             for t in reversed(range(T)):
                 nv = next_v if t == T - 1 else buf_v[t + 1]
                 nonterminal = 1.0 - buf_done[t]
-                delta = buf_r[t] + a.gamma * nv * nonterminal - buf_v[t]
-                last = delta + a.gamma * a.gae_lambda * nonterminal * last
+                delta = buf_r[t] + hp.gamma * nv * nonterminal - buf_v[t]
+                last = delta + hp.gamma * hp.gae_lambda * nonterminal * last
                 adv[t] = last
             ret = adv + buf_v
         bx, ba, blogp = buf_x.reshape(T * k, -1), buf_a.reshape(T * k, -1), buf_logp.reshape(-1)
         badv, bret, bv = adv.reshape(-1), ret.reshape(-1), buf_v.reshape(-1)
         n = T * k
-        mb = n // a.minibatches
-        for _ in range(a.epochs):
+        mb = n // hp.minibatches
+        for _ in range(hp.epochs):
             perm = torch.randperm(n)
             for i in range(0, n, mb):
                 j = perm[i : i + mb]
                 _, logp, ent, v = net.act(bx[j], ba[j])
                 ratio = (logp - blogp[j]).exp()
                 ad = (badv[j] - badv[j].mean()) / (badv[j].std() + 1e-8)
-                pg = torch.max(-ad * ratio, -ad * ratio.clamp(1 - a.clip, 1 + a.clip)).mean()
-                v_clip = bv[j] + (v - bv[j]).clamp(-a.clip, a.clip)
+                pg = torch.max(-ad * ratio, -ad * ratio.clamp(1 - hp.clip, 1 + hp.clip)).mean()
+                v_clip = bv[j] + (v - bv[j]).clamp(-hp.clip, hp.clip)
                 vl = 0.5 * torch.max((v - bret[j]) ** 2, (v_clip - bret[j]) ** 2).mean()
-                loss = pg + a.vf_coef * vl - a.ent_coef * ent.mean()
+                loss = pg + hp.vf_coef * vl - hp.ent_coef * ent.mean()
                 opt.zero_grad()
                 loss.backward()
                 nn.utils.clip_grad_norm_(net.parameters(), 0.5)
                 opt.step()
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description="PPO (PyTorch) on an spp_bench task")
+    p.add_argument("--task", default="spp", choices=sorted(GYM_IDS))
+    p.add_argument("--regime", default="ours-std")
+    p.add_argument("--splits", default=None, help="comma-separated eval splits")
+    p.add_argument("--train-steps", type=int, default=500_000)
+    p.add_argument("--eval-every", type=int, default=50_000)
+    p.add_argument("--episodes", type=int, default=None)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--num-envs", type=int, default=None)
+    for name, value in DEFAULTS.items():
+        p.add_argument(f"--{name.replace('_', '-')}", type=type(value), default=value)
+    p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--out", default="runs")
+    p.add_argument("--run-id", default=None)
+    a = p.parse_args()
+    if a.splits:
+        splits = a.splits.split(",")
+    else:  # the training split and the first evaluation split
+        task = next(t for t in spp_bench.tasks() if t["name"] == a.task)
+        splits = [s["name"] for s in task["splits"]][:2]
+    point = Point(
+        task=a.task,
+        splits=tuple(splits),
+        agent="python:ppo_torch.py:train",
+        regime=a.regime,
+        seed=a.seed,
+        train_steps=a.train_steps,
+        eval_every=a.eval_every,
+        episodes=a.episodes,
+        envs=a.num_envs,
+        threads=a.threads,
+        agent_options=tuple((k, str(getattr(a, k))) for k in DEFAULTS),
+        run_id=a.run_id or f"{a.task}-ppo-torch-{a.regime}-s{a.seed}-{int(time.time())}",
+    )
+
+    def show(m: dict) -> None:
+        success = "  ".join(f"{k[8:]} {v:.3f}" for k, v in m.items() if k.startswith("success/"))
+        print(f"[{m['env_steps']:>9,}] success {success}, resets {m['resets']}")
+
+    trial = Trial(point=point, out=Path(a.out), report=show)
+    start = time.time()
+    train(trial)
+    run = trial.run
+    assert run is not None
     complete = run.close()
-    c = envs.counters
+    c = run.env.counters
     print(
         f"done in {time.time() - start:.0f} s: {run.total_steps:,} steps, {c['resets']} resets "
         f"({c['resets_by_cause']}), run folder {run.path} ({'complete' if complete else 'partial'})"

@@ -34,9 +34,21 @@ pub fn results(e: ResultsError) -> PyErr {
     }
 }
 
-/// A name-resolution error (unknown task, split, agent, regime; bad settings).
+pyo3::create_exception!(
+    _native,
+    RunInterrupted,
+    PyRuntimeError,
+    "A run stopped at its test hook `interrupt_at_step`; args: (message, env steps, run folder)."
+);
+
+/// A runner error: unknown names and bad settings are `ValueError`; training and result-file
+/// errors as [`harness`] and [`results`] map them.
 pub fn runner(e: RunnerError) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    match e {
+        RunnerError::Harness(h) => harness(h),
+        RunnerError::Results(r) => results(r),
+        other => PyValueError::new_err(other.to_string()),
+    }
 }
 
 /// A task that could not be built.

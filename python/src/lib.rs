@@ -12,7 +12,9 @@ mod evaluate;
 mod obs;
 mod policy;
 mod registry;
+mod report;
 mod run_folder;
+mod train;
 mod vec_env;
 
 use pyo3::prelude::*;
@@ -59,5 +61,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tasks_json, m)?)?;
     m.add_function(wrap_pyfunction!(rust_agents, m)?)?;
     m.add_function(wrap_pyfunction!(build_info, m)?)?;
+    m.add_function(wrap_pyfunction!(train::train_run, m)?)?;
+    m.add_function(wrap_pyfunction!(train::check_run, m)?)?;
+    m.add_function(wrap_pyfunction!(report::write_report, m)?)?;
+    m.add("RunInterrupted", m.py().get_type::<errors::RunInterrupted>())?;
     Ok(())
 }

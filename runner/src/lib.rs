@@ -5,12 +5,18 @@
 //! run. The `spp-bench` CLI and the Python package both call it, so there is one registry.
 
 pub mod agent_config;
+pub mod execute;
 pub mod registry;
 pub mod run_settings;
 
+use std::path::PathBuf;
+
+use spp_benchmark::harness::HarnessError;
+use spp_benchmark::results::ResultsError;
 use spp_benchmark::{AgentError, RegimeError, UnknownName};
 use thiserror::Error;
 
+pub use execute::{execute, Finished, Invocation, NewRun, Recording, RunPlan};
 pub use registry::{AgentInfo, Registry, AGENTS};
 pub use run_settings::{provenance, track, train_config, EVAL_BATCH};
 
@@ -35,4 +41,18 @@ pub enum RunnerError {
     /// Any other invalid request, with what is wrong.
     #[error("{0}")]
     Invalid(String),
+    /// Training or evaluation failed.
+    #[error(transparent)]
+    Harness(#[from] HarnessError),
+    /// A result file could not be read or written.
+    #[error(transparent)]
+    Results(#[from] ResultsError),
+    /// The run stopped at the test hook `interrupt_at_step`; its folder can be resumed.
+    #[error("run interrupted at {at_step} env steps; continue it with --resume {}", root.display())]
+    Interrupted {
+        /// Env steps done.
+        at_step: u64,
+        /// The run folder.
+        root: PathBuf,
+    },
 }

@@ -1,0 +1,193 @@
+//! A report folder from run folders (`spp-bench report`, and a sweep's end): `index.md`,
+//! success-versus-resets and -steps plots per (task, split), the table at reset budgets
+//! (Markdown and CSV), detector diagnostics and measure traces.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use spp_benchmark::results::{names, read_jsonl, write_atomic, PhaseRecord, ResultsError};
+use thiserror::Error;
+
+use crate::plots::{series, trace_of, write_plot, write_trace, Axis};
+use crate::report::{budgets, markdown, rows, Row};
+use crate::{group_evals, load_run, LoadedRun};
+
+/// Why a report could not be written.
+#[derive(Debug, Error)]
+pub enum ReportError {
+    /// A path is neither a run folder nor a folder of run folders.
+    #[error("{path}: {why}")]
+    NotRuns {
+        /// The path given.
+        path: PathBuf,
+        /// What it is instead.
+        why: String,
+    },
+    /// A run folder could not be read, or a report file written.
+    #[error("{0}")]
+    Results(#[from] ResultsError),
+    /// The runs hold no evaluation records yet.
+    #[error("the runs hold no evaluation records yet")]
+    Empty,
+    /// A plot could not be drawn.
+    #[error("plot {path}: {message}")]
+    Plot {
+        /// The plot's file stem.
+        path: PathBuf,
+        /// The plotting library's message.
+        message: String,
+    },
+}
+
+/// What [`write_report`] wrote.
+pub struct WrittenReport {
+    /// The run folders reported, in order.
+    pub runs: Vec<PathBuf>,
+    /// The reset budgets of the table's columns.
+    pub budgets: Vec<u64>,
+    /// One row per (task, split, regime, agent) group.
+    pub rows: Vec<Row>,
+    /// `index.md`.
+    pub index: PathBuf,
+}
+
+/// The run folders among `paths`: each is a run folder (has `run.json`) or a folder of run
+/// folders (sorted by name).
+pub fn collect_runs(paths: &[PathBuf]) -> Result<Vec<PathBuf>, ReportError> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.join(names::RUN).exists() {
+            out.push(p.clone());
+        } else if p.is_dir() {
+            let entries = std::fs::read_dir(p)
+                .map_err(|source| ResultsError::Io { path: p.clone(), source })?;
+            let mut inner: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|q| q.join(names::RUN).exists())
+                .collect();
+            if inner.is_empty() {
+                return Err(ReportError::NotRuns {
+                    path: p.clone(),
+                    why: "neither a run folder (no run.json) nor a folder of run folders".into(),
+                });
+            }
+            inner.sort();
+            out.extend(inner);
+        } else {
+            return Err(ReportError::NotRuns { path: p.clone(), why: "no such run folder".into() });
+        }
+    }
+    Ok(out)
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
+    write_atomic(path, bytes)
+        .map_err(|source| ResultsError::Io { path: path.to_path_buf(), source }.into())
+}
+
+fn diagnostics(runs: &[LoadedRun]) -> String {
+    let pct = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{:.1} %", 100.0 * x));
+    let mut s = String::from("| run | regime | agent | resets | precision | recall | mean steps stuck before a reset |\n|---|---|---|---|---|---|---|\n");
+    for r in runs {
+        let d = &r.run.counters.detector;
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} |\n",
+            r.run.run_id,
+            r.run.regime.name,
+            r.run.agent.name,
+            r.run.counters.resets,
+            pct(d.precision()),
+            pct(d.recall()),
+            d.mean_steps_before_reset().map_or("-".into(), |x| format!("{x:.1}"))
+        ));
+    }
+    s
+}
+
+/// Writes the report of the run folders in `paths` into `out` (created if missing); every
+/// file is written atomically. `crate_version` is the reader's version (run folders of
+/// another format are refused).
+pub fn write_report(
+    paths: &[PathBuf],
+    out: &Path,
+    crate_version: &str,
+) -> Result<WrittenReport, ReportError> {
+    let dirs = collect_runs(paths)?;
+    let runs: Vec<LoadedRun> =
+        dirs.iter().map(|d| load_run(d, crate_version)).collect::<Result<_, _>>()?;
+    let groups = group_evals(&runs);
+    if groups.is_empty() {
+        return Err(ReportError::Empty);
+    }
+    let k = runs.iter().map(|r| r.run.settings.num_envs as u64).min().unwrap_or(1);
+    let max_resets =
+        runs.iter().flat_map(|r| r.evals.iter().map(|e| e.total_resets)).max().unwrap_or(k);
+    let budgets = budgets(k, max_resets);
+    let rows = rows(&groups, &budgets);
+    std::fs::create_dir_all(out)
+        .map_err(|source| ResultsError::Io { path: out.to_path_buf(), source })?;
+    let file = |name: &str| out.join(name);
+    write(&file("table.md"), markdown(&rows, &budgets).as_bytes())?;
+    write(&file("table.csv"), crate::report::csv(&rows, &budgets).as_bytes())?;
+    // One pair of plots per (task, split): lines are (regime, agent) groups.
+    let mut panels: BTreeMap<(String, String), BTreeMap<_, _>> = BTreeMap::new();
+    for (key, g) in &groups {
+        panels
+            .entry((key.task.clone(), key.split.clone()))
+            .or_default()
+            .insert(key.clone(), g.clone());
+    }
+    let plot_err = |path: PathBuf| move |message: String| ReportError::Plot { path, message };
+    let mut figures = String::new();
+    for ((task, split), panel) in &panels {
+        let stem = |what: &str| format!("{what}_{task}_{split}");
+        for (what, title, axis) in [
+            ("success_vs_resets", "success versus resets", Axis::Resets),
+            ("success_vs_steps", "success versus env steps", Axis::Steps),
+        ] {
+            let title = format!("{task} {split}: {title}");
+            let path = file(&stem(what));
+            write_plot(&path, &title, &series(panel, axis), axis)
+                .map_err(plot_err(path.clone()))?;
+        }
+        figures.push_str(&format!(
+            "### {task} {split}\n\n![success versus resets]({r}.png) ![success versus steps]({s}.png)\n\nSVG: [resets]({r}.svg), [steps]({s}.svg)\n\n",
+            r = stem("success_vs_resets"),
+            s = stem("success_vs_steps"),
+        ));
+    }
+    let mut traces = String::new();
+    for (dir, run) in dirs.iter().zip(&runs) {
+        let phases: Vec<PhaseRecord> = read_jsonl(&dir.join(names::TRAIN))?;
+        let trace = trace_of(&phases);
+        if trace.measures.is_empty() {
+            continue;
+        }
+        let stem = format!("trace_{}", run.run.run_id);
+        let title = format!("{} · {} (env 0)", run.run.regime.name, run.run.agent.name);
+        let path = file(&stem);
+        write_trace(&path, &title, &trace).map_err(plot_err(path.clone()))?;
+        traces.push_str(&format!("### {}\n\n![measure trace]({stem}.png)\n\n", run.run.run_id));
+    }
+    if traces.is_empty() {
+        traces = "No run logged measure values (only ours-* and probe-N regimes do).\n".into();
+    }
+    let index = format!(
+        "# spp-bench report\n\n{} runs in {} groups (task, split, regime, agent); spp-bench {crate_version}.\n\n\
+         ## Curves\n\nMean over seeds with a min/max band (from 5 seeds: IQM with a 95 % bootstrap band).\n\n{}\
+         ## Success at reset budgets\n\n{}\n[CSV](table.csv)\n\n\
+         ## Detector diagnostics\n\nPrecision: share of the regime's resets made in a ground-truth irreversible state. \
+         Recall: share of ground-truth irreversible phase ends followed by a reset.\n\n{}\n\
+         ## Measure traces\n\nEach measure at env 0's failed phase ends; red lines are its resets.\n\n{}\n## Runs\n\n{}\n",
+        runs.len(),
+        groups.len(),
+        figures,
+        markdown(&rows, &budgets),
+        diagnostics(&runs),
+        traces,
+        dirs.iter().map(|d| format!("- {}\n", d.display())).collect::<String>()
+    );
+    let index_path = file("index.md");
+    write(&index_path, index.as_bytes())?;
+    Ok(WrittenReport { runs: dirs, budgets, rows, index: index_path })
+}

@@ -1,0 +1,339 @@
+//! One training run from start to finish, as `spp-bench run` does it: settings with the task's
+//! protocol defaults, the run folder, the trainer, checkpoints, resuming and the final
+//! `run.json`. The CLI and the Python package (sweep trials) both call [`execute`], so a run
+//! folder is the same whichever started it.
+
+use std::path::{Path, PathBuf};
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use spp_benchmark::harness::checkpoint::latest_checkpoint;
+use spp_benchmark::harness::{Counters, HarnessError, HarnessEvents, RunSummary, Trainer};
+use spp_benchmark::record::Recorder;
+use spp_benchmark::results::{
+    names, read_run, write_json_atomic, ComponentRecord, EvalRecord, RunDir, RunRecord,
+    RunSettings, RunStatus, RESULTS_SCHEMA_VERSION, SEMANTICS_VERSION,
+};
+use spp_benchmark::{ObsMode, TaskFactory, TaskMode, TaskOptions, TaskRequest, TaskSpec};
+
+use crate::{agent_config, provenance, track, train_config, Registry, RunnerError, CRATE_VERSION};
+
+type Result<T, E = RunnerError> = std::result::Result<T, E>;
+
+/// The settings of a new run as a user gives them; `None` takes the task's protocol value.
+#[derive(Debug, Clone, Default)]
+pub struct NewRun {
+    /// Task name (needed when a split name is shared by several tasks).
+    pub task: Option<String>,
+    /// Splits to evaluate.
+    pub splits: Vec<String>,
+    /// Agent name or checkpoint path (default: the task's oracle, else `random`).
+    pub agent: Option<String>,
+    /// Agent settings file (TOML).
+    pub agent_config: Option<PathBuf>,
+    /// Agent settings `name=value`, over the file.
+    pub agent_options: Vec<(String, String)>,
+    /// Reset regime.
+    pub regime: String,
+    /// Training env steps (default: 0 for agents that do not learn, else the lite protocol).
+    pub train_steps: Option<u64>,
+    /// Checkpoint interval (default: the lite protocol's).
+    pub eval_every: Option<u64>,
+    /// Evaluation episodes per split (default: the split's).
+    pub episodes: Option<u32>,
+    /// Training envs K (default: the task's).
+    pub envs: Option<usize>,
+    /// Run seed.
+    pub seed: u64,
+    /// Observation mode.
+    pub obs_mode: ObsMode,
+    /// Task options `name=value`.
+    pub options: Vec<(String, String)>,
+    /// Greedy evaluation.
+    pub greedy: bool,
+    /// Folder the run folder is created in.
+    pub out: PathBuf,
+    /// Run folder name (default: task, split, agent, regime, seed and time).
+    pub run_id: Option<String>,
+}
+
+/// Start a new run, or continue a stopped one from its last checkpoint.
+#[derive(Debug, Clone)]
+pub enum RunPlan {
+    /// A new run folder.
+    New(Box<NewRun>),
+    /// The run folder to continue.
+    Resume(PathBuf),
+}
+
+/// What is true of this invocation only (recorded, never part of the results).
+#[derive(Debug, Clone)]
+pub struct Invocation {
+    /// Worker threads (results are bit-identical for any number).
+    pub threads: usize,
+    /// The command line, recorded in `run.json`.
+    pub command_line: Vec<String>,
+    /// The test hook that stops the run abruptly at this many env steps.
+    pub interrupt_at_step: Option<u64>,
+}
+
+/// Evaluation episodes to record (task indices of every split) and the recorder they go to.
+pub type Recording = (Vec<u32>, Box<dyn Recorder>);
+
+/// A finished run.
+pub struct Finished {
+    /// Its folder.
+    pub root: PathBuf,
+    /// The evaluations of this invocation and the final counters.
+    pub summary: RunSummary,
+}
+
+/// Runs `plan` to its end: trains and evaluates at checkpoints (or evaluates only), keeps
+/// `run.json`'s counters current at each checkpoint and marks it complete at the end.
+/// `recording` records the final evaluation's chosen episodes; `events` sees progress.
+pub fn execute(
+    registry: &Registry,
+    plan: RunPlan,
+    invocation: Invocation,
+    recording: Option<Recording>,
+    events: &mut dyn HarnessEvents,
+) -> Result<Finished> {
+    let (factory, mut settings, resume_from) = match &plan {
+        RunPlan::Resume(dir) => {
+            let (factory, record) = resumable(registry, dir)?;
+            (factory, record.settings.clone(), Some((dir.clone(), record)))
+        }
+        RunPlan::New(new) => {
+            let factory = registry.resolve(new.task.as_deref(), &new.splits)?;
+            let spec = spec_of(factory, new.obs_mode, &options_of(new))?;
+            (factory, new_settings(new, factory, &spec, false)?, None)
+        }
+    };
+    let spec = spec_of(factory, settings.obs_mode, &settings.options)?;
+    let steps_hint = match (&plan, &resume_from) {
+        (RunPlan::New(new), None) => new.train_steps.unwrap_or(spec.defaults.lite_train_steps),
+        _ => settings.train_steps,
+    };
+    let agent_settings = settings.agent_config.clone();
+    let mut agent = registry.agent(
+        &settings.agent,
+        factory,
+        &spec,
+        agent_settings.as_deref(),
+        steps_hint,
+        &settings.regime,
+    )?;
+    if let RunPlan::New(new) = &plan {
+        settings = new_settings(new, factory, &spec, agent.learns())?;
+    }
+    let regime_probe = registry.regime(&settings.regime, &spec)?;
+    let mut trainer = Trainer::new(
+        factory,
+        train_config(&settings, invocation.interrupt_at_step),
+        invocation.threads,
+        &|spec| registry.regime(&settings.regime, spec),
+    )?;
+    if let Some((episodes, recorder)) = recording {
+        trainer.record(episodes, recorder);
+    }
+    let (mut run_dir, mut record) = match (resume_from, &plan) {
+        (Some((dir, mut record)), _) => {
+            let (train_bytes, eval_bytes) = match latest_checkpoint(&dir)? {
+                Some((_, ckpt)) => trainer.restore(&ckpt, agent.as_mut())?,
+                None => (0, 0),
+            };
+            let run_dir = RunDir::resume(&dir, train_bytes, eval_bytes)?;
+            record.command_lines.push(invocation.command_line);
+            record.threads = invocation.threads;
+            (run_dir, record)
+        }
+        (None, RunPlan::New(new)) => {
+            let run_id = new.run_id.clone().unwrap_or_else(|| default_run_id(&settings));
+            let run_dir = RunDir::create(&new.out.join(&run_id))?;
+            let record = RunRecord {
+                schema_version: RESULTS_SCHEMA_VERSION,
+                run_id,
+                status: RunStatus::Running,
+                track: track(&settings, &spec),
+                agent: ComponentRecord { name: agent.name(), params: agent.params() },
+                privileged_agent: agent.uses_privileged_state(),
+                regime: ComponentRecord {
+                    name: regime_probe.name(),
+                    params: regime_probe.params(),
+                },
+                provenance: provenance(factory.id(), trainer.simulator_provenance()),
+                threads: invocation.threads,
+                command_lines: vec![invocation.command_line],
+                counters: trainer.totals(),
+                started_at: now(),
+                finished_at: None,
+                semantics_version: SEMANTICS_VERSION,
+                driver: None,
+                settings,
+            };
+            (run_dir, record)
+        }
+        (None, RunPlan::Resume(_)) => unreachable!("a resume plan always has its record"),
+    };
+    run_dir.write_run(&record)?;
+    let root = run_dir.root().to_path_buf();
+    let mut keeper = RunJsonKeeper { root: &root, record: record.clone(), inner: events };
+    let summary = match trainer.run(agent.as_mut(), &mut run_dir, &mut keeper) {
+        Ok(s) => s,
+        Err(HarnessError::Interrupted { at_step }) => {
+            return Err(RunnerError::Interrupted { at_step, root })
+        }
+        Err(e) => return Err(e.into()),
+    };
+    record.counters = summary.totals.clone();
+    record.status = RunStatus::Complete;
+    record.finished_at = Some(now());
+    run_dir.write_run(&record)?;
+    Ok(Finished { root, summary })
+}
+
+/// The factory and record of a run folder that can be continued.
+fn resumable<'r>(registry: &'r Registry, dir: &Path) -> Result<(&'r dyn TaskFactory, RunRecord)> {
+    let record = read_run(dir, CRATE_VERSION)?;
+    let refuse =
+        |why: String| RunnerError::Invalid(format!("cannot resume {}: {why}", dir.display()));
+    if record.semantics_version != SEMANTICS_VERSION {
+        return Err(refuse(format!(
+            "it was run under semantics version {}; this spp-bench has {} and cannot continue \
+             it with the same meaning: start a new run",
+            record.semantics_version, SEMANTICS_VERSION
+        )));
+    }
+    if record.status == RunStatus::Complete {
+        return Err(refuse("it is a complete run; nothing to resume".into()));
+    }
+    let factory = registry.task(&record.settings.task.name)?;
+    if factory.id() != record.settings.task {
+        return Err(refuse(format!(
+            "it was run on {}, this spp-bench has {}",
+            record.settings.task,
+            factory.id()
+        )));
+    }
+    Ok((factory, record))
+}
+
+/// Forwards the harness events and rewrites `run.json`'s counters at each checkpoint.
+struct RunJsonKeeper<'a> {
+    root: &'a Path,
+    record: RunRecord,
+    inner: &'a mut dyn HarnessEvents,
+}
+
+impl HarnessEvents for RunJsonKeeper<'_> {
+    fn train_started(&mut self, total: u64, done: u64) {
+        self.inner.train_started(total, done);
+    }
+    fn train_progress(&mut self, totals: &Counters) {
+        self.inner.train_progress(totals);
+    }
+    fn train_finished(&mut self) {
+        self.inner.train_finished();
+    }
+    fn eval_started(&mut self, split: &str, episodes: u32) {
+        self.inner.eval_started(split, episodes);
+    }
+    fn eval_progress(&mut self, done: u32) {
+        self.inner.eval_progress(done);
+    }
+    fn eval_finished(&mut self, record: &EvalRecord) {
+        self.inner.eval_finished(record);
+    }
+    fn checkpoint_saved(&mut self, path: &Path, totals: &Counters) {
+        self.record.counters = totals.clone();
+        if let Err(e) = write_json_atomic(&self.root.join(names::RUN), &self.record) {
+            eprintln!("warning: could not update run.json: {e}");
+        }
+        self.inner.checkpoint_saved(path, totals);
+    }
+}
+
+fn now() -> u64 {
+    SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0)
+}
+
+fn options_of(new: &NewRun) -> TaskOptions {
+    new.options.iter().cloned().collect()
+}
+
+/// The agent of a run without an agent name: the task's scripted oracle, else `random`.
+fn default_agent(factory: &dyn TaskFactory, spec: &TaskSpec) -> String {
+    if factory.oracle(spec).is_some() { "oracle" } else { "random" }.to_string()
+}
+
+/// The settings of a new run, with the task's protocol defaults (`learns`: whether the agent
+/// trains, which decides the default of `train_steps`).
+fn new_settings(
+    new: &NewRun,
+    factory: &dyn TaskFactory,
+    spec: &TaskSpec,
+    learns: bool,
+) -> Result<RunSettings> {
+    let d = &spec.defaults;
+    let train_steps = new.train_steps.unwrap_or(if learns { d.lite_train_steps } else { 0 });
+    Ok(RunSettings {
+        task: factory.id(),
+        train_split: factory.train_split().name.clone(),
+        eval_splits: new.splits.clone(),
+        options: options_of(new),
+        obs_mode: new.obs_mode,
+        agent: new.agent.clone().unwrap_or_else(|| default_agent(factory, spec)),
+        agent_config: agent_config::settings_text(new.agent_config.as_deref(), &new.agent_options)?,
+        regime: new.regime.clone(),
+        seed: new.seed,
+        num_envs: new.envs.unwrap_or(d.num_envs),
+        train_steps,
+        eval_every: new.eval_every.unwrap_or(d.lite_eval_every.min(train_steps.max(1))),
+        eval_episodes: new.episodes,
+        greedy: new.greedy,
+    })
+}
+
+/// `<task>-<splits>-<agent>-<regime>-s<seed>-<UTC time>`.
+fn default_run_id(s: &RunSettings) -> String {
+    let stamp =
+        humantime::format_rfc3339_seconds(SystemTime::now()).to_string().replace([':', '-'], "");
+    let split = s.eval_splits.join("+");
+    // An agent given as a checkpoint path is named by its last components, without slashes.
+    let agent: String = s
+        .agent
+        .trim_end_matches('/')
+        .rsplit('/')
+        .take(2)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect::<Vec<_>>()
+        .join("_")
+        .replace(['.', ' '], "_");
+    format!("{}-{split}-{agent}-{}-s{}-{}", s.task, s.regime, s.seed, stamp.trim_end_matches('Z'))
+}
+
+/// The spec of `factory`'s training task in `obs_mode` with `options` (checked by the task).
+pub fn spec_of(
+    factory: &dyn TaskFactory,
+    obs_mode: ObsMode,
+    options: &TaskOptions,
+) -> Result<TaskSpec> {
+    if !factory.obs_modes().contains(&obs_mode) {
+        return Err(RunnerError::Invalid(format!(
+            "task {} has no `{obs_mode}` observation mode; accepted: {}",
+            factory.id(),
+            factory.obs_modes().iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    let task = factory
+        .make(&TaskRequest {
+            split: factory.train_split(),
+            mode: TaskMode::Train,
+            obs_mode,
+            options,
+            env: 0,
+        })
+        .map_err(|e| RunnerError::Invalid(format!("task {}: {e}", factory.id())))?;
+    Ok(task.spec().clone())
+}
