@@ -163,14 +163,6 @@ fn ours_parameters_in_the_regime_name_change_n_tol_and_thresholds() {
 }
 
 fn t_spec(f: &dyn spp_benchmark::TaskFactory) -> Box<spp_benchmark::TaskSpec> {
-    let task = f
-        .make(&spp_benchmark::TaskRequest {
-            split: f.train_split(),
-            mode: spp_benchmark::TaskMode::Train,
-            obs_mode: spp_benchmark::ObsMode::State,
-            options: &Default::default(),
-            env: 0,
-        })
-        .unwrap();
-    Box::new(task.spec().clone())
+    let options = Default::default();
+    Box::new(spp_runner::training_spec(f, spp_benchmark::ObsMode::State, &options).unwrap())
 }

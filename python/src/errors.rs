@@ -47,6 +47,10 @@ pub fn runner(e: RunnerError) -> PyErr {
     match e {
         RunnerError::Harness(h) => harness(h),
         RunnerError::Results(r) => results(r),
+        e @ RunnerError::Task { source: TaskError::Config(_), .. } => {
+            PyValueError::new_err(e.to_string())
+        }
+        e @ RunnerError::Task { .. } => PyRuntimeError::new_err(e.to_string()),
         other => PyValueError::new_err(other.to_string()),
     }
 }

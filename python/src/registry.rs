@@ -3,7 +3,7 @@
 use std::sync::OnceLock;
 
 use pyo3::prelude::*;
-use spp_benchmark::{ObsMode, TaskFactory, TaskMode, TaskOptions, TaskRequest, TaskSpec};
+use spp_benchmark::{ObsMode, TaskFactory, TaskOptions, TaskSpec};
 use spp_runner::Registry;
 
 use crate::errors;
@@ -36,21 +36,5 @@ pub fn spec(
     obs_mode: ObsMode,
     options: &TaskOptions,
 ) -> PyResult<TaskSpec> {
-    if !factory.obs_modes().contains(&obs_mode) {
-        return Err(errors::value(format!(
-            "task {} has no `{obs_mode}` observation mode; accepted: {}",
-            factory.id(),
-            factory.obs_modes().iter().map(|m| m.as_str()).collect::<Vec<_>>().join(", ")
-        )));
-    }
-    let task = factory
-        .make(&TaskRequest {
-            split: factory.train_split(),
-            mode: TaskMode::Train,
-            obs_mode,
-            options,
-            env: 0,
-        })
-        .map_err(errors::task)?;
-    Ok(task.spec().clone())
+    spp_runner::training_spec(factory, obs_mode, options).map_err(errors::runner)
 }

@@ -9,8 +9,7 @@ use serde::Deserialize;
 use spp_benchmark::harness::{Counters, HarnessEvents};
 use spp_benchmark::results::EvalRecord;
 use spp_benchmark::ObsMode;
-use spp_runner::execute::spec_of;
-use spp_runner::{execute, Invocation, NewRun, RunPlan, RunnerError};
+use spp_runner::{execute, training_spec, Invocation, NewRun, RunPlan, RunnerError};
 
 use crate::errors;
 use crate::registry::registry;
@@ -98,7 +97,7 @@ pub fn check_run(py: Python<'_>, plan_json: &str) -> PyResult<()> {
             factory.split(split)?;
         }
         let options = new.options.iter().cloned().collect();
-        let spec = spec_of(factory, new.obs_mode, &options)?;
+        let spec = training_spec(factory, new.obs_mode, &options)?;
         registry.regime(&new.regime, &spec)?;
         if let Some(agent) = &new.agent {
             let text = spp_runner::agent_config::settings_text(None, &new.agent_options)?;

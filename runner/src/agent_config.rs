@@ -89,16 +89,8 @@ mod tests {
     fn spec() -> TaskSpec {
         let factories = spp_tasks::task_factories().unwrap();
         let f = factories.iter().find(|f| f.id().name == "spp").unwrap();
-        let task = f
-            .make(&spp_benchmark::TaskRequest {
-                split: f.train_split(),
-                mode: spp_benchmark::TaskMode::Train,
-                obs_mode: spp_benchmark::ObsMode::State,
-                options: &Default::default(),
-                env: 0,
-            })
-            .unwrap();
-        task.spec().clone()
+        crate::training_spec(f.as_ref(), spp_benchmark::ObsMode::State, &Default::default())
+            .unwrap()
     }
 
     #[test]

@@ -104,11 +104,11 @@ pub fn execute(
         }
         RunPlan::New(new) => {
             let factory = registry.resolve(new.task.as_deref(), &new.splits)?;
-            let spec = spec_of(factory, new.obs_mode, &options_of(new))?;
+            let spec = training_spec(factory, new.obs_mode, &options_of(new))?;
             (factory, new_settings(new, factory, &spec, false)?, None)
         }
     };
-    let spec = spec_of(factory, settings.obs_mode, &settings.options)?;
+    let spec = training_spec(factory, settings.obs_mode, &settings.options)?;
     let steps_hint = match (&plan, &resume_from) {
         (RunPlan::New(new), None) => new.train_steps.unwrap_or(spec.defaults.lite_train_steps),
         _ => settings.train_steps,
@@ -313,8 +313,9 @@ fn default_run_id(s: &RunSettings) -> String {
     format!("{}-{split}-{agent}-{}-s{}-{}", s.task, s.regime, s.seed, stamp.trim_end_matches('Z'))
 }
 
-/// The spec of `factory`'s training task in `obs_mode` with `options` (checked by the task).
-pub fn spec_of(
+/// The spec of `factory`'s training task in `obs_mode` with `options` (the task checks the
+/// options and the mode).
+pub fn training_spec(
     factory: &dyn TaskFactory,
     obs_mode: ObsMode,
     options: &TaskOptions,
@@ -334,6 +335,6 @@ pub fn spec_of(
             options,
             env: 0,
         })
-        .map_err(|e| RunnerError::Invalid(format!("task {}: {e}", factory.id())))?;
+        .map_err(|source| RunnerError::Task { task: factory.id(), source })?;
     Ok(task.spec().clone())
 }

@@ -13,10 +13,10 @@ use std::path::PathBuf;
 
 use spp_benchmark::harness::HarnessError;
 use spp_benchmark::results::ResultsError;
-use spp_benchmark::{AgentError, RegimeError, UnknownName};
+use spp_benchmark::{AgentError, RegimeError, TaskError, TaskId, UnknownName};
 use thiserror::Error;
 
-pub use execute::{execute, Finished, Invocation, NewRun, Recording, RunPlan};
+pub use execute::{execute, training_spec, Finished, Invocation, NewRun, Recording, RunPlan};
 pub use registry::{AgentInfo, Registry, AGENTS};
 pub use run_settings::{provenance, track, train_config, EVAL_BATCH};
 
@@ -41,6 +41,14 @@ pub enum RunnerError {
     /// Any other invalid request, with what is wrong.
     #[error("{0}")]
     Invalid(String),
+    /// A task could not be built (bad options, unreadable assets).
+    #[error("task {task}: {source}")]
+    Task {
+        /// The task.
+        task: TaskId,
+        /// Its error.
+        source: TaskError,
+    },
     /// Training or evaluation failed.
     #[error(transparent)]
     Harness(#[from] HarnessError),

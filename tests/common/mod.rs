@@ -189,16 +189,7 @@ pub fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
 /// The spec of `factory`'s training split in state mode.
 pub fn spec_of(factory: &dyn TaskFactory) -> spp_benchmark::TaskSpec {
     let options = spp_benchmark::TaskOptions::new();
-    let task = factory
-        .make(&spp_benchmark::TaskRequest {
-            split: factory.train_split(),
-            mode: spp_benchmark::TaskMode::Train,
-            obs_mode: spp_benchmark::ObsMode::State,
-            options: &options,
-            env: 0,
-        })
-        .unwrap();
-    task.spec().clone()
+    spp_runner::training_spec(factory, spp_benchmark::ObsMode::State, &options).unwrap()
 }
 
 /// Runs each `spp-bench` command line, which must fail with a message containing its text and

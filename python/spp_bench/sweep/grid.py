@@ -188,8 +188,10 @@ def _text(v: Any) -> str:
 
 def _run_id(p: Point) -> str:
     agent = p.agent
-    if p.python_agent:
-        agent = agent.rsplit(":", 1)[-1]
+    if p.python_agent:  # python:<module or file.py>:<function>: the module's last name
+        module, _, func = agent[len(PYTHON_AGENT) :].rpartition(":")
+        stem = module.rsplit("/", 1)[-1].removesuffix(".py").rsplit(".", 1)[-1]
+        agent = stem if func == "train" else f"{stem}-{func}"
     agent = re.sub(r"[^A-Za-z0-9+_-]+", "_", agent.rstrip("/").rsplit("/", 1)[-1]).strip("_")
     mode = "" if p.obs_mode == "state" else f"-{p.obs_mode}"
     return f"{p.task}-{agent or 'agent'}-{p.regime}{mode}-s{p.seed}"
