@@ -97,21 +97,21 @@ pub fn execute(
     recording: Option<Recording>,
     events: &mut dyn HarnessEvents,
 ) -> Result<Finished> {
-    let (factory, mut settings, resume_from) = match &plan {
+    let (factory, mut settings, start) = match &plan {
         RunPlan::Resume(dir) => {
             let (factory, record) = resumable(registry, dir)?;
-            (factory, record.settings.clone(), Some((dir.clone(), record)))
+            (factory, record.settings.clone(), Start::Resume(dir.clone(), Box::new(record)))
         }
         RunPlan::New(new) => {
             let factory = registry.resolve(new.task.as_deref(), &new.splits)?;
             let spec = training_spec(factory, new.obs_mode, &options_of(new))?;
-            (factory, new_settings(new, factory, &spec, false)?, None)
+            (factory, new_settings(new, factory, &spec, false)?, Start::New(new))
         }
     };
     let spec = training_spec(factory, settings.obs_mode, &settings.options)?;
-    let steps_hint = match (&plan, &resume_from) {
-        (RunPlan::New(new), None) => new.train_steps.unwrap_or(spec.defaults.lite_train_steps),
-        _ => settings.train_steps,
+    let steps_hint = match &start {
+        Start::New(new) => new.train_steps.unwrap_or(spec.defaults.lite_train_steps),
+        Start::Resume(..) => settings.train_steps,
     };
     let agent_settings = settings.agent_config.clone();
     let mut agent = registry.agent(
@@ -122,7 +122,7 @@ pub fn execute(
         steps_hint,
         &settings.regime,
     )?;
-    if let RunPlan::New(new) = &plan {
+    if let Start::New(new) = &start {
         settings = new_settings(new, factory, &spec, agent.learns())?;
     }
     let regime_probe = registry.regime(&settings.regime, &spec)?;
@@ -135,8 +135,8 @@ pub fn execute(
     if let Some((episodes, recorder)) = recording {
         trainer.record(episodes, recorder);
     }
-    let (mut run_dir, mut record) = match (resume_from, &plan) {
-        (Some((dir, mut record)), _) => {
+    let (mut run_dir, mut record) = match start {
+        Start::Resume(dir, mut record) => {
             let (train_bytes, eval_bytes) = match latest_checkpoint(&dir)? {
                 Some((_, ckpt)) => trainer.restore(&ckpt, agent.as_mut())?,
                 None => (0, 0),
@@ -144,9 +144,9 @@ pub fn execute(
             let run_dir = RunDir::resume(&dir, train_bytes, eval_bytes)?;
             record.command_lines.push(invocation.command_line);
             record.threads = invocation.threads;
-            (run_dir, record)
+            (run_dir, *record)
         }
-        (None, RunPlan::New(new)) => {
+        Start::New(new) => {
             let run_id = new.run_id.clone().unwrap_or_else(|| default_run_id(&settings));
             let run_dir = RunDir::create(&new.out.join(&run_id))?;
             let record = RunRecord {
@@ -172,7 +172,6 @@ pub fn execute(
             };
             (run_dir, record)
         }
-        (None, RunPlan::Resume(_)) => unreachable!("a resume plan always has its record"),
     };
     run_dir.write_run(&record)?;
     let root = run_dir.root().to_path_buf();
@@ -189,6 +188,12 @@ pub fn execute(
     record.finished_at = Some(now());
     run_dir.write_run(&record)?;
     Ok(Finished { root, summary })
+}
+
+/// How a run starts: new, or from a stopped run's folder and record.
+enum Start<'p> {
+    New(&'p NewRun),
+    Resume(PathBuf, Box<RunRecord>),
 }
 
 /// The factory and record of a run folder that can be continued.
