@@ -6,10 +6,10 @@ use std::path::PathBuf;
 
 use pyo3::prelude::*;
 use serde::Deserialize;
-use spp_benchmark::harness::{Counters, HarnessEvents};
+use spp_benchmark::harness::HarnessEvents;
 use spp_benchmark::results::EvalRecord;
 use spp_benchmark::ObsMode;
-use spp_runner::{execute, training_spec, Invocation, NewRun, RunPlan, RunnerError};
+use spp_runner::{execute, Invocation, NewRun, RunPlan, RunnerError};
 
 use crate::errors;
 use crate::registry::registry;
@@ -53,17 +53,6 @@ fn new_run(plan_json: &str) -> PyResult<NewRun> {
         None => ObsMode::State,
         Some(m) => m.parse::<ObsMode>().map_err(errors::value)?,
     };
-    if p.eval_every == Some(0) {
-        return Err(errors::value("eval_every = 0; accepted: at least 1"));
-    }
-    if p.episodes == Some(0) {
-        return Err(errors::value("episodes = 0; accepted: at least 1"));
-    }
-    if let Some(k) = p.envs {
-        if !(1..=4096).contains(&k) {
-            return Err(errors::value(format!("envs = {k}; accepted: 1..=4096")));
-        }
-    }
     Ok(NewRun {
         task: p.task,
         splits: p.splits,
@@ -84,29 +73,14 @@ fn new_run(plan_json: &str) -> PyResult<NewRun> {
     })
 }
 
-/// Checks a new run's settings without running it: the task (or the split's task), splits,
-/// observation mode, task options, agent and its settings, and the regime must all resolve.
-/// Raises `ValueError` naming what is wrong and what is accepted.
+/// Checks a new run's settings without running it (`spp_runner::execute::check`): counts,
+/// task, splits, observation mode, options, regime, agent and its settings. Raises
+/// `ValueError` naming what is wrong and what is accepted.
 #[pyfunction]
 pub fn check_run(py: Python<'_>, plan_json: &str) -> PyResult<()> {
     let new = new_run(plan_json)?;
     let registry = registry()?;
-    py.detach(|| {
-        let factory = registry.resolve(new.task.as_deref(), &new.splits)?;
-        for split in &new.splits {
-            factory.split(split)?;
-        }
-        let options = new.options.iter().cloned().collect();
-        let spec = training_spec(factory, new.obs_mode, &options)?;
-        registry.regime(&new.regime, &spec)?;
-        if let Some(agent) = &new.agent {
-            let text = spp_runner::agent_config::settings_text(None, &new.agent_options)?;
-            let steps = new.train_steps.unwrap_or(spec.defaults.lite_train_steps);
-            registry.agent(agent, factory, &spec, text.as_deref(), steps, &new.regime)?;
-        }
-        Ok::<_, RunnerError>(())
-    })
-    .map_err(errors::runner)
+    py.detach(|| spp_runner::execute::check(registry, &new)).map_err(errors::runner)
 }
 
 /// Calls a Python callable with each evaluation record (JSON) as it is written.
@@ -116,8 +90,6 @@ struct EvalCallback {
 }
 
 impl HarnessEvents for EvalCallback {
-    fn train_progress(&mut self, _totals: &Counters) {}
-
     fn eval_finished(&mut self, record: &EvalRecord) {
         let (Some(callback), None) = (&self.callback, &self.error) else { return };
         let line = serde_json::to_string(record).unwrap_or_default();
@@ -154,9 +126,6 @@ pub fn train_run(
             return Err(errors::value("give either plan_json (a new run) or resume (a run folder)"))
         }
     };
-    if !(1..=512).contains(&threads) {
-        return Err(errors::value(format!("threads = {threads}; accepted: 1..=512")));
-    }
     let invocation = Invocation { threads, command_line, interrupt_at_step };
     let registry = registry()?;
     let mut events = EvalCallback { callback: on_eval, error: None };

@@ -56,6 +56,40 @@ pub struct NewRun {
     pub run_id: Option<String>,
 }
 
+impl NewRun {
+    /// Refuses counts out of range (the CLI's flags have the same bounds): `eval_every` and
+    /// `episodes` at least 1, `envs` in 1..=4096.
+    pub fn check_bounds(&self) -> Result<()> {
+        let bad = |what: String| Err(RunnerError::Invalid(what));
+        if self.eval_every == Some(0) {
+            return bad("eval_every = 0; accepted: at least 1".into());
+        }
+        if self.episodes == Some(0) {
+            return bad("episodes = 0; accepted: at least 1".into());
+        }
+        match self.envs {
+            Some(k) if !(1..=4096).contains(&k) => bad(format!("envs = {k}; accepted: 1..=4096")),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Checks a new run's settings without running it: the counts, the task (or the splits'
+/// task) and splits, observation mode, task options, regime, and the agent with its settings
+/// must all resolve (a sweep checks every grid point this way before any trial starts).
+pub fn check(registry: &Registry, new: &NewRun) -> Result<()> {
+    new.check_bounds()?;
+    let factory = registry.resolve(new.task.as_deref(), &new.splits)?;
+    let spec = training_spec(factory, new.obs_mode, &options_of(new))?;
+    registry.regime(&new.regime, &spec)?;
+    if let Some(agent) = &new.agent {
+        let text = agent_config::settings_text(new.agent_config.as_deref(), &new.agent_options)?;
+        let steps = new.train_steps.unwrap_or(spec.defaults.lite_train_steps);
+        registry.agent(agent, factory, &spec, text.as_deref(), steps, &new.regime)?;
+    }
+    Ok(())
+}
+
 /// Start a new run, or continue a stopped one from its last checkpoint.
 #[derive(Debug, Clone)]
 pub enum RunPlan {
@@ -97,12 +131,19 @@ pub fn execute(
     recording: Option<Recording>,
     events: &mut dyn HarnessEvents,
 ) -> Result<Finished> {
+    if !(1..=512).contains(&invocation.threads) {
+        return Err(RunnerError::Invalid(format!(
+            "threads = {}; accepted: 1..=512",
+            invocation.threads
+        )));
+    }
     let (factory, mut settings, start) = match &plan {
         RunPlan::Resume(dir) => {
             let (factory, record) = resumable(registry, dir)?;
             (factory, record.settings.clone(), Start::Resume(dir.clone(), Box::new(record)))
         }
         RunPlan::New(new) => {
+            new.check_bounds()?;
             let factory = registry.resolve(new.task.as_deref(), &new.splits)?;
             let spec = training_spec(factory, new.obs_mode, &options_of(new))?;
             (factory, new_settings(new, factory, &spec, false)?, Start::New(new))

@@ -3,19 +3,16 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 from spp_bench import _native
 from spp_bench.sweep.state import SweepState
+from spp_bench.sweep.trial import read_evals
 
 
 def _final_records(root: Path) -> list[dict[str, Any]]:
-    path = root / "eval.jsonl"
-    if not path.exists():
-        return []
-    records = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    records = read_evals(root)
     if not records:
         return []
     last = records[-1]["checkpoint"]
@@ -63,12 +60,7 @@ def write_summary(state: SweepState, report: bool = True) -> tuple[str, Path | N
     (state.root / "summary.md").write_text(f"# Sweep {state.data['name']}\n\n{table}")
     if not report:
         return table, None
-    runs = [
-        str(state.root / rid)
-        for rid in state.data["trials"]
-        if (state.root / rid / "eval.jsonl").exists()
-        and (state.root / rid / "eval.jsonl").stat().st_size > 0
-    ]
+    runs = [str(state.root / rid) for rid in state.data["trials"] if read_evals(state.root / rid)]
     if not runs:
         return table, None
     index = _native.write_report(runs, str(state.root / "report"))

@@ -192,10 +192,17 @@ def run_status(root: Path) -> str | None:
     return str(json.loads(path.read_text())["status"])
 
 
+def read_evals(root: Path) -> list[dict[str, Any]]:
+    """The evaluation records of the run folder ``root`` (``[]`` when it has none)."""
+    path = root / "eval.jsonl"
+    if not path.exists():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
 def completed_metrics(root: Path, point: Point) -> list[dict[str, Any]]:
     """The checkpoint results of a finished run folder, from its ``eval.jsonl``."""
-    lines = (root / "eval.jsonl").read_text().splitlines()
-    records = [json.loads(line) for line in lines if line.strip()]
+    records = read_evals(root)
     n = len(point.splits)
     return [checkpoint_metrics(records[i : i + n], point.run_id) for i in range(0, len(records), n)]
 
