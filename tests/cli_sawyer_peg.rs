@@ -1,6 +1,6 @@
 //! `spp-bench` on Sawyer-Peg end to end: the novel-box evaluation with the default agent (the
 //! scripted oracle), rgb rendering of both views, a short reset-free training run, the
-//! profile benchmark, and bad input.
+//! profile benchmark, the physics adversary, and bad input.
 
 mod common;
 
@@ -83,6 +83,44 @@ fn reset_free_random_training_counts_only_the_initial_resets() {
     let s = stdout(&o);
     assert!(s.contains("24000 env steps, 8 resets (8 initial"), "{s}");
     assert!(s.contains("0 fault"), "{s}");
+}
+
+#[test]
+fn the_adversary_presses_the_peg_everywhere_without_a_fault_or_a_repair() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().to_str().unwrap();
+    let o = bench(&[
+        "run",
+        "--task",
+        "sawyer-peg",
+        "--split",
+        "novel-box",
+        "--agent",
+        "adversary",
+        "--regime",
+        "agent",
+        "--train-steps",
+        "16000",
+        "--eval-every",
+        "16000",
+        "--episodes",
+        "2",
+        "--out",
+        out,
+        "--run-id",
+        "r",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.contains("16000 env steps, 8 resets (8 initial"), "{s}");
+    assert!(s.contains("0 fault") && s.contains(", 0 repairs"), "{s}");
+    let run: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(tmp.path().join("r/run.json")).unwrap()).unwrap();
+    assert_eq!(run["settings"]["agent"], "adversary");
+    // Only Sawyer-Peg has one.
+    let o = bench(&["run", "--task", "spp", "--agent", "adversary", "--quiet"]);
+    assert!(!o.status.success() && stderr(&o).contains("sawyer-peg has one"), "{}", stderr(&o));
 }
 
 #[test]

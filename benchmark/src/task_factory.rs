@@ -71,6 +71,13 @@ pub trait TaskFactory: Send + Sync {
         None
     }
 
+    /// The task's scripted physics stress test, if it has one: a privileged agent that presses
+    /// objects into static geometry, to count the faults and repairs the simulation lets
+    /// through (not a policy; results mark it as privileged).
+    fn adversary(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
+        None
+    }
+
     /// The split with role `train`.
     fn train_split(&self) -> &SplitDef {
         self.splits()

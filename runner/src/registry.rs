@@ -16,7 +16,7 @@ pub struct AgentInfo {
 }
 
 /// Every agent name `--agent` accepts.
-pub const AGENTS: [AgentInfo; 3] = [
+pub const AGENTS: [AgentInfo; 4] = [
     AgentInfo { name: "random", description: "uniform random actions; learns nothing" },
     AgentInfo {
         name: "ppo",
@@ -27,6 +27,11 @@ pub const AGENTS: [AgentInfo; 3] = [
     AgentInfo {
         name: "oracle",
         description: "the task's scripted oracle; reads privileged state (marked in results)",
+    },
+    AgentInfo {
+        name: "adversary",
+        description: "the task's scripted physics stress test (Sawyer-Peg): presses the peg into \
+                      the table and the box; reads privileged state; not a policy",
     },
 ];
 
@@ -136,6 +141,12 @@ impl Registry {
             }
             "oracle" => factory.oracle(spec).ok_or_else(|| {
                 RunnerError::Invalid(format!("task `{}` has no scripted oracle", factory.id()))
+            }),
+            "adversary" => factory.adversary(spec).ok_or_else(|| {
+                RunnerError::Invalid(format!(
+                    "task `{}` has no scripted adversary (sawyer-peg has one)",
+                    factory.id()
+                ))
             }),
             other => {
                 let names: Vec<&str> = AGENTS.iter().map(|a| a.name).collect();

@@ -69,11 +69,17 @@ impl Arm {
                 return Err(other(format!("`{n}` is not dof {}", ARM_DOFS + i)));
             }
         }
-        let link = |n: &str| model.link(n).map_err(other);
+        let link = |n: &str| {
+            let i = model.link(n).map_err(other)?;
+            if model.links[i].collisions.is_empty() {
+                return Err(other(format!("link `{n}` has no collision geometry")));
+            }
+            Ok(i)
+        };
         let mut arm = Self {
             hand: link("right_hand")?,
             fingers: [link("right_l_finger")?, link("right_r_finger")?],
-            camera: link("right_hand_camera")?,
+            camera: model.link("right_hand_camera").map_err(other)?,
             limits: model.dof_limits(),
             base: Isometry3::identity(),
             start: [0.0; DOFS],

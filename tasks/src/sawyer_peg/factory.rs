@@ -7,6 +7,7 @@ use spp_benchmark::{
     TaskRequest, TaskSpec,
 };
 
+use super::adversary::SawyerPegAdversary;
 use super::arm::Arm;
 use super::config::SawyerPegConfig;
 use super::oracle::SawyerPegOracle;
@@ -63,6 +64,10 @@ impl TaskFactory for SawyerPegFactory {
 
     fn oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
         Some(Box::new(SawyerPegOracle::new()))
+    }
+
+    fn adversary(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
+        Some(Box::new(SawyerPegAdversary::new()))
     }
 
     fn make(&self, request: &TaskRequest<'_>) -> Result<Box<dyn Task>, TaskError> {

@@ -15,9 +15,11 @@
 //! fault, which the harness turns into a counted reset. README "Sawyer-Peg" lists every
 //! choice where the paper is silent.
 
+mod adversary;
 mod arm;
 mod config;
 mod factory;
+mod fingers;
 mod goals;
 pub mod layout;
 mod motion;
@@ -31,6 +33,7 @@ mod spec;
 mod task_impl;
 mod world;
 
+pub use adversary::{SawyerPegAdversary, ATTACK_STEPS};
 pub use arm::Arm;
 pub use config::SawyerPegConfig;
 pub use factory::SawyerPegFactory;
@@ -50,3 +53,5 @@ pub use world::SawyerPegTask;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_forces;

@@ -1,8 +1,9 @@
 //! One Sawyer-Peg step: decode the four 7-bin action coordinates, move the tool centre
 //! (clipped to the hand box, solved by IK, refused when an arm link or the held peg would
-//! enter the table or the box), open or close the fingers (a grasp forms when both fingers
-//! touch the peg as they close), step the physics, then check the peg and repair it in place
-//! when it is invalid.
+//! enter the table or the box), command the fingers' force-limited servos, step the physics
+//! (a grasp forms when both closing fingers stop on the peg), undo a motion that a finger or
+//! the held peg could not follow, then check the peg and repair it in place when it is
+//! invalid.
 
 use std::time::Instant;
 
@@ -10,11 +11,14 @@ use glam::Vec3;
 use rapier3d::math::Pose;
 use spp_benchmark::SimFault;
 
-use super::arm::ARM_DOFS;
+use super::arm::{ARM_DOFS, DOFS};
+use super::fingers::{
+    lag, ANGLE_LIMIT, FINGER_STEP, GRASP_GAP, GRASP_LIMITS, HOLD_SQUEEZE, LAG_LIMIT, PEG_LAG_LIMIT,
+};
 use super::layout::{FINGER_OPEN, HAND_MAX, HAND_MIN, MOVE_SCALE};
 use super::world::{Grasp, SawyerPegTask};
 use crate::sim::robot::to_pose;
-use crate::sim::BodyKind;
+use crate::sim::BodyId;
 
 /// Bins per action coordinate.
 pub const BINS: u32 = 7;
@@ -38,8 +42,6 @@ pub const CONTACT_MARGIN: f32 = 0.002;
 const MIN_MOVE: f32 = 1e-3;
 /// Opening beyond the grasp's that releases the peg.
 const RELEASE_MARGIN: f64 = 0.002;
-/// Bisection steps locating the fingers' contact opening.
-const CONTACT_BISECTIONS: usize = 8;
 
 /// A bin's value in [-1, 1]: bin 0 is -1, bin 3 is 0, bin 6 is 1.
 pub fn bin_value(bin: u32) -> f32 {
@@ -103,10 +105,11 @@ impl SawyerPegTask {
                             b.physics.distance_at(body, to_pose(pose), &[b.peg]) < CONTACT_MARGIN
                         });
                 }
-                // A link entering the peg pushes it along the contact normal: refused when that
-                // presses it down (into the table) or carries it into the table or the box.
+                // A kinematic link entering the peg pushes it along the contact normal: refused
+                // when that presses it down (into the table) or carries it into the table or the
+                // box. The fingers push with bounded force: the physics stops them instead.
                 let mut pushes = false;
-                for (body, pose) in links() {
+                for (body, pose) in links().filter(|(body, _)| b.physics.is_kinematic(*body)) {
                     if let Some(n) = b.physics.push_normal(body, to_pose(pose), b.peg) {
                         if n.z < -PRESS_DOWN {
                             return true;
@@ -159,46 +162,23 @@ impl SawyerPegTask {
         })
     }
 
-    /// Opens or closes the fingers toward `want`; a grasp forms when both fingers would
-    /// reach into the peg, at the opening where they first touch it.
+    /// Commands the fingers' servos toward `want`, at most [`FINGER_STEP`] per step: asking
+    /// for more than the grasp's opening releases the peg; fingers do not move against a peg
+    /// stuck in the table or the box.
     fn actuate(&mut self, want: f64) {
-        let now = self.opening();
         if let Some(g) = self.state.grasp {
-            if want <= g.opening + RELEASE_MARGIN {
-                return;
+            if want > g.opening + RELEASE_MARGIN {
+                self.release();
+                // Opening starts from where the fingers stand on the peg.
+                self.set_opening(self.commanded_opening().max(g.opening));
             }
-            self.state.grasp = None;
-            let p = &mut self.bench.physics;
-            p.set_kind(self.bench.peg, BodyKind::Dynamic);
-            p.set_velocity(self.bench.peg, Vec3::ZERO, Vec3::ZERO);
         } else if self.state.invalid_steps > 0
             && self.fingers_near(want, CONTACT_MARGIN) != [false; 2]
         {
-            // Fingers do not move against a peg that is stuck in the table or the box.
-            return;
-        } else if want < now && self.fingers_near(want, 0.0) == [true, true] {
-            let (mut lo, mut hi) = (want, now);
-            if self.fingers_near(now, 0.0).contains(&true) {
-                lo = now;
-            } else {
-                for _ in 0..CONTACT_BISECTIONS {
-                    let mid = (lo + hi) / 2.0;
-                    if self.fingers_near(mid, 0.0).contains(&true) {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-            }
-            let opening = if lo == now { now } else { hi };
-            self.set_opening(opening);
-            let hand = to_pose(&self.poses[self.arm.hand]);
-            let rel = hand.inverse() * self.peg_pose();
-            self.state.grasp = Some(Grasp { rel, opening });
-            self.bench.physics.set_kind(self.bench.peg, BodyKind::Kinematic);
             return;
         }
-        self.set_opening(want);
+        let now = self.commanded_opening();
+        self.set_opening(now + (want - now).clamp(-FINGER_STEP, FINGER_STEP));
     }
 
     fn set_opening(&mut self, o: f64) {
@@ -207,46 +187,138 @@ impl SawyerPegTask {
         self.poses = self.arm.poses(&self.state.q);
     }
 
+    /// Lets go of the peg: its hold is removed, it moves on as the physics has it.
+    fn release(&mut self) {
+        if let Some(g) = self.state.grasp.take() {
+            self.bench.physics.remove_drive(g.drive);
+        }
+    }
+
+    /// After a step: a grasp forms when both closing fingers were stopped short of their
+    /// target by the peg they touch; the peg is then held where they stopped on it by a
+    /// force-limited drive (it stays a dynamic body).
+    fn form_grasp(&mut self) {
+        if self.state.grasp.is_some() {
+            return;
+        }
+        let b = &self.bench;
+        let target = self.commanded_opening() as f32;
+        let readings = b.fingers.readings(&b.physics, b.hand);
+        let held_open = readings.iter().all(|r| r.opening > target + GRASP_GAP);
+        let touching =
+            b.fingers.bodies.iter().all(|&f| b.physics.distance_between(f, b.peg) < CONTACT_MARGIN);
+        if !(held_open && touching) {
+            return;
+        }
+        let rel = b.physics.pose(b.hand).inverse() * self.peg_pose();
+        let opening = self.opening();
+        let drive = self.bench.physics.add_drive(
+            self.bench.hand,
+            self.bench.peg,
+            rel,
+            Pose::IDENTITY,
+            GRASP_LIMITS,
+        );
+        self.state.grasp = Some(Grasp { rel, opening, drive });
+    }
+
+    /// How far the force-limited parts stand off their targets, as a fraction of what blocks
+    /// a motion (1: at the limit): a finger off its servo target ([`LAG_LIMIT`]) or turned
+    /// against the hand ([`ANGLE_LIMIT`]), the held peg off its hold ([`PEG_LAG_LIMIT`]).
+    fn hold_error(&self) -> f32 {
+        let b = &self.bench;
+        let target = self.commanded_opening() as f32;
+        let fingers = b.fingers.readings(&b.physics, b.hand);
+        let finger = fingers
+            .iter()
+            .map(|r| (lag(r, target) / LAG_LIMIT).max(r.angle / ANGLE_LIMIT))
+            .fold(0.0, f32::max);
+        let peg = self.state.grasp.map_or(0.0, |g| {
+            let want = b.physics.pose(b.hand) * g.rel;
+            want.translation.distance(self.peg_centre()) / PEG_LAG_LIMIT
+        });
+        finger.max(peg)
+    }
+
+    /// What hangs on the hand (the fingers, a held peg) with its pose and velocities, so that
+    /// an undone motion can put it back exactly.
+    fn hanging(&self) -> Vec<(BodyId, Pose, Vec3, Vec3)> {
+        let b = &self.bench;
+        let mut bodies: Vec<BodyId> = b.fingers.bodies.to_vec();
+        if self.state.grasp.is_some() {
+            bodies.push(b.peg);
+        }
+        bodies
+            .into_iter()
+            .map(|body| {
+                let (v, w) = b.physics.velocity(body);
+                (body, b.physics.pose(body), v, w)
+            })
+            .collect()
+    }
+
+    /// Undoes the arm's last motion: the arm joints go back to `before`, the kinematic links
+    /// with them, and what hung on the hand back to `hanging` as it was before the step.
+    fn undo_motion(&mut self, before: &[f64; DOFS], hanging: &[(BodyId, Pose, Vec3, Vec3)]) {
+        self.state.q[..ARM_DOFS].copy_from_slice(&before[..ARM_DOFS]);
+        self.poses = self.arm.poses(&self.state.q);
+        let b = &mut self.bench;
+        b.robot.place(&mut b.physics, &self.arm.model, &self.state.q);
+        for &(body, pose, v, w) in hanging {
+            b.physics.set_pose(body, pose);
+            b.physics.set_velocity(body, v, w);
+        }
+        b.physics.sync_colliders();
+    }
+
     /// Applies one decoded action: (dx, dy, dz, gripper), each in [-1, 1].
     pub(super) fn apply(&mut self, a: [f32; 4]) -> Effect {
         let mut clock = self.times.is_some().then(Instant::now);
         let before = self.state.q;
+        let hanging = self.hanging();
+        let error_before = self.hold_error();
         // The robot yields to a peg stuck in the table under it: instead of the commanded
         // action the hand backs off 1 cm upward, fingers still (compliance, as a real arm
         // stalls against the contact force; the peg itself is never moved).
         let yields = self.state.invalid_steps > 0 && self.robot_touches_peg();
         let (delta, want) = if yields {
-            (Vec3::Z * MOVE_SCALE, self.opening())
+            (Vec3::Z * MOVE_SCALE, self.commanded_opening())
         } else {
             (Vec3::new(a[0], a[1], a[2]) * MOVE_SCALE, opening_for(a[3]))
         };
-        let failed = self.move_hand(delta) || yields;
+        let refused = self.move_hand(delta) || yields;
         self.lap(&mut clock, 0);
         self.actuate(want);
         self.lap(&mut clock, 1);
-        self.bench.robot.drive(&mut self.bench.physics, &self.arm.model, &self.state.q);
-        if let Some(g) = self.state.grasp {
-            let pose: Pose = to_pose(&self.poses[self.arm.hand]) * g.rel;
-            self.bench.physics.set_kinematic_target(self.bench.peg, pose);
-        }
-        let events = self.bench.physics.step();
+        let b = &mut self.bench;
+        b.robot.drive(&mut b.physics, &self.arm.model, &self.state.q);
+        // Holding, the fingers rest on the peg with a light squeeze; the grasp's drive holds it.
+        let servo = match self.state.grasp {
+            Some(g) => self.state.q[ARM_DOFS].max(g.opening - HOLD_SQUEEZE),
+            None => self.state.q[ARM_DOFS],
+        };
+        b.fingers.command(&mut b.physics, servo);
+        let events = b.physics.step();
         self.lap(&mut clock, 2);
         if let Some(e) = events.first() {
-            return Effect { failed, repairs: 0, fault: Some(e.to_fault()) };
+            return Effect { failed: refused, repairs: 0, fault: Some(e.to_fault()) };
         }
         let (repairs, fault) = self.check_peg();
-        let squeezed = repairs > 0 && self.robot_touches_peg();
-        if squeezed {
-            // The robot's motion pressed the loose peg into the table or the box: it is undone
-            // (the robot stands where it stood), so the contact solver can free the peg.
-            self.state.q = before;
-            self.poses = self.arm.poses(&before);
-            let b = &mut self.bench;
-            b.robot.place(&mut b.physics, &self.arm.model, &before);
-            b.physics.sync_colliders();
+        let moved = self.state.q[..ARM_DOFS] != before[..ARM_DOFS];
+        // A motion that, simulated, squeezed the loose peg into the table or the box, or that
+        // a finger or the held peg could not follow (held off its target beyond the limit, and
+        // further than before), is undone: the arm stands where it stood.
+        let blocked = || {
+            let error = self.hold_error();
+            error > 1.0 && error > error_before
+        };
+        let undone = moved && ((repairs > 0 && self.robot_touches_peg()) || blocked());
+        if undone {
+            self.undo_motion(&before, &hanging);
         }
+        self.form_grasp();
         self.lap(&mut clock, 3);
-        Effect { failed: failed || squeezed, repairs, fault }
+        Effect { failed: refused || undone, repairs, fault }
     }
 
     /// The peg's penetration into the table or the box (0 when it rests on or beside them).
@@ -255,18 +327,16 @@ impl SawyerPegTask {
         b.blockers.iter().map(|&o| b.physics.penetration(b.peg, o)).fold(0.0, f32::max)
     }
 
-    /// Repairs an invalid loose peg in place (zero velocity, same pose: a counted repair, not
+    /// Repairs an invalid peg in place (zero velocity, same pose: a counted repair, not
     /// a reset); after [`REPAIR_LIMIT`] consecutive invalid steps reports a fault.
     fn check_peg(&mut self) -> (u32, Option<SimFault>) {
-        if self.holding() {
-            self.state.invalid_steps = 0;
-            return (0, None);
-        }
         let depth = self.peg_penetration();
         if depth <= PENETRATION_LIMIT {
             self.state.invalid_steps = 0;
             return (0, None);
         }
+        // A held peg pressed into them slips out of the grasp and is repaired as a loose one.
+        self.release();
         self.state.invalid_steps += 1;
         let peg = self.bench.peg;
         self.bench.physics.set_velocity(peg, Vec3::ZERO, Vec3::ZERO);

@@ -1,6 +1,6 @@
 //! The scripted Sawyer-Peg oracle: reads privileged state and acts through the same 4 x 7
 //! discretised actions an agent has. It hovers over the peg's centre with the fingers open,
-//! lowers, closes (the grasp forms when both fingers touch), lifts the peg to the hole's
+//! lowers, closes (the grasp forms when both closing fingers stop on the peg), lifts the peg to the hole's
 //! height and line, and pushes it in along -x; point goals are reached by carrying the peg
 //! head to the point above the table.
 
@@ -19,6 +19,9 @@ const ALIGN_XY: f32 = 0.004;
 const HOVER_Z: f32 = 0.1;
 /// Tool centre height over the peg's centre at which the fingers close.
 const GRASP_ABOVE_CENTRE: f32 = 0.025;
+/// A finger opening below this after closing means the fingers closed on nothing (a held
+/// peg keeps them 1.5 cm open).
+const CLOSED_EMPTY: f32 = 0.005;
 /// The peg head's line (y, z) error at which the peg may enter the hole.
 const ALIGN_HOLE: f32 = 0.003;
 /// How far in front of the face the head waits until it is on the hole's line.
@@ -29,7 +32,7 @@ const CARRY_Z: f32 = 0.06;
 /// What the oracle remembers of one env within a phase.
 #[derive(Clone, Copy, Debug, Default)]
 struct Memory {
-    /// Consecutive closes that did not grasp.
+    /// Consecutive closes that shut the fingers without grasping.
     failed_closes: u32,
     /// Whether the last action closed the fingers without holding.
     closing: bool,
@@ -50,29 +53,41 @@ impl SawyerPegOracle {
 
 /// The action moving the tool centre by `delta` (m, clipped to one step per axis) with
 /// gripper value `grip` (-1 open, 1 closed).
-fn act(delta: Vec3, grip: f32) -> [u32; 4] {
+pub(super) fn act(delta: Vec3, grip: f32) -> [u32; 4] {
     let b = |v: f32| nearest_bin(v / MOVE_SCALE);
     [b(delta.x), b(delta.y), b(delta.z), nearest_bin(grip)]
 }
 
+/// The action that brings the open hand over the loose peg's centre, lowers it and closes;
+/// after `failed_closes` closes that shut on nothing it opens and goes back up first.
+pub(super) fn reach_and_close(p: &Privileged, failed_closes: u32) -> [u32; 4] {
+    let grasp_z = (p.peg.z + GRASP_ABOVE_CENTRE).max(HAND_MIN[2]);
+    let to_peg = p.peg - p.tcp;
+    let xy = to_peg.truncate().length();
+    if failed_closes > 0 && p.tcp.z < HOVER_Z - 0.01 {
+        // A close that missed: open and go back up before trying again.
+        return act(Vec3::new(0.0, 0.0, HOVER_Z - p.tcp.z), -1.0);
+    }
+    if xy > ALIGN_XY {
+        // Travel high while far, correcting height only once nearly above the peg.
+        let dz = if xy > 0.03 { HOVER_Z - p.tcp.z } else { 0.0 };
+        return act(Vec3::new(to_peg.x, to_peg.y, dz), -1.0);
+    }
+    if p.tcp.z > grasp_z + 0.002 {
+        return act(Vec3::new(to_peg.x, to_peg.y, grasp_z - p.tcp.z), -1.0);
+    }
+    act(Vec3::ZERO, 1.0)
+}
+
+/// Whether a close that shut the fingers on nothing just happened (the oracle's and the
+/// adversary's miss counter).
+pub(super) fn missed_close(p: &Privileged, closing: bool) -> bool {
+    closing && !p.held && p.tcp.z < HOVER_Z - 0.011 && p.opening < CLOSED_EMPTY
+}
+
 fn decide(p: &Privileged, mem: &Memory) -> [u32; 4] {
     if !p.held {
-        let grasp_z = (p.peg.z + GRASP_ABOVE_CENTRE).max(HAND_MIN[2]);
-        let to_peg = p.peg - p.tcp;
-        let xy = to_peg.truncate().length();
-        if mem.failed_closes > 0 && p.tcp.z < HOVER_Z - 0.01 {
-            // A close that missed: open and go back up before trying again.
-            return act(Vec3::new(0.0, 0.0, HOVER_Z - p.tcp.z), -1.0);
-        }
-        if xy > ALIGN_XY {
-            // Travel high while far, correcting height only once nearly above the peg.
-            let dz = if xy > 0.03 { HOVER_Z - p.tcp.z } else { 0.0 };
-            return act(Vec3::new(to_peg.x, to_peg.y, dz), -1.0);
-        }
-        if p.tcp.z > grasp_z + 0.002 {
-            return act(Vec3::new(to_peg.x, to_peg.y, grasp_z - p.tcp.z), -1.0);
-        }
-        return act(Vec3::ZERO, 1.0);
+        return reach_and_close(p, mem.failed_closes);
     }
     let want_head = if p.insertion {
         let outside = p.head.x > p.face_x + 0.005;
@@ -124,7 +139,7 @@ impl Agent for SawyerPegOracle {
             };
             if p.held || p.tcp.z >= HOVER_Z - 0.011 {
                 mem.failed_closes = 0;
-            } else if mem.closing {
+            } else if missed_close(&p, mem.closing) {
                 mem.failed_closes += 1;
             }
             let a = decide(&p, &mem);

@@ -7,7 +7,7 @@ use spp_benchmark::GoalKind;
 use super::world::SawyerPegTask;
 
 /// Length of the flat vector.
-pub const PRIVILEGED_LEN: usize = 16;
+pub const PRIVILEGED_LEN: usize = 18;
 
 /// What the oracle reads.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,6 +28,8 @@ pub struct Privileged {
     pub insertion: bool,
     /// The x of the box's hole face.
     pub face_x: f32,
+    /// The box's centre on the table (x, y).
+    pub box_at: glam::Vec2,
 }
 
 impl Privileged {
@@ -42,6 +44,7 @@ impl Privileged {
             goal: task.goal_position(),
             insertion: task.goal_kind() == GoalKind::Task,
             face_x: task.recipe().layout.face_x(),
+            box_at: task.recipe().layout.at.into(),
         }
     }
 
@@ -56,6 +59,7 @@ impl Privileged {
         v.extend_from_slice(&self.goal.to_array());
         v.push(f32::from(u8::from(self.insertion)));
         v.push(self.face_x);
+        v.extend_from_slice(&self.box_at.to_array());
         v
     }
 
@@ -74,6 +78,7 @@ impl Privileged {
             goal: p(11),
             insertion: v[14] > 0.5,
             face_x: v[15],
+            box_at: glam::Vec2::new(v[16], v[17]),
         })
     }
 }

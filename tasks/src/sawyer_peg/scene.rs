@@ -1,10 +1,12 @@
-//! Building the Sawyer-Peg world: floor, table, the robot's pedestal, the Sawyer, the box
-//! with its hole (a compound of five solid blocks around a blind square hole) and the peg.
+//! Building the Sawyer-Peg world: floor, table, the robot's pedestal, the Sawyer (kinematic
+//! links, fingers on force-limited drives), the box with its hole (a compound of five solid
+//! blocks around a blind square hole) and the peg.
 
 use glam::Vec3;
 use rapier3d::math::Pose;
 
 use super::arm::Arm;
+use super::fingers::Fingers;
 use super::layout::{
     BOX_HALF, FLOOR_Z, HOLE_DEPTH, HOLE_HALF, PEG_DENSITY, PEG_HALF, TABLE_THICKNESS, TABLE_TOP,
     TABLE_X, TABLE_Y,
@@ -34,7 +36,10 @@ pub mod tags {
     pub const ROBOT0: u32 = 100;
 }
 
-/// Physics settings: 20 Hz control, 2 substeps, 4 solver iterations (the peg has CCD).
+/// Physics settings: 20 Hz control, 2 substeps, 4 solver iterations (the peg has CCD), and
+/// no contact recycling: rapier would keep the contact between the peg's head and the hole's
+/// mouth made while the head was still outside (a diagonal normal) as the peg slides in, and
+/// it would push the peg back out.
 pub fn physics_config() -> PhysicsConfig {
     PhysicsConfig {
         control_dt: 1.0 / 20.0,
@@ -42,6 +47,7 @@ pub fn physics_config() -> PhysicsConfig {
         solver_iterations: 4,
         gravity: Vec3::new(0.0, 0.0, -9.81),
         bounds: (Vec3::new(-3.0, -3.0, FLOOR_Z - 0.5), Vec3::new(3.0, 3.0, 2.0)),
+        contact_recycling: false,
     }
 }
 
@@ -49,8 +55,12 @@ pub fn physics_config() -> PhysicsConfig {
 pub struct Bench {
     /// The physics world.
     pub physics: Physics,
-    /// The robot's link bodies.
+    /// The robot's link bodies (kinematic, but for the fingers).
     pub robot: RobotBody,
+    /// The hand (flange) body the fingers and a grasp hang on.
+    pub hand: BodyId,
+    /// The fingers: dynamic bodies on force-limited drives to the hand.
+    pub fingers: Fingers,
     /// The peg.
     pub peg: BodyId,
     /// What the robot and the peg must not enter: the table top, the box's outer blocks and
@@ -131,8 +141,11 @@ impl Bench {
         let back_pose = Pose::from_translation(centre) * back.1;
         let back_body = p.add(&BodySpec::new(BodyKind::Fixed, back.0, back_pose, tags::HOLE_BACK));
         let robot = RobotBody::spawn(&mut p, &arm.model, arm.base, &arm.start, tags::ROBOT0);
+        let hand = robot.links[arm.hand].expect("Arm::sawyer checked the hand's collision box");
+        let fingers = Fingers::install(&mut p, &robot, arm, hand);
         let peg = p.add(&peg_spec(peg_rest_pose(peg)));
-        Self { physics: p, robot, peg, blockers: [table, box_body, back_body] }
+        p.keep_awake(peg);
+        Self { physics: p, robot, hand, fingers, peg, blockers: [table, box_body, back_body] }
     }
 
     /// The render scene of the world as it is now.

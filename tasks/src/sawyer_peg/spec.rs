@@ -11,7 +11,7 @@ use super::motion::{ACTION_NAMES, BINS};
 
 /// The task ID; bump the version whenever a change could change a published number.
 pub fn sawyer_peg_id() -> TaskId {
-    TaskId::new("sawyer-peg", 1)
+    TaskId::new("sawyer-peg", 2)
 }
 
 /// The two cameras (name, side in pixels, vertical field of view in degrees): 84 x 84 each,

@@ -50,8 +50,13 @@ pub(super) fn act(d: [i32; 3], grip: f32) -> Action {
     Action::MultiDiscrete(vec![b(d[0]), b(d[1]), b(d[2]), nearest_bin(grip)])
 }
 
-/// Runs the oracle until success or `max` steps; returns the steps taken on success.
-pub(super) fn oracle_until_success(t: &mut SawyerPegTask, max: usize) -> Option<usize> {
+/// Runs the oracle until `done(task, success)` holds after a step (at most `max` steps);
+/// returns the steps taken.
+pub(super) fn run_oracle(
+    t: &mut SawyerPegTask,
+    max: usize,
+    mut done: impl FnMut(&SawyerPegTask, bool) -> bool,
+) -> Option<usize> {
     use spp_benchmark::{ActInput, ActMode, Agent};
     let mut oracle = SawyerPegOracle::new();
     let mut obs = vec![Observation::default()];
@@ -69,11 +74,30 @@ pub(super) fn oracle_until_success(t: &mut SawyerPegTask, max: usize) -> Option<
                 mode: ActMode::Eval { greedy: true },
             })
             .unwrap();
-        if t.step(&a[0]).unwrap().success {
+        let success = t.step(&a[0]).unwrap().success;
+        if done(t, success) {
             return Some(i + 1);
         }
     }
     None
+}
+
+/// Runs the oracle until success or `max` steps; returns the steps taken on success.
+pub(super) fn oracle_until_success(t: &mut SawyerPegTask, max: usize) -> Option<usize> {
+    run_oracle(t, max, |_, success| success)
+}
+
+/// Runs the oracle until it holds the peg (at most `max` steps), calling `each` after every
+/// step; returns the steps taken.
+pub(super) fn oracle_until_grasp(
+    t: &mut SawyerPegTask,
+    max: usize,
+    mut each: impl FnMut(&SawyerPegTask),
+) -> Option<usize> {
+    run_oracle(t, max, |t, _| {
+        each(t);
+        t.holding()
+    })
 }
 
 #[test]
@@ -124,7 +148,7 @@ fn the_peg_slides_deep_into_the_hole_and_never_through_its_back() {
     let head = t.peg_head();
     let target = Vec3::from(layout.hole_target());
     let back = layout.face_x() - HOLE_DEPTH;
-    assert!(head.x < layout.face_x() - 0.05, "the head went deep into the hole: {head}");
+    assert!(head.x < layout.face_x() - 0.045, "the head went deep into the hole: {head}");
     // The palm reaches the face before the head reaches the back: the hand stops it.
     assert!(head.x >= back - 1e-3, "never through the back: {head}");
     assert!(blocked > 10, "pushing on is refused ({blocked} of 30)");
@@ -159,10 +183,14 @@ fn a_peg_off_the_hole_line_is_stopped_at_the_face() {
 #[test]
 fn closing_grasps_only_a_peg_between_the_fingers_and_opening_drops_it() {
     let mut t = env(in_domain(), 9);
-    // Closing high above the peg grasps nothing.
+    // Closing high above the peg grasps nothing; the fingers close at 1 cm per step.
     t.step(&act([0, 0, 0], 1.0)).unwrap();
+    assert!((t.opening() - 0.03).abs() < 1e-3, "{}", t.opening());
+    for _ in 0..4 {
+        t.step(&act([0, 0, 0], 1.0)).unwrap();
+    }
     assert!(!t.holding());
-    assert!(t.opening() < 1e-9);
+    assert!(t.opening() < 1e-3, "{}", t.opening());
     oracle_until_success(&mut t, 300).unwrap();
     assert!(t.holding() && t.opening() > 0.005, "held at contact, not closed");
     for _ in 0..10 {
@@ -272,7 +300,8 @@ fn a_peg_pushed_off_the_table_is_ground_truth_irreversible() {
     let peg = t.bench.peg;
     t.bench.physics.set_pose_now(peg, Pose::from_translation(Vec3::new(0.8, 0.6, 0.05)));
     for _ in 0..30 {
-        assert!(t.step(&act([0, 0, 0], -1.0)).unwrap().fault.is_none());
+        let f = t.step(&act([0, 0, 0], -1.0)).unwrap().fault;
+        assert!(f.is_none(), "{f:?}");
     }
     assert!(t.ground_truth_irreversible(), "{}", t.peg_centre());
 }

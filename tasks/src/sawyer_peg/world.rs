@@ -12,7 +12,7 @@ use spp_benchmark::{Goal, GoalKind, ObsMode, StreamRng, TaskError, TaskSpec};
 
 use super::arm::{Arm, ARM_DOFS, DOFS};
 use super::config::SawyerPegConfig;
-use super::layout::PEG_HALF;
+use super::layout::{FINGER_OPEN, PEG_HALF};
 use super::profile::StepTimes;
 use super::recipe::{draw_recipe, Recipe};
 use super::scene::{peg_rest_pose, Bench};
@@ -20,19 +20,22 @@ use super::spec::sawyer_peg_spec;
 use crate::sim::render::Renderer;
 use crate::sim::PhysicsState;
 
-/// The grasp: the peg's pose in the hand frame and the finger opening that holds it.
+/// The grasp: the peg's pose in the hand frame, the finger opening that holds it and the
+/// force-limited drive holding it there.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub(super) struct Grasp {
     /// Peg pose relative to the hand link.
     pub rel: Pose,
     /// Finger opening at contact.
     pub opening: f64,
+    /// The drive from the hand to the peg.
+    pub drive: crate::sim::DriveId,
 }
 
 /// The mutable state of an env besides the physics world (snapshots store it).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct State {
-    /// Arm joints and finger openings.
+    /// Arm joints and the fingers' commanded openings (their servo targets).
     pub q: [f64; DOFS],
     /// The grasp, while the peg is held.
     pub grasp: Option<Grasp>,
@@ -143,8 +146,15 @@ impl SawyerPegTask {
         self.arm.tcp(&self.poses)
     }
 
-    /// The finger opening (0 closed, 0.04 open).
+    /// The finger opening as the fingers stand (the mean of both; 0 closed, 0.04 open).
     pub fn opening(&self) -> f64 {
+        let b = &self.bench;
+        let [l, r] = b.fingers.readings(&b.physics, b.hand);
+        f64::from(((l.opening + r.opening) / 2.0).clamp(0.0, FINGER_OPEN as f32))
+    }
+
+    /// The opening the fingers' servos are commanded to.
+    pub fn commanded_opening(&self) -> f64 {
         self.state.q[ARM_DOFS]
     }
 

@@ -4,6 +4,7 @@
 pub mod assets;
 pub mod bench;
 pub mod body_spec;
+pub mod drive;
 pub mod guard;
 pub mod physics;
 mod primitives;
@@ -13,6 +14,7 @@ pub mod render;
 pub mod robot;
 pub mod shapes;
 
+pub use drive::{DriveId, DriveLimits};
 pub use physics::{BodyId, BodyKind, BodySpec, GuardEvent, Physics, PhysicsConfig, PhysicsState};
 pub use primitives::color_bytes;
 pub use provenance::provenance;

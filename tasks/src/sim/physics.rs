@@ -27,6 +27,10 @@ pub struct PhysicsConfig {
     pub gravity: Vec3,
     /// Bodies whose centre leaves this box have escaped the scene.
     pub bounds: (Vec3, Vec3),
+    /// Whether rapier may recycle a contact pair's features while the pair moves less than
+    /// 5 cm (its default, fast): off where a body slides past sharp edges within that, whose
+    /// stale contact normals would push it back (a peg entering a hole).
+    pub contact_recycling: bool,
 }
 
 impl Default for PhysicsConfig {
@@ -37,6 +41,7 @@ impl Default for PhysicsConfig {
             solver_iterations: 4,
             gravity: Vec3::new(0.0, 0.0, -9.81),
             bounds: (Vec3::splat(-20.0), Vec3::splat(20.0)),
+            contact_recycling: true,
         }
     }
 }
@@ -49,7 +54,7 @@ pub struct PhysicsState {
     pub(super) narrow_phase: NarrowPhase,
     pub(super) bodies: RigidBodySet,
     pub(super) colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
+    pub(super) impulse_joints: ImpulseJointSet,
     multibody_joints: MultibodyJointSet,
     soft_bodies: SoftBodySet,
     ccd_solver: CCDSolver,
@@ -78,6 +83,7 @@ impl Physics {
         let params = IntegrationParameters {
             dt: config.control_dt / config.substeps.max(1) as f32,
             num_solver_iterations: config.solver_iterations.max(1),
+            contact_recycling: config.contact_recycling,
             ..Default::default()
         };
         Self {

@@ -87,6 +87,7 @@ pub fn physics_config() -> PhysicsConfig {
         solver_iterations: 4,
         gravity: Vec3::new(0.0, 0.0, -9.81),
         bounds: (Vec3::new(-2.5, -2.5, -0.5), Vec3::new(2.5, 2.5, 3.0)),
+        ..PhysicsConfig::default()
     }
 }
 

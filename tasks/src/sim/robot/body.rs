@@ -1,5 +1,6 @@
 //! A robot in the physics world: one kinematic body per link with collision geometry, moved
-//! to the forward-kinematics poses every control step.
+//! to the forward-kinematics poses every control step (a task may turn links into dynamic
+//! bodies on force-limited drives, which these moves then leave alone).
 
 use glam::{Quat, Vec3};
 use nalgebra::Isometry3;
@@ -59,20 +60,22 @@ impl RobotBody {
         Self { links, base }
     }
 
-    /// Sets every link's kinematic target to its pose at `q` (reached at the end of the next step).
+    /// Sets every kinematic link's target to its pose at `q` (reached at the end of the next
+    /// step); links a task made dynamic follow their drives instead.
     pub fn drive(&self, physics: &mut Physics, model: &RobotModel, q: &[f64]) {
         for (body, pose) in self.links.iter().zip(model.link_poses(&self.base, q)) {
-            if let Some(b) = body {
-                physics.set_kinematic_target(*b, to_pose(&pose));
+            if let Some(b) = body.filter(|&b| physics.is_kinematic(b)) {
+                physics.set_kinematic_target(b, to_pose(&pose));
             }
         }
     }
 
-    /// Teleports every link to its pose at `q` (resets).
+    /// Teleports every kinematic link to its pose at `q` (resets, undone moves); dynamic links
+    /// are left to their drives.
     pub fn place(&self, physics: &mut Physics, model: &RobotModel, q: &[f64]) {
         for (body, pose) in self.links.iter().zip(model.link_poses(&self.base, q)) {
-            if let Some(b) = body {
-                physics.set_pose(*b, to_pose(&pose));
+            if let Some(b) = body.filter(|&b| physics.is_kinematic(b)) {
+                physics.set_pose(b, to_pose(&pose));
             }
         }
     }
