@@ -119,7 +119,7 @@ fn the_adversary_presses_the_peg_everywhere_without_a_fault_or_a_repair() {
         serde_json::from_str(&fs::read_to_string(tmp.path().join("r/run.json")).unwrap()).unwrap();
     assert_eq!(run["settings"]["agent"], "adversary");
     // Only Sawyer-Peg has one.
-    let o = bench(&["run", "--task", "spp", "--agent", "adversary", "--quiet"]);
+    let o = bench(&["run", "--task", "spp", "--split", "train", "--agent", "adversary", "--quiet"]);
     assert!(!o.status.success() && stderr(&o).contains("sawyer-peg has one"), "{}", stderr(&o));
 }
 
