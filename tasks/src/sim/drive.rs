@@ -100,3 +100,77 @@ impl Physics {
         self.state.bodies[body].is_kinematic()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::{BodyKind, BodySpec, PhysicsConfig, Shape};
+
+    const LIMITS: DriveLimits = DriveLimits { force: 20.0, torque: 1.0, frequency: 150.0 };
+
+    /// A kinematic anchor at (0, 0, 1) and a 1 kg cube on a drive to it (target: `offset`
+    /// below the anchor), the cube under gravity.
+    fn hanging(force: f32) -> (Physics, BodyId, BodyId, DriveId) {
+        let mut p = Physics::new(PhysicsConfig::default());
+        let at = Pose::from_translation(Vec3::new(0.0, 0.0, 1.0));
+        let anchor =
+            p.add(&BodySpec::new(BodyKind::Kinematic, Shape::Box { half: [0.01; 3] }, at, 1));
+        let mut spec = BodySpec::new(BodyKind::Dynamic, Shape::Box { half: [0.05; 3] }, at, 2);
+        spec.density = 1000.0;
+        let cube = p.add(&spec);
+        let limits = DriveLimits { force, ..LIMITS };
+        let frame = axis_frame(Vec3::new(0.0, 0.0, -0.3), Vec3::X);
+        let d = p.add_drive(anchor, cube, frame, axis_frame(Vec3::ZERO, Vec3::X), limits);
+        (p, anchor, cube, d)
+    }
+
+    #[test]
+    fn a_drive_holds_what_its_bound_can_and_lets_go_of_what_it_cannot() {
+        // The 1 kg cube weighs 9.8 N: a 20 N drive holds it within 2 mm of its target ...
+        let (mut p, _, cube, _) = hanging(20.0);
+        for _ in 0..40 {
+            assert!(p.step().is_empty());
+        }
+        let z = p.pose(cube).translation.z;
+        assert!((z - 0.7).abs() < 2e-3, "held at {z}");
+        // ... a 5 N one cannot: the cube sinks (its drive still pulls up with 5 N).
+        let (mut p, _, cube, _) = hanging(5.0);
+        for _ in 0..20 {
+            p.step();
+        }
+        let z = p.pose(cube).translation.z;
+        assert!(z < 0.3, "falls: {z}");
+    }
+
+    #[test]
+    fn a_drive_offset_moves_the_target_along_its_axis() {
+        let (mut p, _, cube, d) = hanging(20.0);
+        p.set_drive_offset(d, 0, 0.1);
+        for _ in 0..40 {
+            p.step();
+        }
+        let c = p.pose(cube).translation;
+        assert!((c.x - 0.1).abs() < 2e-3 && (c.z - 0.7).abs() < 2e-3, "at {c}");
+        p.remove_drive(d);
+        for _ in 0..10 {
+            p.step();
+        }
+        assert!(p.pose(cube).translation.z < 0.6, "falls once the drive is removed");
+    }
+
+    #[test]
+    fn a_bounded_drive_cannot_press_a_body_into_a_fixed_block() {
+        // The target (z 0.7) lies inside a fixed block whose top is at 0.75: pulled down with
+        // 20 N plus its weight, the cube rests on the block (centre 0.8), not in it.
+        let (mut p, _, cube, _) = hanging(20.0);
+        let block = Pose::from_translation(Vec3::new(0.0, 0.0, 0.65));
+        p.add(&BodySpec::new(BodyKind::Fixed, Shape::Box { half: [1.0, 1.0, 0.1] }, block, 3));
+        p.set_pose_now(cube, Pose::from_translation(Vec3::new(0.0, 0.0, 0.81)));
+        let kinematic = p.is_kinematic(cube);
+        for _ in 0..60 {
+            p.step();
+        }
+        let z = p.pose(cube).translation.z;
+        assert!(!kinematic && z > 0.8 - 2e-3, "rests on the block's top: {z}");
+    }
+}
