@@ -22,9 +22,10 @@ pub const FINGER_MASS: f32 = 0.05;
 /// Principal inertia of a finger body (kg m^2): its servo holds it square with about
 /// 20 N m/rad.
 pub const FINGER_INERTIA: f32 = 1e-3;
-/// Largest finger speed (the URDF's 0.2 m/s): the servo target moves at most this far per
-/// control step (m).
-pub const FINGER_STEP: f64 = 0.01;
+/// Largest finger speed, 0.4 m/s: the servo target moves at most this far per control step
+/// (m), so the fingers close from fully open to the peg in two steps. A target that jumps
+/// all the way (the servo's 20 N alone limiting the speed) slams them 6 mm into the peg.
+pub const FINGER_STEP: f64 = 0.02;
 /// Largest force (N) and torque (N m) with which a grasp holds the peg to the hand: about 13
 /// times its weight, the hold two 20 N fingers give by friction 1.0 on a 0.16 kg peg.
 pub const GRASP_FORCE: f32 = 20.0;

@@ -10,7 +10,7 @@ use spp_benchmark::{Action, GoalKind, ObsMode, Observation, StreamRng, Task};
 
 use super::arm::Arm;
 use super::config::SawyerPegConfig;
-use super::layout::{BOX_TRAIN, HAND_MAX, HOLE_DEPTH, HOLE_HALF, PEG_HALF};
+use super::layout::{BOX_TRAIN, FINGER_OPEN, HAND_MAX, HOLE_DEPTH, HOLE_HALF, PEG_HALF};
 use super::motion::{nearest_bin, PENETRATION_LIMIT, REPAIR_LIMIT};
 use super::recipe::{clearance, draw_recipe};
 use super::world::SawyerPegTask;
@@ -183,9 +183,10 @@ fn a_peg_off_the_hole_line_is_stopped_at_the_face() {
 #[test]
 fn closing_grasps_only_a_peg_between_the_fingers_and_opening_drops_it() {
     let mut t = env(in_domain(), 9);
-    // Closing high above the peg grasps nothing; the fingers close at 1 cm per step.
+    // Closing high above the peg grasps nothing; the fingers close at 2 cm per step.
     t.step(&act([0, 0, 0], 1.0)).unwrap();
-    assert!((t.opening() - 0.03).abs() < 1e-3, "{}", t.opening());
+    let one_step = FINGER_OPEN - super::fingers::FINGER_STEP;
+    assert!((t.opening() - one_step).abs() < 1e-3, "{}", t.opening());
     for _ in 0..4 {
         t.step(&act([0, 0, 0], 1.0)).unwrap();
     }
