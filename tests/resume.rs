@@ -50,6 +50,7 @@ fn an_interrupted_run_resumes_to_the_same_records_bit_for_bit() {
     let mut agent = Tally::default();
     let (train_bytes, eval_bytes) = t.restore(&ckpt, &mut agent).unwrap();
     assert!(agent.steps > 0, "the agent's state was loaded");
+    drop(out); // the interrupted writer's lock goes with it, as with its process
     let mut out = RunDir::resume(&cut, train_bytes, eval_bytes).unwrap();
     t.run(&mut agent, &mut out, &mut ()).unwrap();
 

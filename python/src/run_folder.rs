@@ -89,20 +89,6 @@ pub fn eval_pools(
     Ok(pools)
 }
 
-fn check_run_id(id: &str) -> PyResult<()> {
-    let ok = !id.is_empty()
-        && !id.starts_with('.')
-        && id.chars().all(|c| c.is_ascii_alphanumeric() || "-_+.".contains(c));
-    if ok {
-        Ok(())
-    } else {
-        Err(errors::value(format!(
-            "run id `{id}`: accepted are non-empty names of letters, digits and - _ + . \
-             (not starting with a dot)"
-        )))
-    }
-}
-
 /// Creates the run folder and points the env's phase records at it.
 pub fn attach(state: &mut EnvState, req: RunRequest) -> PyResult<String> {
     if state.run.is_some() {
@@ -162,9 +148,9 @@ pub fn attach(state: &mut EnvState, req: RunRequest) -> PyResult<String> {
             settings.seed,
             now()
         )
-        .replace(['/', ' ', ':'], "_"),
+        .replace(['/', ' ', ':', '.'], "_"),
     };
-    check_run_id(&run_id)?;
+    spp_runner::check_run_id(&run_id).map_err(|e| errors::value(e.to_string()))?;
     let record = RunRecord {
         schema_version: RESULTS_SCHEMA_VERSION,
         run_id: run_id.clone(),

@@ -64,14 +64,40 @@ impl NewRun {
         if self.eval_every == Some(0) {
             return bad("eval_every = 0; accepted: at least 1".into());
         }
-        if self.episodes == Some(0) {
-            return bad("episodes = 0; accepted: at least 1".into());
+        match self.episodes {
+            Some(n) if !(1..=MAX_EPISODES).contains(&n) => {
+                return bad(format!("episodes = {n}; accepted: 1..={MAX_EPISODES} per split"));
+            }
+            _ => {}
+        }
+        if let Some(id) = &self.run_id {
+            check_run_id(id)?;
         }
         match self.envs {
             Some(k) if !(1..=4096).contains(&k) => bad(format!("envs = {k}; accepted: 1..=4096")),
             _ => Ok(()),
         }
     }
+}
+
+/// Most evaluation episodes per split a run may ask for (the official protocol uses 200).
+pub const MAX_EPISODES: u32 = 100_000;
+/// Longest run id.
+pub const MAX_RUN_ID: usize = 128;
+
+/// A run id names a folder and the files made from it (trace plots, report links): 1 to
+/// [`MAX_RUN_ID`] ASCII letters, digits, `-`, `_` or `+`, not starting with `-`.
+pub fn check_run_id(id: &str) -> Result<()> {
+    let ok = (1..=MAX_RUN_ID).contains(&id.len())
+        && !id.starts_with('-')
+        && id.chars().all(|c| c.is_ascii_alphanumeric() || "-_+".contains(c));
+    if ok {
+        return Ok(());
+    }
+    Err(RunnerError::Invalid(format!(
+        "run id `{id}`; accepted: 1 to {MAX_RUN_ID} ASCII letters, digits, `-`, `_` or `+`, \
+         not starting with `-` (it names the run folder and the report's files)"
+    )))
 }
 
 /// Checks a new run's settings without running it: the counts, the task (or the splits'

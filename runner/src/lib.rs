@@ -16,7 +16,10 @@ use spp_benchmark::results::ResultsError;
 use spp_benchmark::{AgentError, RegimeError, TaskError, TaskId, UnknownName};
 use thiserror::Error;
 
-pub use execute::{execute, training_spec, Finished, Invocation, NewRun, Recording, RunPlan};
+pub use execute::{
+    check_run_id, execute, training_spec, Finished, Invocation, NewRun, Recording, RunPlan,
+    MAX_EPISODES,
+};
 pub use registry::{AgentInfo, Registry, AGENTS};
 pub use run_settings::{provenance, track, train_config, EVAL_BATCH};
 

@@ -24,6 +24,9 @@ pub struct SubmitArgs {
     /// Entries folder.
     #[arg(long, default_value = "leaderboard/entries")]
     entries: PathBuf,
+    /// Replace an entry of the same name.
+    #[arg(long)]
+    force: bool,
 }
 
 /// Arguments of `spp-bench leaderboard`.
@@ -44,6 +47,15 @@ pub fn submit(args: SubmitArgs) -> Result<()> {
     {
         anyhow::bail!("entry name `{}` must be letters, digits, `-`, `_` or `.`", args.name);
     }
+    let path = args.entries.join(format!("{}.json", args.name));
+    if path.exists() && !args.force {
+        anyhow::bail!(
+            "entry `{}` exists ({}); pass --force to replace it, or pick another --name",
+            args.name,
+            path.display()
+        );
+    }
+    check_distinct(&args.results)?;
     let registry = Registry::load()?;
     let runs: Vec<LoadedRun> = args
         .results
@@ -55,11 +67,40 @@ pub fn submit(args: SubmitArgs) -> Result<()> {
     let task = &runs[0].run.settings.task.name;
     let factory = registry.task(task)?;
     let official = |split: &str| factory.split(split).ok().map(|s| s.episodes);
+    let mut seeds: Vec<(u64, &PathBuf)> = Vec::new();
+    for (run, dir) in runs.iter().zip(&args.results) {
+        let seed = run.run.settings.seed;
+        if let Some((_, other)) = seeds.iter().find(|(s, _)| *s == seed) {
+            anyhow::bail!(
+                "seed {seed} appears twice ({} and {}): an entry's runs are distinct seeds",
+                other.display(),
+                dir.display()
+            );
+        }
+        seeds.push((seed, dir));
+    }
     let entry = entry_of(&args.name, &runs, &official).map_err(anyhow::Error::msg)?;
     std::fs::create_dir_all(&args.entries)?;
-    let path = args.entries.join(format!("{}.json", args.name));
     write_json_atomic(&path, &entry)?;
     println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// Refuses a run folder given twice (by any spelling of its path).
+fn check_distinct(dirs: &[PathBuf]) -> Result<()> {
+    let mut seen: Vec<(PathBuf, &PathBuf)> = Vec::new();
+    for d in dirs {
+        let real = d.canonicalize().with_context(|| format!("cannot submit {}", d.display()))?;
+        if let Some((_, first)) = seen.iter().find(|(r, _)| *r == real) {
+            anyhow::bail!(
+                "run folder {} is given twice ({} and {}): each run counts once",
+                real.display(),
+                first.display(),
+                d.display()
+            );
+        }
+        seen.push((real, d));
+    }
     Ok(())
 }
 

@@ -98,7 +98,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub run_id: Option<String>,
     /// Continue a stopped run from its last checkpoint.
-    #[arg(long, conflicts_with_all = ["split", "task", "train_steps", "eval_every", "episodes", "envs", "options", "run_id", "agent_config", "agent_options"])]
+    #[arg(long, conflicts_with_all = ["split", "task", "train_steps", "eval_every", "episodes", "envs", "options", "run_id", "agent_config", "agent_options", "agent", "regime", "seed", "obs_mode", "greedy", "out"])]
     pub resume: Option<PathBuf>,
     /// No progress bars.
     #[arg(long)]

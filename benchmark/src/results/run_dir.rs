@@ -9,6 +9,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 use super::atomic::write_atomic;
+use super::lock::RunLock;
 use super::records::{EvalRecord, PhaseRecord, RunRecord, RESULTS_SCHEMA_VERSION};
 
 /// File names inside a run folder.
@@ -150,15 +151,17 @@ impl JsonlAppender {
     }
 }
 
-/// A run folder opened for writing.
+/// A run folder opened for writing (its lock held while the value lives).
 pub struct RunDir {
     root: PathBuf,
     train: JsonlAppender,
     eval: JsonlAppender,
+    _lock: RunLock,
 }
 
 impl RunDir {
-    /// Creates a new run folder; refuses one that already holds a run.
+    /// Creates a new run folder; refuses one that already holds a run, and one that holds
+    /// other files (the records or checkpoints of a start that never wrote `run.json`).
     pub fn create(root: &Path) -> Result<Self, ResultsError> {
         if root.join(names::RUN).exists() {
             return Err(ResultsError::Folder {
@@ -166,6 +169,23 @@ impl RunDir {
                 message: "already holds a run; use --resume to continue it or pick another --out"
                     .into(),
             });
+        }
+        if let Ok(entries) = fs::read_dir(root) {
+            let mut left: Vec<String> = entries
+                .filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into())
+                .collect();
+            left.sort();
+            if !left.is_empty() {
+                return Err(ResultsError::Folder {
+                    path: root.to_path_buf(),
+                    message: format!(
+                        "is not empty but holds no run.json ({}): files of a start that never \
+                         recorded its settings; remove the folder or pick another --run-id",
+                        left.join(", ")
+                    ),
+                });
+            }
         }
         fs::create_dir_all(root).map_err(io_err(root))?;
         Self::open(root, None)
@@ -177,7 +197,9 @@ impl RunDir {
     }
 
     fn open(root: &Path, cut: Option<(u64, u64)>) -> Result<Self, ResultsError> {
+        let lock = RunLock::acquire(root)?;
         Ok(Self {
+            _lock: lock,
             root: root.to_path_buf(),
             train: JsonlAppender::open(root.join(names::TRAIN), cut.map(|c| c.0))?,
             eval: JsonlAppender::open(root.join(names::EVAL), cut.map(|c| c.1))?,
