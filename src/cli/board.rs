@@ -67,6 +67,7 @@ pub fn submit(args: SubmitArgs) -> Result<()> {
     let task = &runs[0].run.settings.task.name;
     let factory = registry.task(task)?;
     let official = |split: &str| factory.split(split).ok().map(|s| s.episodes);
+    let entry = entry_of(&args.name, &runs, &official).map_err(anyhow::Error::msg)?;
     let mut seeds: Vec<(u64, &PathBuf)> = Vec::new();
     for (run, dir) in runs.iter().zip(&args.results) {
         let seed = run.run.settings.seed;
@@ -79,7 +80,6 @@ pub fn submit(args: SubmitArgs) -> Result<()> {
         }
         seeds.push((seed, dir));
     }
-    let entry = entry_of(&args.name, &runs, &official).map_err(anyhow::Error::msg)?;
     std::fs::create_dir_all(&args.entries)?;
     write_json_atomic(&path, &entry)?;
     println!("wrote {}", path.display());
