@@ -93,6 +93,7 @@ fn assert_resumes_bit_identically(cfg: impl Fn() -> PpoConfig) {
     let mut agent = PpoAgent::new(&spec, cfg()).unwrap();
     let mut t = trainer(f.as_ref(), config(4, 3000, 1000, &["train"]), 1, "ours-std");
     let (a, b) = t.restore(&ckpt, &mut agent).unwrap();
+    drop(out); // the interrupted writer's lock goes with it
     let mut out = spp_benchmark::results::RunDir::resume(cut_dir.path(), a, b).unwrap();
     t.run(&mut agent, &mut out, &mut ()).unwrap();
     for file in ["train.jsonl", "eval.jsonl"] {
@@ -229,6 +230,7 @@ fn the_cnn_reads_camera_views_and_its_runs_resume_bit_identically() {
     let mut resumed = PpoAgent::new(&spec, cfg()).unwrap();
     let mut t = trainer(f.as_ref(), rgb(400, None), 1, "episodic");
     let (a, b) = t.restore(&ckpt, &mut resumed).unwrap();
+    drop(out); // the interrupted writer's lock goes with it
     let mut out = spp_benchmark::results::RunDir::resume(cut_dir.path(), a, b).unwrap();
     t.run(&mut resumed, &mut out, &mut ()).unwrap();
     let weights =

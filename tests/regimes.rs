@@ -107,6 +107,7 @@ fn ours_regimes_survive_a_checkpoint_round_trip() {
         spp_benchmark::harness::checkpoint::latest_checkpoint(tmp.path()).unwrap().unwrap();
     let mut t2 = trainer(f.as_ref(), config(2, 1000, 500, &[]), 1, "ours-l2");
     let (a, b) = t2.restore(&ckpt, &mut Constant(0)).unwrap();
+    drop(out); // the interrupted writer's lock goes with it
     let mut out2 = spp_benchmark::results::RunDir::resume(tmp.path(), a, b).unwrap();
     t2.run(&mut Constant(0), &mut out2, &mut ()).unwrap();
     let full = run("ours-l2", 0, 2, 1000);

@@ -325,6 +325,7 @@ mod tests {
         let d = RunDir::resume(dir.path(), 8, 0).unwrap();
         assert_eq!(d.log_sizes(), (8, 0));
         assert_eq!(fs::read_to_string(dir.path().join(names::TRAIN)).unwrap(), "{\"a\":1}\n");
+        drop(d);
         let err = RunDir::resume(dir.path(), 100, 0).err().unwrap();
         assert!(err.to_string().contains("corrupt"), "{err}");
     }
