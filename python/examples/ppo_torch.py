@@ -29,7 +29,7 @@ from spp_bench.sweep import Point, Trial
 
 GYM_IDS = {
     "spp": "spp_bench/SPP-v1",
-    "sawyer-peg": "spp_bench/SawyerPeg-v1",
+    "sawyer-peg": "spp_bench/SawyerPeg-v2",
     "objectnav": "spp_bench/ObjectNav-v1",
     "line": "spp_bench/Line-v1",
 }

@@ -14,7 +14,7 @@ def test_import_registers_every_task_with_its_rust_version() -> None:
     ids = spp_bench.env_ids()
     assert set(ids) == {
         "spp_bench/SPP-v1",
-        "spp_bench/SawyerPeg-v1",
+        "spp_bench/SawyerPeg-v2",
         "spp_bench/ObjectNav-v1",
         "spp_bench/Line-v1",
     }
@@ -24,7 +24,7 @@ def test_import_registers_every_task_with_its_rust_version() -> None:
 
 @pytest.mark.parametrize(
     "gym_id",
-    ["spp_bench/Line-v1", "spp_bench/SPP-v1", "spp_bench/SawyerPeg-v1", "spp_bench/ObjectNav-v1"],
+    ["spp_bench/Line-v1", "spp_bench/SPP-v1", "spp_bench/SawyerPeg-v2", "spp_bench/ObjectNav-v1"],
 )
 def test_check_env_passes_in_state_mode(gym_id: str) -> None:
     env = gym.make(gym_id, regime="ours-std")
@@ -33,7 +33,7 @@ def test_check_env_passes_in_state_mode(gym_id: str) -> None:
 
 
 def test_check_env_passes_with_cameras() -> None:
-    env = gym.make("spp_bench/SawyerPeg-v1", obs_mode="rgb")
+    env = gym.make("spp_bench/SawyerPeg-v2", obs_mode="rgb")
     check_env(env.unwrapped, skip_render_check=True)
     obs, _ = env.reset(seed=3)
     for cam in ("third_person", "wrist"):
