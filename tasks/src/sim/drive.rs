@@ -82,8 +82,8 @@ impl Physics {
         }
     }
 
-    /// Keeps `body` awake: a sleeping body woken inside a step by a new contact misses its
-    /// resting contacts for a substep and drops millimetres into what it rests on.
+    /// Keeps `body` awake (a sleeping Sawyer-Peg peg woken inside a step by a closing finger
+    /// dropped millimetres into the table, seen with rapier's contact recycling on).
     pub fn keep_awake(&mut self, body: BodyId) {
         let b = &mut self.state.bodies[body];
         *b.activation_mut() = RigidBodyActivation::cannot_sleep();
