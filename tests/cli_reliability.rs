@@ -1,6 +1,7 @@
 //! `spp-bench` refusing what it cannot do honestly: contradictory `--resume` flags, bad run
-//! ids and counts, run folders left by a start without `run.json` or being written by another
-//! process, and submissions that would overwrite an entry or count a run twice.
+//! ids and counts, agent settings an agent would ignore, run folders left by a start without
+//! `run.json` or being written by another process, and submissions that would overwrite an
+//! entry or count a run twice.
 
 mod common;
 
@@ -49,6 +50,20 @@ fn bad_run_ids_counts_and_resume_flags_are_refused_before_anything_is_written() 
             (&slash, "run id `a/b`"),
             (&empty, "run id ``"),
             (&huge, "episodes = 4000000000; accepted: 1..=100000"),
+            (
+                &[
+                    "run",
+                    "--split",
+                    "far",
+                    "--agent",
+                    "random",
+                    "--agent-option",
+                    "lr=1",
+                    "--out",
+                    out,
+                ],
+                "agent `random` reads no settings",
+            ),
             (&["run", "--resume", out, "--agent", "ppo"], "cannot be used with"),
             (&["run", "--resume", out, "--regime", "ours-std"], "cannot be used with"),
             (&["run", "--resume", out, "--seed", "3"], "cannot be used with"),

@@ -128,6 +128,12 @@ impl Registry {
         train_steps: u64,
         regime: &str,
     ) -> Result<Box<dyn Agent>> {
+        if settings.is_some() && name != "ppo" {
+            return Err(RunnerError::Invalid(format!(
+                "agent `{name}` reads no settings (--agent-config / --agent-option); only `ppo` \
+                 does (a checkpoint's come from the checkpoint)"
+            )));
+        }
         if let Some(dir) = crate::agent_config::checkpoint_dir(name) {
             return Ok(Box::new(PpoAgent::from_checkpoint(spec, &dir)?));
         }
