@@ -15,7 +15,7 @@ use spp_benchmark::{ActInput, Action, Agent, AgentError, StreamRng};
 
 use super::layout::{BOX_HALF, HAND_MIN, TABLE_TOP};
 use super::oracle::{act, missed_close, reach_and_close};
-use super::privileged::{Privileged, PRIVILEGED_LEN};
+use super::privileged::{self, Privileged};
 
 /// Steps of one attack.
 pub const ATTACK_STEPS: u32 = 100;
@@ -141,19 +141,9 @@ impl Agent for SawyerPegAdversary {
     }
 
     fn act(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
-        if input.privileged.len() != input.observations.len() {
-            return Err(AgentError::Incompatible(
-                "the Sawyer-Peg adversary needs privileged state".into(),
-            ));
-        }
-        let mut out = Vec::with_capacity(input.observations.len());
-        for (i, v) in input.privileged.iter().enumerate() {
-            let p = Privileged::from_slice(v).ok_or_else(|| {
-                AgentError::Incompatible(format!(
-                    "the Sawyer-Peg adversary needs {PRIVILEGED_LEN} privileged values, got {}",
-                    v.len()
-                ))
-            })?;
+        let records = privileged::records(input.privileged, input.observations.len(), "adversary")?;
+        let mut out = Vec::with_capacity(records.len());
+        for (i, p) in records.into_iter().enumerate() {
             let env = input.envs[i];
             let rng = &mut input.rngs[i];
             let mut mem = match self.memory.get(&env) {

@@ -20,6 +20,9 @@ use super::world::{Grasp, SawyerPegTask};
 use crate::sim::robot::to_pose;
 use crate::sim::BodyId;
 
+/// A body hanging on the hand before a step: its pose and linear and angular velocity.
+type Hung = (BodyId, Pose, Vec3, Vec3);
+
 /// Bins per action coordinate.
 pub const BINS: u32 = 7;
 /// Names of the four coordinates.
@@ -241,30 +244,27 @@ impl SawyerPegTask {
     }
 
     /// What hangs on the hand (the fingers, a held peg) with its pose and velocities, so that
-    /// an undone motion can put it back exactly.
-    fn hanging(&self) -> Vec<(BodyId, Pose, Vec3, Vec3)> {
+    /// an undone motion can put it back exactly (no allocation: this runs every step).
+    fn hanging(&self) -> [Option<Hung>; 3] {
         let b = &self.bench;
-        let mut bodies: Vec<BodyId> = b.fingers.bodies.to_vec();
-        if self.state.grasp.is_some() {
-            bodies.push(b.peg);
-        }
-        bodies
-            .into_iter()
-            .map(|body| {
+        let held = self.state.grasp.map(|_| b.peg);
+        let [l, r] = b.fingers.bodies;
+        [Some(l), Some(r), held].map(|body| {
+            body.map(|body| {
                 let (v, w) = b.physics.velocity(body);
                 (body, b.physics.pose(body), v, w)
             })
-            .collect()
+        })
     }
 
     /// Undoes the arm's last motion: the arm joints go back to `before`, the kinematic links
     /// with them, and what hung on the hand back to `hanging` as it was before the step.
-    fn undo_motion(&mut self, before: &[f64; DOFS], hanging: &[(BodyId, Pose, Vec3, Vec3)]) {
+    fn undo_motion(&mut self, before: &[f64; DOFS], hanging: &[Option<Hung>; 3]) {
         self.state.q[..ARM_DOFS].copy_from_slice(&before[..ARM_DOFS]);
         self.poses = self.arm.poses(&self.state.q);
         let b = &mut self.bench;
         b.robot.place(&mut b.physics, &self.arm.model, &self.state.q);
-        for &(body, pose, v, w) in hanging {
+        for &(body, pose, v, w) in hanging.iter().flatten() {
             b.physics.set_pose(body, pose);
             b.physics.set_velocity(body, v, w);
         }

@@ -11,7 +11,7 @@ use spp_benchmark::{ActInput, Action, Agent, AgentError};
 
 use super::layout::{HAND_MIN, MOVE_SCALE};
 use super::motion::nearest_bin;
-use super::privileged::{Privileged, PRIVILEGED_LEN};
+use super::privileged::{self, Privileged};
 
 /// Horizontal error at which the hand starts lowering onto the peg.
 const ALIGN_XY: f32 = 0.004;
@@ -117,20 +117,9 @@ impl Agent for SawyerPegOracle {
     }
 
     fn act(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
-        if input.privileged.len() != input.observations.len() {
-            return Err(AgentError::Incompatible(
-                "the Sawyer-Peg oracle needs privileged state (declare uses_privileged_state)"
-                    .into(),
-            ));
-        }
-        let mut out = Vec::with_capacity(input.observations.len());
-        for (i, v) in input.privileged.iter().enumerate() {
-            let p = Privileged::from_slice(v).ok_or_else(|| {
-                AgentError::Incompatible(format!(
-                    "the Sawyer-Peg oracle needs {PRIVILEGED_LEN} privileged values, got {}",
-                    v.len()
-                ))
-            })?;
+        let records = privileged::records(input.privileged, input.observations.len(), "oracle")?;
+        let mut out = Vec::with_capacity(records.len());
+        for (i, p) in records.into_iter().enumerate() {
             let env = input.envs[i];
             let mut mem = if input.phase_start[i] {
                 Memory::default()

@@ -2,7 +2,7 @@
 //! a typed record and its flat vector.
 
 use glam::Vec3;
-use spp_benchmark::GoalKind;
+use spp_benchmark::{AgentError, GoalKind};
 
 use super::world::SawyerPegTask;
 
@@ -81,4 +81,29 @@ impl Privileged {
             box_at: glam::Vec2::new(v[16], v[17]),
         })
     }
+}
+
+/// Every env's record from an agent's privileged input (`privileged`, one vector per env of
+/// `envs` observed), or the error naming `agent` and what it lacks.
+pub fn records(
+    privileged: &[Vec<f32>],
+    envs: usize,
+    agent: &str,
+) -> Result<Vec<Privileged>, AgentError> {
+    if privileged.len() != envs {
+        return Err(AgentError::Incompatible(format!(
+            "the Sawyer-Peg {agent} needs privileged state (declare uses_privileged_state)"
+        )));
+    }
+    privileged
+        .iter()
+        .map(|v| {
+            Privileged::from_slice(v).ok_or_else(|| {
+                AgentError::Incompatible(format!(
+                    "the Sawyer-Peg {agent} needs {PRIVILEGED_LEN} privileged values, got {}",
+                    v.len()
+                ))
+            })
+        })
+        .collect()
 }

@@ -50,21 +50,22 @@ pub(super) fn act(d: [i32; 3], grip: f32) -> Action {
     Action::MultiDiscrete(vec![b(d[0]), b(d[1]), b(d[2]), nearest_bin(grip)])
 }
 
-/// Runs the oracle until `done(task, success)` holds after a step (at most `max` steps);
-/// returns the steps taken.
-pub(super) fn run_oracle(
+/// Runs the privileged `agent` (seeded with `seed`) until `done(task, outcome)` holds after a
+/// step (at most `max` steps); returns the steps taken.
+pub(super) fn run_agent(
     t: &mut SawyerPegTask,
+    agent: &mut dyn spp_benchmark::Agent,
+    seed: u64,
     max: usize,
-    mut done: impl FnMut(&SawyerPegTask, bool) -> bool,
+    mut done: impl FnMut(&mut SawyerPegTask, &spp_benchmark::StepOutcome, usize) -> bool,
 ) -> Option<usize> {
-    use spp_benchmark::{ActInput, ActMode, Agent};
-    let mut oracle = SawyerPegOracle::new();
+    use spp_benchmark::{ActInput, ActMode};
     let mut obs = vec![Observation::default()];
-    let mut rngs = vec![StreamRng::seed_from_u64(0)];
+    let mut rngs = vec![StreamRng::seed_from_u64(seed)];
     for i in 0..max {
         t.observe(&mut obs[0]);
         let privileged = vec![t.privileged_state()];
-        let a = oracle
+        let a = agent
             .act(ActInput {
                 observations: &obs,
                 envs: &[0],
@@ -74,12 +75,22 @@ pub(super) fn run_oracle(
                 mode: ActMode::Eval { greedy: true },
             })
             .unwrap();
-        let success = t.step(&a[0]).unwrap().success;
-        if done(t, success) {
+        let outcome = t.step(&a[0]).unwrap();
+        if done(t, &outcome, i) {
             return Some(i + 1);
         }
     }
     None
+}
+
+/// Runs the oracle until `done(task, success)` holds after a step (at most `max` steps);
+/// returns the steps taken.
+pub(super) fn run_oracle(
+    t: &mut SawyerPegTask,
+    max: usize,
+    mut done: impl FnMut(&SawyerPegTask, bool) -> bool,
+) -> Option<usize> {
+    run_agent(t, &mut SawyerPegOracle::new(), 0, max, |t, o, _| done(t, o.success))
 }
 
 /// Runs the oracle until success or `max` steps; returns the steps taken on success.

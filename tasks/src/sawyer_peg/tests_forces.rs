@@ -3,13 +3,12 @@
 //! squeezing, and the adversary that provokes no fault.
 
 use glam::Vec3;
-use rand::SeedableRng;
-use spp_benchmark::{ActInput, ActMode, Agent, Observation, StreamRng, Task};
+use spp_benchmark::Task;
 
 use super::fingers::{GRASP_GAP, PEG_LAG_LIMIT};
 use super::layout::{FINGER_OPEN, PEG_HALF};
 use super::motion::PENETRATION_LIMIT;
-use super::tests::{act, env, in_domain, novel_box, oracle_until_grasp};
+use super::tests::{act, env, in_domain, novel_box, oracle_until_grasp, run_agent};
 use super::SawyerPegAdversary;
 
 /// Steps with `bins` (dx, dy, dz in -3..=3) and gripper `grip` until the hand is within 3 mm
@@ -106,31 +105,16 @@ fn a_finger_landing_on_the_peg_stops_the_hand_and_the_motion_fails() {
 #[test]
 fn the_adversary_provokes_no_fault_and_no_repair() {
     let mut t = env(novel_box(), 27);
-    let mut agent = SawyerPegAdversary::new();
-    let mut obs = vec![Observation::default()];
-    let mut rngs = vec![StreamRng::seed_from_u64(27)];
     let (mut repairs, mut failed) = (0u32, 0u32);
-    for i in 0..3_000 {
-        t.observe(&mut obs[0]);
-        let privileged = vec![t.privileged_state()];
-        let a = agent
-            .act(ActInput {
-                observations: &obs,
-                envs: &[0],
-                phase_start: &[i == 0],
-                rngs: &mut rngs,
-                privileged: &privileged,
-                mode: ActMode::Train,
-            })
-            .unwrap();
-        let o = t.step(&a[0]).unwrap();
+    run_agent(&mut t, &mut SawyerPegAdversary::new(), 27, 3_000, |t, o, i| {
         assert!(o.fault.is_none(), "step {i}: {:?}", o.fault);
         repairs += o.repairs;
         failed += u32::from(o.failed_action);
         if t.ground_truth_irreversible() {
-            t.reset(i).unwrap();
+            t.reset(i as u64).unwrap();
         }
-    }
+        false
+    });
     assert_eq!(repairs, 0, "in-place repairs");
     assert!(failed > 300, "the adversary pushes against things ({failed} failed actions)");
     assert!(t.peg_penetration() <= PENETRATION_LIMIT);
