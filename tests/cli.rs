@@ -212,7 +212,8 @@ fn unusable_resume_folders_are_clear_errors_and_nothing_is_overwritten() {
     fs::write(dir.join("ckpt-200/harness.json"), "{\"version\": 1}").unwrap();
     let before = read_all(&dir);
     let bad_ckpt = bench(&["run", "--resume", dir.to_str().unwrap()]);
-    assert!(stderr(&bad_ckpt).contains("ckpt-200"), "{}", stderr(&bad_ckpt));
+    let e = stderr(&bad_ckpt);
+    assert!(e.contains("no undamaged checkpoint") && e.contains("ckpt-200"), "{e}");
     assert_eq!(before, read_all(&dir));
 }
 

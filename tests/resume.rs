@@ -86,5 +86,13 @@ fn a_corrupt_task_snapshot_is_a_clear_error() {
     let f = line();
     let mut t = trainer(f.as_ref(), cfg(None), 1, "periodic-300");
     let err = t.restore(&ckpt, &mut Tally::default()).unwrap_err().to_string();
+    assert!(
+        err.contains("task-2.bin: differs from the digest") && err.contains("corrupt"),
+        "{err}"
+    );
+    // Sealed again (as if the manifest were made after the damage), the task itself refuses it.
+    spp_benchmark::harness::checkpoint_manifest::seal(&ckpt).unwrap();
+    let mut t = trainer(f.as_ref(), cfg(None), 1, "periodic-300");
+    let err = t.restore(&ckpt, &mut Tally::default()).unwrap_err().to_string();
     assert!(err.contains("env 2") && err.contains("snapshot"), "{err}");
 }

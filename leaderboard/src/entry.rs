@@ -66,6 +66,51 @@ fn semantics_v1() -> u32 {
     1
 }
 
+impl Entry {
+    /// Whether the entry can be shown: this schema, a plain name, text fields without table
+    /// syntax, at least one seed per split, successes and scores in [0, 1], resets >= 0.
+    pub fn check(&self) -> Result<(), String> {
+        if self.schema_version != ENTRY_SCHEMA_VERSION {
+            return Err(format!(
+                "entry schema {}, this spp-bench reads {ENTRY_SCHEMA_VERSION}",
+                self.schema_version
+            ));
+        }
+        let plain = |s: &str| !s.is_empty() && !s.chars().any(|c| c == '|' || c.is_control());
+        for (field, value) in [
+            ("name", &self.name),
+            ("task", &self.task),
+            ("track", &self.track),
+            ("agent", &self.agent),
+            ("regime", &self.regime),
+        ] {
+            if !plain(value) {
+                return Err(format!(
+                    "{field} `{value}` is empty or holds `|` or control characters"
+                ));
+            }
+        }
+        let unit = |v: f64| (0.0..=1.0).contains(&v);
+        let count = |v: f64| v.is_finite() && v >= 0.0;
+        for (split, r) in &self.splits {
+            let curve_ok = r.curve.iter().all(|&(resets, success)| count(resets) && unit(success));
+            if !plain(split)
+                || r.seeds == 0
+                || !curve_ok
+                || !unit(r.final_success)
+                || !count(r.final_resets)
+                || !unit(r.score)
+            {
+                return Err(format!(
+                    "split `{split}`: needs at least one seed, successes and the score in [0, 1] \
+                     and resets >= 0"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The reset-efficiency score of runs' eval records of one split.
 pub fn score(runs: &[Vec<spp_benchmark::results::EvalRecord>], k: u64) -> f64 {
     let samples = 200;
@@ -105,6 +150,15 @@ pub fn entry_of(
                 key(first)
             ));
         }
+        let (a, b) = (protocol(r), protocol(first));
+        if a != b {
+            return Err(format!(
+                "run {id}: its protocol differs from run {}'s (task options, obs mode, K, train \
+                 steps, eval interval, eval episodes, greedy, agent settings): {a:?} vs {b:?}; \
+                 an entry's seeds must share every setting but the seed",
+                first.run.run_id
+            ));
+        }
         if r.run.semantics_version != spp_benchmark::results::SEMANTICS_VERSION {
             return Err(format!(
                 "run {id}: made under semantics version {} (this spp-bench has {}): re-run it; \
@@ -117,6 +171,9 @@ pub fn entry_of(
             return Err(format!("run {id}: status is not complete (resume or finish it first)"));
         }
         for e in &r.evals {
+            check_eval(e).map_err(|why| {
+                format!("run {id}: eval.jsonl split {} at {} steps: {why}", e.split, e.total_steps)
+            })?;
             match official_episodes(&e.split) {
                 Some(n) if n == e.episodes => {}
                 Some(n) => return Err(format!("run {id}: eval.jsonl split {} used {} episodes; the official evaluation uses {n}", e.split, e.episodes)),
@@ -176,6 +233,57 @@ pub fn entry_of(
         splits,
         semantics_version: first.run.semantics_version,
     })
+}
+
+/// The settings every seed of an entry must share (all but the seed and the run id).
+fn protocol(r: &LoadedRun) -> String {
+    let s = &r.run.settings;
+    format!(
+        "options {:?}, {} obs, K {}, {} train steps, eval every {}, episodes {:?}, greedy {}, \
+         agent settings {:?}, eval splits {:?}",
+        s.options,
+        s.obs_mode,
+        s.num_envs,
+        s.train_steps,
+        s.eval_every,
+        s.eval_episodes,
+        s.greedy,
+        s.agent_config,
+        s.eval_splits
+    )
+}
+
+/// An evaluation record agrees with itself: successes within episodes, the rate their ratio,
+/// the per-episode string one character per episode with as many successes.
+pub fn check_eval(e: &spp_benchmark::results::EvalRecord) -> Result<(), String> {
+    if e.episodes == 0 || e.successes > e.episodes {
+        return Err(format!("{} successes of {} episodes", e.successes, e.episodes));
+    }
+    let rate = f64::from(e.successes) / f64::from(e.episodes);
+    if (e.success_rate - rate).abs() > 1e-9 {
+        return Err(format!(
+            "success_rate {} is not successes / episodes = {}/{}",
+            e.success_rate, e.successes, e.episodes
+        ));
+    }
+    let (lo, hi) = e.success_ci95;
+    if !(0.0..=1.0).contains(&lo) || !(lo..=1.0).contains(&hi) {
+        return Err(format!("success_ci95 ({lo}, {hi}) is not an interval within [0, 1]"));
+    }
+    if !e.episode_success.is_empty() {
+        let ones = e.episode_success.bytes().filter(|&c| c == b'1').count();
+        let valid = e.episode_success.bytes().all(|c| c == b'0' || c == b'1');
+        if !valid || e.episode_success.len() != e.episodes as usize || ones != e.successes as usize
+        {
+            return Err(format!(
+                "episode_success has {} characters with {ones} successes; the record says {} of {}",
+                e.episode_success.len(),
+                e.successes,
+                e.episodes
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Entries on the success-versus-resets Pareto front of one (task, track, split): no other entry

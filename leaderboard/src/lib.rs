@@ -38,17 +38,23 @@ pub struct GroupKey {
     /// Semantics version of the runs (`run.json`'s `semantics_version`): runs made under
     /// other semantics are never mixed into one curve.
     pub semantics: u32,
+    /// Whether the runs are unfinished (`run.json` status `running`): they are shown apart
+    /// from complete runs of the same configuration and marked.
+    pub unfinished: bool,
 }
 
 impl GroupKey {
     /// The regime as tables and plots show it: marked when the runs were made under older
     /// semantics (`ours-std [semantics v1]`), so old and new numbers are never read as one.
     pub fn regime_label(&self) -> String {
-        if self.semantics == spp_benchmark::results::SEMANTICS_VERSION {
-            self.regime.clone()
-        } else {
-            format!("{} [semantics v{}]", self.regime, self.semantics)
+        let mut label = self.regime.clone();
+        if self.semantics != spp_benchmark::results::SEMANTICS_VERSION {
+            label.push_str(&format!(" [semantics v{}]", self.semantics));
         }
+        if self.unfinished {
+            label.push_str(" [unfinished]");
+        }
+        label
     }
 }
 
@@ -75,6 +81,7 @@ pub fn group_evals(runs: &[LoadedRun]) -> BTreeMap<GroupKey, Vec<Vec<EvalRecord>
                 regime: r.run.regime.name.clone(),
                 agent: r.run.agent.name.clone(),
                 semantics: r.run.semantics_version,
+                unfinished: r.run.status != spp_benchmark::results::RunStatus::Complete,
             };
             groups.entry(key).or_default().push(evals);
         }
@@ -98,5 +105,6 @@ pub(crate) fn test_eval(steps: u64, resets: u64, success: f64) -> EvalRecord {
         mean_length: 0.0,
         metrics: Default::default(),
         episode_success: String::new(),
+        faults: 0,
     }
 }

@@ -167,6 +167,8 @@ pub fn attach(state: &mut EnvState, req: RunRequest) -> PyResult<String> {
         finished_at: None,
         semantics_version: SEMANTICS_VERSION,
         driver: Some("python".into()),
+        commits: vec![spp_runner::GIT_COMMIT.to_string()],
+        keep_checkpoints: None,
         settings,
     };
     let root = req.out.join(&run_id);

@@ -106,10 +106,14 @@ impl HarnessEvents for EvalCallback {
 /// a stopped run folder to continue from its last checkpoint. `on_eval(record_json)` is called
 /// with each evaluation record as it is written (an exception there is raised after the run).
 ///
+/// `keep_checkpoints` keeps only the newest N checkpoints; `allow_commit_change` resumes a run
+/// last written by a build of another git commit (refused otherwise).
+///
 /// Returns the run folder's path. Raises `RunInterrupted` at the test hook
 /// `interrupt_at_step`, `ValueError` for bad settings, `OSError` for file problems.
 #[pyfunction]
-#[pyo3(signature = (plan_json=None, *, resume=None, threads=1, command_line=Vec::new(), interrupt_at_step=None, on_eval=None))]
+#[pyo3(signature = (plan_json=None, *, resume=None, threads=1, command_line=Vec::new(), interrupt_at_step=None, on_eval=None, keep_checkpoints=None, allow_commit_change=false))]
+#[allow(clippy::too_many_arguments)]
 pub fn train_run(
     py: Python<'_>,
     plan_json: Option<&str>,
@@ -118,6 +122,8 @@ pub fn train_run(
     command_line: Vec<String>,
     interrupt_at_step: Option<u64>,
     on_eval: Option<Py<PyAny>>,
+    keep_checkpoints: Option<usize>,
+    allow_commit_change: bool,
 ) -> PyResult<String> {
     let plan = match (plan_json, resume) {
         (Some(text), None) => RunPlan::New(Box::new(new_run(text)?)),
@@ -126,7 +132,13 @@ pub fn train_run(
             return Err(errors::value("give either plan_json (a new run) or resume (a run folder)"))
         }
     };
-    let invocation = Invocation { threads, command_line, interrupt_at_step };
+    let invocation = Invocation {
+        threads,
+        command_line,
+        interrupt_at_step,
+        keep_checkpoints,
+        allow_commit_change,
+    };
     let registry = registry()?;
     let mut events = EvalCallback { callback: on_eval, error: None };
     let outcome = py.detach(|| execute(registry, plan, invocation, None, &mut events));

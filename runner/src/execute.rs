@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use spp_benchmark::harness::checkpoint::latest_checkpoint;
+use spp_benchmark::harness::checkpoint::latest_valid_checkpoint;
 use spp_benchmark::harness::{Counters, HarnessError, HarnessEvents, RunSummary, Trainer};
 use spp_benchmark::record::Recorder;
 use spp_benchmark::results::{
@@ -15,7 +15,10 @@ use spp_benchmark::results::{
 };
 use spp_benchmark::{ObsMode, TaskFactory, TaskMode, TaskOptions, TaskRequest, TaskSpec};
 
-use crate::{agent_config, provenance, track, train_config, Registry, RunnerError, CRATE_VERSION};
+use crate::{
+    agent_config, memory, provenance, track, train_config, Registry, RunnerError, CRATE_VERSION,
+    GIT_COMMIT,
+};
 
 type Result<T, E = RunnerError> = std::result::Result<T, E>;
 
@@ -73,11 +76,26 @@ impl NewRun {
         if let Some(id) = &self.run_id {
             check_run_id(id)?;
         }
+        if let Some(split) = first_repeat(self.splits.iter()) {
+            return bad(format!("split `{split}` is given twice; give each split once"));
+        }
+        for (what, pairs) in [("task option", &self.options), ("agent option", &self.agent_options)]
+        {
+            if let Some(name) = first_repeat(pairs.iter().map(|(k, _)| k)) {
+                return bad(format!("{what} `{name}` is given twice; give each one once"));
+            }
+        }
         match self.envs {
             Some(k) if !(1..=4096).contains(&k) => bad(format!("envs = {k}; accepted: 1..=4096")),
             _ => Ok(()),
         }
     }
+}
+
+/// The first value that appears twice.
+fn first_repeat<'a>(items: impl Iterator<Item = &'a String>) -> Option<&'a String> {
+    let mut seen = std::collections::BTreeSet::new();
+    items.into_iter().find(|item| !seen.insert(*item))
 }
 
 /// Most evaluation episodes per split a run may ask for (the official protocol uses 200).
@@ -126,7 +144,7 @@ pub enum RunPlan {
 }
 
 /// What is true of this invocation only (recorded, never part of the results).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Invocation {
     /// Worker threads (results are bit-identical for any number).
     pub threads: usize,
@@ -134,7 +152,16 @@ pub struct Invocation {
     pub command_line: Vec<String>,
     /// The test hook that stops the run abruptly at this many env steps.
     pub interrupt_at_step: Option<u64>,
+    /// Keep only the newest N checkpoints (`None`: a new run keeps all, a resumed one keeps
+    /// what it was started with).
+    pub keep_checkpoints: Option<usize>,
+    /// Resume a run last written by a build of another git commit (its records may then mix
+    /// two versions of the code; the commits are recorded either way).
+    pub allow_commit_change: bool,
 }
+
+/// Most checkpoints `keep_checkpoints` may name (every one is a full copy of the run's state).
+pub const MAX_KEEP_CHECKPOINTS: usize = 10_000;
 
 /// Evaluation episodes to record (task indices of every split) and the recorder they go to.
 pub type Recording = (Vec<u32>, Box<dyn Recorder>);
@@ -163,9 +190,15 @@ pub fn execute(
             invocation.threads
         )));
     }
+    if let Some(n) = invocation.keep_checkpoints.filter(|n| !(1..=MAX_KEEP_CHECKPOINTS).contains(n))
+    {
+        return Err(RunnerError::Invalid(format!(
+            "keep_checkpoints = {n}; accepted: 1..={MAX_KEEP_CHECKPOINTS}"
+        )));
+    }
     let (factory, mut settings, start) = match &plan {
         RunPlan::Resume(dir) => {
-            let (factory, record) = resumable(registry, dir)?;
+            let (factory, record) = resumable(registry, dir, invocation.allow_commit_change)?;
             (factory, record.settings.clone(), Start::Resume(dir.clone(), Box::new(record)))
         }
         RunPlan::New(new) => {
@@ -192,6 +225,16 @@ pub fn execute(
     if let Start::New(new) = &start {
         settings = new_settings(new, factory, &spec, agent.learns())?;
     }
+    let needs = memory::estimate(
+        &spec,
+        settings.num_envs,
+        crate::EVAL_BATCH,
+        &settings.agent,
+        settings.agent_config.as_deref(),
+        settings.train_steps,
+        &settings.regime,
+    )?;
+    memory::check_fits(&needs, memory::available_memory())?;
     let regime_probe = registry.regime(&settings.regime, &spec)?;
     let mut trainer = Trainer::new(
         factory,
@@ -204,13 +247,32 @@ pub fn execute(
     }
     let (mut run_dir, mut record) = match start {
         Start::Resume(dir, mut record) => {
-            let (train_bytes, eval_bytes) = match latest_checkpoint(&dir)? {
+            let (latest, skipped) = latest_valid_checkpoint(&dir)?;
+            if latest.is_none() && !skipped.is_empty() {
+                return Err(RunnerError::Invalid(format!(
+                    "cannot resume {}: no undamaged checkpoint ({}); nothing was changed",
+                    dir.display(),
+                    skipped.join("; ")
+                )));
+            }
+            for why in &skipped {
+                eprintln!("warning: passing over a damaged checkpoint: {why}");
+            }
+            let (train_bytes, eval_bytes) = match latest {
                 Some((_, ckpt)) => trainer.restore(&ckpt, agent.as_mut())?,
                 None => (0, 0),
             };
             let run_dir = RunDir::resume(&dir, train_bytes, eval_bytes)?;
+            if record.commits.is_empty() {
+                record.commits =
+                    vec![record.provenance.git_commit.clone(); record.command_lines.len()];
+            }
             record.command_lines.push(invocation.command_line);
+            record.commits.push(GIT_COMMIT.to_string());
             record.threads = invocation.threads;
+            if invocation.keep_checkpoints.is_some() {
+                record.keep_checkpoints = invocation.keep_checkpoints;
+            }
             (run_dir, *record)
         }
         Start::New(new) => {
@@ -235,11 +297,14 @@ pub fn execute(
                 finished_at: None,
                 semantics_version: SEMANTICS_VERSION,
                 driver: None,
+                commits: vec![GIT_COMMIT.to_string()],
+                keep_checkpoints: invocation.keep_checkpoints,
                 settings,
             };
             (run_dir, record)
         }
     };
+    run_dir.set_keep_checkpoints(record.keep_checkpoints);
     run_dir.write_run(&record)?;
     let root = run_dir.root().to_path_buf();
     let mut keeper = RunJsonKeeper { root: &root, record: record.clone(), inner: events };
@@ -264,7 +329,11 @@ enum Start<'p> {
 }
 
 /// The factory and record of a run folder that can be continued.
-fn resumable<'r>(registry: &'r Registry, dir: &Path) -> Result<(&'r dyn TaskFactory, RunRecord)> {
+fn resumable<'r>(
+    registry: &'r Registry,
+    dir: &Path,
+    allow_commit_change: bool,
+) -> Result<(&'r dyn TaskFactory, RunRecord)> {
     let record = read_run(dir, CRATE_VERSION)?;
     let refuse =
         |why: String| RunnerError::Invalid(format!("cannot resume {}: {why}", dir.display()));
@@ -277,6 +346,14 @@ fn resumable<'r>(registry: &'r Registry, dir: &Path) -> Result<(&'r dyn TaskFact
     }
     if record.status == RunStatus::Complete {
         return Err(refuse("it is a complete run; nothing to resume".into()));
+    }
+    if record.last_commit() != GIT_COMMIT && !allow_commit_change {
+        return Err(refuse(format!(
+            "it was last written by the build of commit {}, this is {GIT_COMMIT}: its records \
+             would mix two versions of the code; resume it with that build, or pass \
+             --allow-commit-change to continue anyway (the commits are recorded in run.json)",
+            record.last_commit()
+        )));
     }
     let factory = registry.task(&record.settings.task.name)?;
     if factory.id() != record.settings.task {

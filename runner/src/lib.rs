@@ -6,8 +6,10 @@
 
 pub mod agent_config;
 pub mod execute;
+pub mod memory;
 pub mod registry;
 pub mod run_settings;
+pub mod trajectory;
 
 use std::path::PathBuf;
 
@@ -18,7 +20,7 @@ use thiserror::Error;
 
 pub use execute::{
     check_run_id, execute, training_spec, Finished, Invocation, NewRun, Recording, RunPlan,
-    MAX_EPISODES,
+    MAX_EPISODES, MAX_KEEP_CHECKPOINTS,
 };
 pub use registry::{AgentInfo, Registry, AGENTS};
 pub use run_settings::{provenance, track, train_config, EVAL_BATCH};

@@ -40,7 +40,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 4_000_000, value_parser = clap::value_parser!(u64).range(1..))]
     steps: u64,
     /// Worker threads (comma-separated list to compare).
-    #[arg(long, value_delimiter = ',', default_value = "1")]
+    #[arg(long, value_delimiter = ',', default_value = "1", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=512))]
     threads: Vec<usize>,
     /// Regime.
     #[arg(long, default_value = "periodic-10k")]
@@ -52,7 +52,7 @@ pub struct BenchArgs {
     #[arg(long, default_value = "state", value_parser = ["state", "rgb"])]
     obs_mode: String,
     /// Repetitions (the best is reported with the median).
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
     repeat: u32,
 }
 

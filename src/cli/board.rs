@@ -115,13 +115,7 @@ pub fn leaderboard(args: LeaderboardArgs) -> Result<()> {
     paths.sort();
     for p in paths {
         let e: Entry = read_json(&p)?;
-        if e.schema_version != ENTRY_SCHEMA_VERSION {
-            anyhow::bail!(
-                "{}: entry schema {}, this spp-bench reads {ENTRY_SCHEMA_VERSION}",
-                p.display(),
-                e.schema_version
-            );
-        }
+        e.check().map_err(|why| anyhow::anyhow!("{}: {why}", p.display()))?;
         entries.push(e);
     }
     let md = board(&entries);

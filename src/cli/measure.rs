@@ -1,21 +1,19 @@
 //! `spp-bench measure FILE --measure M`: a measure on a recorded trajectory, with the exact
 //! decisions `ours-M` would take, to study measures offline.
 //!
-//! FILE is JSONL, one object per step: named measure-state vectors (`{"hand": [x, y, z], ...}`)
-//! and optionally `"phase_end": true` and `"success": true` on a phase's last step; without
-//! markers, phases are cut every `--phase-len` steps.
+//! FILE is JSONL, one object per step: named measure-state vectors (`{"hand": [x, y, z], ...}`,
+//! the same keys and lengths on every line) and optionally `"phase_end": true` and
+//! `"success": true` on a phase's last step; without markers, phases are cut every
+//! `--phase-len` steps (see `spp_runner::trajectory`).
 
-use std::io::BufRead;
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use spp_baselines::regimes::{build_measure, default_n_tol, NTolMode, Ours, MEASURES};
-use spp_benchmark::{
-    GoalKind, KeyThreshold, MeasureState, PhaseDecision, PhaseSummary, ResetRegime, StepView,
-    UnknownName,
-};
+use spp_benchmark::{KeyThreshold, UnknownName};
 
+use spp_runner::trajectory::replay;
 use spp_runner::Registry;
 
 /// Arguments of `spp-bench measure`.
@@ -79,68 +77,28 @@ pub fn measure(args: MeasureArgs) -> Result<()> {
     let m = build_measure(&args.measure, &spec)?.expect("checked above");
     let mode = if args.consecutive { NTolMode::Consecutive } else { spec.measures.n_tol_mode };
     let mut regime = Ours::new(m, default_n_tol(&args.measure), mode);
+    let needed: Vec<String> = match args.measure.as_str() {
+        "std" => keys_of(&spec.measures.std),
+        "ent" => spec.measures.ent.iter().flat_map(|g| g.keys.clone()).collect(),
+        "l2" => keys_of(&spec.measures.l2),
+        "dtw" => keys_of(&spec.measures.dtw),
+        _ => keys_of(&spec.measures.dtw_window),
+    };
     let file = std::fs::File::open(&args.file)
         .with_context(|| format!("cannot open {}", args.file.display()))?;
-    let mut state = MeasureState::default();
-    let (mut in_phase, mut since_reset, mut checks) = (0u64, 0u64, 0u64);
     println!("step\tvalues\tdecision");
-    for (n, line) in std::io::BufReader::new(file).lines().enumerate() {
-        let line = line?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let at = || format!("{}:{}", args.file.display(), n + 1);
-        let obj: serde_json::Map<String, serde_json::Value> =
-            serde_json::from_str(&line).with_context(|| format!("{}: not a JSON object", at()))?;
-        let (mut phase_end, mut success) = (false, false);
-        for (k, v) in &obj {
-            match (k.as_str(), v) {
-                ("phase_end", serde_json::Value::Bool(b)) => phase_end = *b,
-                ("success", serde_json::Value::Bool(b)) => success = *b,
-                (key, serde_json::Value::Array(xs)) => {
-                    let vals: Option<Vec<f32>> =
-                        xs.iter().map(|x| x.as_f64().map(|f| f as f32)).collect();
-                    let vals = vals
-                        .with_context(|| format!("{}: `{key}` must be a list of numbers", at()))?;
-                    // Keys live as long as the command; leaking the few distinct names is fine.
-                    let name: &'static str = Box::leak(key.to_string().into_boxed_str());
-                    state.set(name, &vals);
-                }
-                (key, _) => bail!(
-                    "{}: field `{key}` must be a list of numbers (or phase_end / success booleans)",
-                    at()
-                ),
-            }
-        }
-        in_phase += 1;
-        since_reset += 1;
-        regime.on_step(&StepView {
-            measure: &state,
-            ground_truth_irreversible: false,
-            success,
-            steps_since_reset: since_reset,
-        });
-        if phase_end || success || in_phase >= args.phase_len {
-            let decision = regime.on_phase_end(&PhaseSummary {
-                goal_kind: GoalKind::Random,
-                success,
-                length: in_phase as u32,
-                steps_since_reset: since_reset,
-                ground_truth_irreversible: false,
-                agent_requested_reset: false,
-            });
-            let values: Vec<String> =
-                regime.last_values().iter().map(|v| format!("{}={:.5}", v.name, v.value)).collect();
-            let d = if decision == PhaseDecision::Reset { "reset" } else { "continue" };
-            println!("{}\t{}\t{d}", n + 1, values.join(" "));
-            checks += 1;
-            in_phase = 0;
-            if decision == PhaseDecision::Reset {
-                regime.on_reset();
-                since_reset = 0;
-            }
-        }
-    }
+    let name = args.file.display().to_string();
+    let reader = std::io::BufReader::new(file);
+    let checks = replay(reader, &name, &needed, &mut regime, args.phase_len, |check| {
+        let values: Vec<String> =
+            check.values.iter().map(|v| format!("{}={:.5}", v.name, v.value)).collect();
+        let d = if check.reset { "reset" } else { "continue" };
+        println!("{}\t{}\t{d}", check.line, values.join(" "));
+    })?;
     println!("{checks} checks");
     Ok(())
+}
+
+fn keys_of(groups: &[KeyThreshold]) -> Vec<String> {
+    groups.iter().flat_map(|g| g.keys.clone()).collect()
 }

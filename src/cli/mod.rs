@@ -100,6 +100,13 @@ pub struct RunArgs {
     /// Continue a stopped run from its last checkpoint.
     #[arg(long, conflicts_with_all = ["split", "task", "train_steps", "eval_every", "episodes", "envs", "options", "run_id", "agent_config", "agent_options", "agent", "regime", "seed", "obs_mode", "greedy", "out"])]
     pub resume: Option<PathBuf>,
+    /// Keep only the newest N checkpoints (default: all; on --resume, what the run started
+    /// with). Each is a full copy of the run's state: a PPO rgb checkpoint holds its rollout.
+    #[arg(long, value_name = "N", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=10_000))]
+    pub keep_checkpoints: Option<usize>,
+    /// With --resume: continue a run last written by a build of another git commit.
+    #[arg(long)]
+    pub allow_commit_change: bool,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,

@@ -56,11 +56,16 @@ fn recording(args: &RunArgs) -> Result<Option<Recording>> {
 
 /// Runs `spp-bench run`.
 pub fn run(args: RunArgs) -> Result<()> {
+    if args.allow_commit_change && args.resume.is_none() {
+        anyhow::bail!("--allow-commit-change continues a stopped run: it needs --resume DIR");
+    }
     let registry = Registry::load()?;
     let invocation = Invocation {
         threads: args.threads.map(|t| t as usize).unwrap_or_else(default_threads),
         command_line: std::env::args().collect(),
         interrupt_at_step: args.interrupt_at_step,
+        keep_checkpoints: args.keep_checkpoints,
+        allow_commit_change: args.allow_commit_change,
     };
     let mut events = ProgressEvents::new(args.quiet);
     let finished = execute(&registry, plan(&args), invocation, recording(&args)?, &mut events)?;

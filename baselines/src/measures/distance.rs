@@ -27,6 +27,9 @@ pub enum PointDistance {
     DtwWindow,
 }
 
+/// Longest history a distance measure keeps (states per key group and env; the paper's is 600).
+pub const MAX_HISTORY: usize = 20_000;
+
 /// History length, window and gap (the paper's 600, 100, 100).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DistanceParams {
@@ -60,9 +63,13 @@ impl DistanceMeasure {
         groups: &[KeyThreshold],
         params: DistanceParams,
     ) -> Result<Self, RegimeError> {
-        if params.window == 0 || params.history < 2 * params.window + params.gap {
+        let needed = params.window.checked_mul(2).and_then(|w| w.checked_add(params.gap));
+        let fits = needed.is_some_and(|n| n <= params.history);
+        if params.window == 0 || !fits || params.history > MAX_HISTORY {
             return Err(RegimeError::Config(format!(
-                "distance measure needs window > 0 and history >= 2 x window + gap, got {params:?}"
+                "distance measure needs window > 0, history >= 2 x window + gap and history <= \
+                 {MAX_HISTORY}; got history = {}, window = {}, gap = {}",
+                params.history, params.window, params.gap
             )));
         }
         let name = match kind {

@@ -2,23 +2,27 @@
 //!
 //! A checkpoint is a folder `ckpt-<total steps>/` in the run folder holding `harness.json`
 //! (counters, phase states, RNG streams, regime states, log sizes), one `task-<env>.bin`
-//! snapshot per env and `agent/` (what the agent's `save` wrote). It is written into a
-//! temporary folder and renamed, so a crash leaves either no checkpoint or a whole one.
+//! snapshot per env, `agent/` (what the agent's `save` wrote) and `manifest.json` (the SHA-256 of
+//! every other file). It is written into a temporary folder, every file and folder synced to
+//! disk, then renamed and the run folder synced, so a crash or a power loss leaves either no
+//! checkpoint or a whole one; reading checks the manifest first.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::harness::checkpoint_manifest::{seal, verify, MANIFEST_FILE};
 use crate::harness::counters::Counters;
 use crate::harness::env_slot::{EnvStreams, PhaseState};
 use crate::harness::HarnessError;
+use crate::results::atomic::sync_dir;
 use crate::results::{names, read_json, write_json_atomic};
 use crate::rng::StreamRng;
 use crate::task::{TaskId, TaskSnapshot};
 
-/// Version of the checkpoint format.
-pub const CHECKPOINT_VERSION: u32 = 1;
+/// Version of the checkpoint format (2: with `manifest.json`).
+pub const CHECKPOINT_VERSION: u32 = 2;
 
 /// One env's state in a checkpoint (its task snapshot is stored beside, as bytes).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -89,15 +93,19 @@ pub fn write_checkpoint(
     }
     save_agent(&tmp.join("agent"))?;
     write_json_atomic(&tmp.join(STATE_FILE), state).map_err(HarnessError::Results)?;
+    seal(&tmp)?;
     if target.exists() {
         fs::remove_dir_all(&target).map_err(|e| err(&target, e))?;
     }
     fs::rename(&tmp, &target).map_err(|e| err(&target, e))?;
+    sync_dir(root).map_err(|e| err(root, e))?;
     Ok(target)
 }
 
-/// Reads a checkpoint's state and task snapshots.
+/// Reads a checkpoint's state and task snapshots, after checking every file against its
+/// manifest and the state against the snapshots it names.
 pub fn read_checkpoint(dir: &Path) -> Result<(CheckpointState, Vec<TaskSnapshot>), HarnessError> {
+    verify(dir)?;
     let state: CheckpointState = read_json(&dir.join(STATE_FILE)).map_err(HarnessError::Results)?;
     if state.version != CHECKPOINT_VERSION {
         return Err(err(
@@ -108,7 +116,7 @@ pub fn read_checkpoint(dir: &Path) -> Result<(CheckpointState, Vec<TaskSnapshot>
             ),
         ));
     }
-    let mut snaps = Vec::with_capacity(state.envs.len());
+    let mut snaps = Vec::with_capacity(state.envs.len().min(4096));
     for i in 0..state.envs.len() {
         let p = dir.join(format!("task-{i}.bin"));
         snaps.push(TaskSnapshot(fs::read(&p).map_err(|e| err(&p, e))?));
@@ -116,9 +124,9 @@ pub fn read_checkpoint(dir: &Path) -> Result<(CheckpointState, Vec<TaskSnapshot>
     Ok((state, snaps))
 }
 
-/// The checkpoint with the most steps under `root` (complete ones only), if any.
-pub fn latest_checkpoint(root: &Path) -> Result<Option<(u64, PathBuf)>, HarnessError> {
-    let mut best: Option<(u64, PathBuf)> = None;
+/// Every complete checkpoint under `root` (a manifest written), newest first.
+pub fn checkpoints(root: &Path) -> Result<Vec<(u64, PathBuf)>, HarnessError> {
+    let mut found = Vec::new();
     for entry in fs::read_dir(root).map_err(|e| err(root, e))? {
         let entry = entry.map_err(|e| err(root, e))?;
         let name = entry.file_name();
@@ -129,9 +137,38 @@ pub fn latest_checkpoint(root: &Path) -> Result<Option<(u64, PathBuf)>, HarnessE
         else {
             continue;
         };
-        if entry.path().join(STATE_FILE).exists() && best.as_ref().is_none_or(|(b, _)| steps > *b) {
-            best = Some((steps, entry.path()));
+        if entry.path().join(MANIFEST_FILE).exists() {
+            found.push((steps, entry.path()));
         }
     }
-    Ok(best)
+    found.sort_by(|a, b| b.0.cmp(&a.0));
+    Ok(found)
+}
+
+/// The newest checkpoint under `root` whose files match its manifest, with the reasons the
+/// newer ones were passed over (a checkpoint torn by a crash, a corrupted file).
+pub fn latest_valid_checkpoint(
+    root: &Path,
+) -> Result<(Option<(u64, PathBuf)>, Vec<String>), HarnessError> {
+    let mut skipped = Vec::new();
+    for (steps, path) in checkpoints(root)? {
+        match verify(&path) {
+            Ok(()) => return Ok((Some((steps, path)), skipped)),
+            Err(e) => skipped.push(e.to_string()),
+        }
+    }
+    Ok((None, skipped))
+}
+
+/// Removes all but the newest `keep` complete checkpoints under `root`.
+pub fn prune_checkpoints(root: &Path, keep: usize) -> Result<(), HarnessError> {
+    for (_, path) in checkpoints(root)?.into_iter().skip(keep.max(1)) {
+        fs::remove_dir_all(&path).map_err(|e| err(&path, e))?;
+    }
+    sync_dir(root).map_err(|e| err(root, e))
+}
+
+/// The checkpoint with the most steps under `root` (complete ones only), if any.
+pub fn latest_checkpoint(root: &Path) -> Result<Option<(u64, PathBuf)>, HarnessError> {
+    Ok(checkpoints(root)?.into_iter().next())
 }

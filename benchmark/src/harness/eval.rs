@@ -50,6 +50,8 @@ pub struct EpisodeResult {
     pub length: u32,
     /// Task metrics at the episode end.
     pub metrics: BTreeMap<String, f64>,
+    /// The episode ended in a simulation fault (counted a failure and recorded).
+    pub fault: bool,
 }
 
 /// Aggregates of one evaluated split.
@@ -69,6 +71,8 @@ pub struct EvalSummary {
     pub mean_length: f64,
     /// Mean of each task metric.
     pub metrics: BTreeMap<String, f64>,
+    /// Episodes that ended in a simulation fault.
+    pub faults: u32,
 }
 
 impl EvalSummary {
@@ -88,6 +92,7 @@ impl EvalSummary {
             mean_return: episodes.iter().map(|e| e.return_).sum::<f64>() / n,
             mean_length: episodes.iter().map(|e| f64::from(e.length)).sum::<f64>() / n,
             metrics,
+            faults: episodes.iter().filter(|e| e.fault).count() as u32,
             episodes,
         }
     }
@@ -114,6 +119,7 @@ impl EvalSummary {
             mean_length: self.mean_length,
             metrics: self.metrics.clone(),
             episode_success: self.success_string(),
+            faults: self.faults,
         }
     }
 
@@ -130,6 +136,7 @@ struct Running {
     first: bool,
     done: bool,
     success: bool,
+    fault: bool,
 }
 
 /// Evaluates `agent` on `spec`, running up to `pool.len()` tasks in lockstep at a time.
@@ -177,6 +184,7 @@ pub fn evaluate(
                 first: true,
                 done: false,
                 success: false,
+                fault: false,
             });
         }
         let mut active: Vec<usize> = (0..n).collect();
@@ -252,6 +260,7 @@ pub fn evaluate(
                 r.length += 1;
                 if out.fault.is_some() {
                     r.done = true;
+                    r.fault = true;
                 } else if out.success || out.terminated {
                     r.done = true;
                     r.success = out.success;
@@ -286,6 +295,7 @@ pub fn evaluate(
                 return_: r.return_,
                 length: r.length,
                 metrics: tasks[j].episode_metrics(),
+                fault: r.fault,
             });
         }
         start += n as u32;

@@ -1,6 +1,7 @@
 //! The harness: the phase loop over K envs, reset accounting, checkpoint evaluation.
 
 pub mod checkpoint;
+pub mod checkpoint_manifest;
 pub mod counters;
 pub mod env_slot;
 pub mod eval;

@@ -6,7 +6,8 @@ use std::path::Path;
 use super::Trainer;
 use crate::agent::Agent;
 use crate::harness::checkpoint::{
-    read_checkpoint, write_checkpoint, CheckpointState, EnvCheckpoint, CHECKPOINT_VERSION,
+    prune_checkpoints, read_checkpoint, write_checkpoint, CheckpointState, EnvCheckpoint,
+    CHECKPOINT_VERSION,
 };
 use crate::harness::events::HarnessEvents;
 use crate::harness::HarnessError;
@@ -61,6 +62,8 @@ impl Trainer<'_> {
         events: &mut dyn HarnessEvents,
     ) -> Result<(), HarnessError> {
         let Some(root) = out.checkpoint_dir() else { return Ok(()) };
+        // The logs the checkpoint covers reach the disk before the checkpoint does.
+        out.sync()?;
         let (train_log_bytes, eval_log_bytes) = out.log_sizes();
         let core = &self.core;
         let mut snapshots = Vec::with_capacity(core.envs.len());
@@ -89,6 +92,9 @@ impl Trainer<'_> {
         let path = write_checkpoint(&root, self.total_steps(), &state, &snapshots, |dir| {
             agent.save(dir).map_err(HarnessError::Agent)
         })?;
+        if let Some(keep) = out.keep_checkpoints() {
+            prune_checkpoints(&root, keep)?;
+        }
         events.checkpoint_saved(&path, &self.totals());
         Ok(())
     }

@@ -1,4 +1,5 @@
-//! Atomic file writes: a temp file in the same folder, synced, then renamed over the target.
+//! Atomic file writes: a temp file in the same folder, synced, then renamed over the target,
+//! and the folder synced so the rename itself survives a power loss.
 
 use std::fs;
 use std::io::{self, Write};
@@ -16,7 +17,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     }
     fs::rename(&tmp, path).inspect_err(|_| {
         let _ = fs::remove_file(&tmp);
-    })
+    })?;
+    sync_dir(dir)
+}
+
+/// Flushes a folder's entries (new names, renames) to disk.
+pub fn sync_dir(dir: &Path) -> io::Result<()> {
+    fs::File::open(dir)?.sync_all()
+}
+
+/// Flushes a file that another writer closed (a folder written by an agent's `save`).
+pub fn sync_file(path: &Path) -> io::Result<()> {
+    fs::File::open(path)?.sync_all()
 }
 
 #[cfg(test)]

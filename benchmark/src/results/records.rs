@@ -27,6 +27,39 @@ fn semantics_v1() -> u32 {
     1
 }
 
+/// The first number of a record that JSON cannot hold (NaN or infinite), named by its field;
+/// checked where records are written, so a run never writes a line it cannot read back.
+pub trait NonFinite {
+    /// `Some((field, value))` for the first NaN or infinite value.
+    fn non_finite(&self) -> Option<(String, f64)>;
+}
+
+fn first_bad(values: impl IntoIterator<Item = (String, f64)>) -> Option<(String, f64)> {
+    values.into_iter().find(|(_, v)| !v.is_finite())
+}
+
+impl NonFinite for PhaseRecord {
+    fn non_finite(&self) -> Option<(String, f64)> {
+        let measures = self.measures.iter().map(|m| (format!("measures.{}", m.name), m.value));
+        first_bad(std::iter::once(("return".to_string(), self.return_)).chain(measures))
+    }
+}
+
+impl NonFinite for EvalRecord {
+    fn non_finite(&self) -> Option<(String, f64)> {
+        let fixed = [
+            ("success_rate", self.success_rate),
+            ("success_ci95.low", self.success_ci95.0),
+            ("success_ci95.high", self.success_ci95.1),
+            ("mean_return", self.mean_return),
+            ("mean_length", self.mean_length),
+        ]
+        .map(|(n, v)| (n.to_string(), v));
+        let metrics = self.metrics.iter().map(|(k, v)| (format!("metrics.{k}"), *v));
+        first_bad(fixed.into_iter().chain(metrics))
+    }
+}
+
 /// Why a phase ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -109,6 +142,13 @@ pub struct EvalRecord {
     pub metrics: BTreeMap<String, f64>,
     /// Per-episode success, in task order (`1`/`0`), for bootstrap statistics.
     pub episode_success: String,
+    /// Episodes that ended in a simulation fault (counted as failures); absent when none.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub faults: u32,
+}
+
+fn is_zero(n: &u32) -> bool {
+    *n == 0
 }
 
 /// Name and parameters of the agent or regime of a run.
@@ -217,4 +257,18 @@ pub struct RunRecord {
     /// package's vector env with a Python agent); absent for CLI runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub driver: Option<String>,
+    /// The git commit of the build of each invocation, in the order of `command_lines`
+    /// (empty in runs made before it was recorded: `provenance.git_commit` is the first).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub commits: Vec<String>,
+    /// How many checkpoints the run keeps (the newest); absent: all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub keep_checkpoints: Option<usize>,
+}
+
+impl RunRecord {
+    /// The commit of the build that last wrote to the run.
+    pub fn last_commit(&self) -> &str {
+        self.commits.last().unwrap_or(&self.provenance.git_commit)
+    }
 }

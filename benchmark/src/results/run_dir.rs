@@ -8,9 +8,10 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 use thiserror::Error;
 
+use super::atomic::sync_dir;
 use super::atomic::write_atomic;
 use super::lock::RunLock;
-use super::records::{EvalRecord, PhaseRecord, RunRecord, RESULTS_SCHEMA_VERSION};
+use super::records::{EvalRecord, NonFinite, PhaseRecord, RunRecord, RESULTS_SCHEMA_VERSION};
 
 /// File names inside a run folder.
 pub mod names {
@@ -53,6 +54,16 @@ pub enum ResultsError {
         /// What differs.
         message: String,
     },
+    /// A record holds a number JSON cannot hold (NaN or infinite): nothing was written.
+    #[error("{path}: refusing to write a record whose `{field}` is {value} (NaN or infinite numbers cannot be read back); the run stops at its last checkpoint")]
+    NonFinite {
+        /// The log.
+        path: PathBuf,
+        /// The field.
+        field: String,
+        /// Its value.
+        value: f64,
+    },
     /// The folder is not usable (missing, not a run, would be overwritten, inconsistent).
     #[error("{path}: {message}")]
     Folder {
@@ -77,6 +88,14 @@ pub trait RunOutput {
     fn log_sizes(&self) -> (u64, u64);
     /// Folder for checkpoints, if this output keeps them.
     fn checkpoint_dir(&self) -> Option<PathBuf>;
+    /// Puts every record written so far on disk (before a checkpoint that covers them).
+    fn sync(&mut self) -> Result<(), ResultsError> {
+        Ok(())
+    }
+    /// How many checkpoints to keep (the newest); `None` keeps all.
+    fn keep_checkpoints(&self) -> Option<usize> {
+        None
+    }
 }
 
 /// Keeps records in memory (tests, benchmarks); no checkpoints.
@@ -140,14 +159,22 @@ impl JsonlAppender {
         Ok(Self { path, file, bytes, line: String::new() })
     }
 
-    /// Writes one whole line with one `write_all` and flushes it.
-    fn append<T: Serialize>(&mut self, record: &T) -> Result<(), ResultsError> {
+    /// Writes one whole line with one `write_all` and flushes it; a record with a NaN or
+    /// infinite number is refused before anything is written.
+    fn append<T: Serialize + NonFinite>(&mut self, record: &T) -> Result<(), ResultsError> {
+        if let Some((field, value)) = record.non_finite() {
+            return Err(ResultsError::NonFinite { path: self.path.clone(), field, value });
+        }
         self.line = serde_json::to_string(record).expect("records always serialise");
         self.line.push('\n');
         self.file.write_all(self.line.as_bytes()).map_err(io_err(&self.path))?;
         self.file.flush().map_err(io_err(&self.path))?;
         self.bytes += self.line.len() as u64;
         Ok(())
+    }
+
+    fn sync(&self) -> Result<(), ResultsError> {
+        self.file.sync_data().map_err(io_err(&self.path))
     }
 }
 
@@ -156,6 +183,7 @@ pub struct RunDir {
     root: PathBuf,
     train: JsonlAppender,
     eval: JsonlAppender,
+    keep_checkpoints: Option<usize>,
     _lock: RunLock,
 }
 
@@ -188,6 +216,9 @@ impl RunDir {
             }
         }
         fs::create_dir_all(root).map_err(io_err(root))?;
+        if let Some(parent) = root.parent().filter(|p| !p.as_os_str().is_empty()) {
+            sync_dir(parent).map_err(io_err(parent))?;
+        }
         Self::open(root, None)
     }
 
@@ -203,7 +234,13 @@ impl RunDir {
             root: root.to_path_buf(),
             train: JsonlAppender::open(root.join(names::TRAIN), cut.map(|c| c.0))?,
             eval: JsonlAppender::open(root.join(names::EVAL), cut.map(|c| c.1))?,
+            keep_checkpoints: None,
         })
+    }
+
+    /// Keeps only the newest `n` checkpoints (`None`: all), pruning after each new one.
+    pub fn set_keep_checkpoints(&mut self, n: Option<usize>) {
+        self.keep_checkpoints = n;
     }
 
     /// The folder.
@@ -229,6 +266,14 @@ impl RunOutput for RunDir {
     }
     fn checkpoint_dir(&self) -> Option<PathBuf> {
         Some(self.root.clone())
+    }
+    fn sync(&mut self) -> Result<(), ResultsError> {
+        self.train.sync()?;
+        self.eval.sync()?;
+        sync_dir(&self.root).map_err(io_err(&self.root))
+    }
+    fn keep_checkpoints(&self) -> Option<usize> {
+        self.keep_checkpoints
     }
 }
 
@@ -328,6 +373,34 @@ mod tests {
         drop(d);
         let err = RunDir::resume(dir.path(), 100, 0).err().unwrap();
         assert!(err.to_string().contains("corrupt"), "{err}");
+    }
+
+    #[test]
+    fn a_record_with_a_nan_or_infinite_number_is_refused_and_nothing_is_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut d = RunDir::create(dir.path()).unwrap();
+        let eval = EvalRecord {
+            checkpoint: 1,
+            total_steps: 10,
+            total_resets: 1,
+            split: "far".into(),
+            episodes: 1,
+            successes: 0,
+            success_rate: 0.0,
+            success_ci95: (0.0, 0.8),
+            mean_return: f64::NAN,
+            mean_length: 1.0,
+            metrics: [("spl".to_string(), f64::INFINITY)].into(),
+            episode_success: "0".into(),
+            faults: 0,
+        };
+        let err = d.eval(&eval).unwrap_err().to_string();
+        assert!(err.contains("`mean_return` is NaN"), "{err}");
+        let eval = EvalRecord { mean_return: 0.0, ..eval };
+        let err = d.eval(&eval).unwrap_err().to_string();
+        assert!(err.contains("`metrics.spl` is inf"), "{err}");
+        assert_eq!(fs::read(dir.path().join(names::EVAL)).unwrap(), b"", "nothing written");
+        assert_eq!(d.log_sizes(), (0, 0));
     }
 
     #[test]

@@ -328,7 +328,7 @@ impl SawyerPegTask {
     }
 
     /// Repairs an invalid peg in place (zero velocity, same pose: a counted repair, not
-    /// a reset); after [`REPAIR_LIMIT`] consecutive invalid steps reports a fault.
+    /// a reset); at the [`REPAIR_LIMIT`]-th consecutive invalid step reports a fault instead.
     fn check_peg(&mut self) -> (u32, Option<SimFault>) {
         let depth = self.peg_penetration();
         if depth <= PENETRATION_LIMIT {
@@ -341,7 +341,8 @@ impl SawyerPegTask {
         let peg = self.bench.peg;
         self.bench.physics.set_velocity(peg, Vec3::ZERO, Vec3::ZERO);
         if self.state.invalid_steps >= REPAIR_LIMIT {
-            return (1, Some(self.invalid_peg_fault(depth)));
+            // The faulting step is a fault, not also a repair (the env is reset for it).
+            return (0, Some(self.invalid_peg_fault(depth)));
         }
         (1, None)
     }

@@ -302,7 +302,11 @@ fn an_embedded_peg_is_repaired_in_place_and_counted() {
     }
     let valid = t.peg_penetration() <= PENETRATION_LIMIT;
     assert!(valid || fault.as_ref().is_some_and(|f| f.kind == "peg-invalid"), "{fault:?}");
-    assert!((1..=REPAIR_LIMIT).contains(&repairs));
+    assert!((1..REPAIR_LIMIT).contains(&repairs));
+    if fault.is_some() {
+        // Every invalid step before the faulting one is a repair; the faulting one is not.
+        assert_eq!(repairs, REPAIR_LIMIT - 1);
+    }
 }
 
 #[test]

@@ -15,7 +15,9 @@ pub mod robot;
 pub mod shapes;
 
 pub use drive::{DriveId, DriveLimits};
-pub use physics::{BodyId, BodyKind, BodySpec, GuardEvent, Physics, PhysicsConfig, PhysicsState};
+pub use physics::{
+    BodyId, BodyKind, BodySpec, GuardEvent, Physics, PhysicsConfig, PhysicsState, Settled,
+};
 pub use primitives::color_bytes;
 pub use provenance::provenance;
 pub use shapes::Shape;

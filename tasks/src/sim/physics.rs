@@ -4,6 +4,7 @@
 use glam::Vec3;
 use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
 use thiserror::Error;
 
 use super::shapes::Shape;
@@ -66,7 +67,7 @@ pub struct PhysicsState {
 /// A malformed snapshot.
 #[derive(Debug, Error)]
 #[error("physics snapshot: {0}")]
-pub struct SnapshotError(String);
+pub struct SnapshotError(pub(super) String);
 
 /// A rapier world with a fixed control step.
 pub struct Physics {
@@ -287,17 +288,26 @@ impl Physics {
     /// consecutive control steps, at most `max_steps`; returns the steps taken and whether the
     /// bodies came to rest (false also when the guard fired).
     pub fn settle(&mut self, speed: f32, max_steps: u32) -> (u32, bool) {
+        let s = self.settle_guarded(speed, max_steps);
+        (s.steps, s.at_rest)
+    }
+
+    /// [`Physics::settle`] that also returns the guard's events of the step that stopped it
+    /// (a body rapier quarantined as non-finite is reported here: after the quarantine its
+    /// pose is finite again, so a later [`Physics::guard`] would not see it).
+    pub fn settle_guarded(&mut self, speed: f32, max_steps: u32) -> Settled {
         let mut calm = 0;
         for n in 1..=max_steps {
-            if !self.step().is_empty() {
-                return (n, false);
+            let events = self.step();
+            if !events.is_empty() {
+                return Settled { steps: n, at_rest: false, events };
             }
             calm = if self.at_rest(speed) { calm + 1 } else { 0 };
             if calm >= 3 {
-                return (n, true);
+                return Settled { steps: n, at_rest: true, events };
             }
         }
-        (max_steps, false)
+        Settled { steps: max_steps, at_rest: false, events: Vec::new() }
     }
 
     /// Whether every dynamic body is asleep or slower than `speed` (linear and angular).
@@ -317,17 +327,33 @@ impl Physics {
         self.state = state.clone();
     }
 
-    /// The state as bytes (for task snapshots on disk).
+    /// The state as bytes (for task snapshots on disk): the SHA-256 of the encoded state,
+    /// then the state.
     pub fn to_bytes(&self) -> Vec<u8> {
-        bincode::serde::encode_to_vec(&self.state, bincode::config::standard())
-            .expect("physics state always serialises")
+        let state = bincode::serde::encode_to_vec(&self.state, bincode::config::standard())
+            .expect("physics state always serialises");
+        let mut out = Sha256::digest(&state).to_vec();
+        out.extend(state);
+        out
     }
 
-    /// Restores a state written by [`Physics::to_bytes`].
+    /// Restores a state written by [`Physics::to_bytes`] of a world built the same way:
+    /// the digest must match, and the state must hold the same bodies (with their kinds),
+    /// colliders (parents and shapes), joints, integration parameters and gravity as this
+    /// world, every body finite. Anything else is refused and this world is left unchanged.
     pub fn restore_bytes(&mut self, bytes: &[u8]) -> Result<(), SnapshotError> {
+        let bad = |m: &str| SnapshotError(m.to_string());
+        if bytes.len() < 32 {
+            return Err(bad("too short to hold its digest"));
+        }
+        let (digest, encoded) = bytes.split_at(32);
+        if Sha256::digest(encoded).as_slice() != digest {
+            return Err(bad("its digest does not match its bytes (corrupt or edited)"));
+        }
         let (state, _): (PhysicsState, usize) =
-            bincode::serde::decode_from_slice(bytes, bincode::config::standard())
+            bincode::serde::decode_from_slice(encoded, bincode::config::standard())
                 .map_err(|e| SnapshotError(e.to_string()))?;
+        snapshot_check::compatible(&self.state, &state)?;
         self.state = state;
         Ok(())
     }
@@ -345,6 +371,20 @@ impl Physics {
     }
 }
 
+#[path = "snapshot_check.rs"]
+mod snapshot_check;
+
 #[cfg(test)]
 #[path = "physics_tests.rs"]
 mod tests;
+
+/// How [`Physics::settle_guarded`] ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settled {
+    /// Control steps taken.
+    pub steps: u32,
+    /// Whether the bodies came to rest.
+    pub at_rest: bool,
+    /// The guard's events of the last step (empty unless a body went non-finite or escaped).
+    pub events: Vec<GuardEvent>,
+}

@@ -139,3 +139,19 @@ fn sensors_and_rays_find_the_bodies_they_overlap_and_hit() {
     assert_eq!(hit, loose[0], "the ray ignores the sensor and hits the box");
     assert!((dist - (1.0 - 0.03)).abs() < 0.01, "{dist}");
 }
+
+#[test]
+fn settling_reports_a_body_that_went_non_finite_during_it() {
+    let (mut p, _, loose) = table_scene();
+    p.set_velocity(loose[0], Vec3::new(f32::NAN, 0.0, 0.0), Vec3::ZERO);
+    let settled = p.settle_guarded(0.01, 400);
+    assert!(!settled.at_rest && settled.steps == 1, "{settled:?}");
+    assert!(
+        settled.events.iter().any(|e| matches!(e, GuardEvent::NonFinite { tag: 10, .. })),
+        "{:?}",
+        settled.events
+    );
+    // Rapier quarantined the body: its state is finite again, so a guard check after the
+    // settling (what SPP's Release used to do) sees nothing.
+    assert!(p.guard().is_empty(), "{:?}", p.guard());
+}

@@ -117,8 +117,15 @@ impl SppTask {
                     let p = &mut self.room.physics;
                     p.set_kind(self.room.object, BodyKind::Dynamic);
                     p.set_velocity(self.room.object, Default::default(), Default::default());
-                    let (_, _) = p.settle(REST_SPEED, RELEASE_SETTLE_STEPS);
-                    effect.events = p.guard();
+                    // Events of the settling steps are kept: a body rapier quarantined there
+                    // is finite again by the end, and a guard check then would miss the fault.
+                    let settled = p.settle_guarded(REST_SPEED, RELEASE_SETTLE_STEPS);
+                    effect.events = settled.events;
+                    for e in p.guard() {
+                        if !effect.events.iter().any(|x| x.body() == e.body()) {
+                            effect.events.push(e);
+                        }
+                    }
                 }
             }
         }

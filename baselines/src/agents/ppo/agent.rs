@@ -26,6 +26,8 @@ use super::PpoError;
 mod checkpoint;
 #[path = "memory.rs"]
 mod memory;
+#[path = "state_check.rs"]
+mod state_check;
 
 /// What `act` in training left for `observe`.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]

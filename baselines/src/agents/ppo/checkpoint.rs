@@ -7,6 +7,7 @@ use std::path::Path;
 use candle_core::{Device, Tensor};
 use spp_benchmark::AgentError;
 
+use super::state_check::Shape;
 use super::{PpoAgent, PpoConfig, State};
 
 impl PpoAgent {
@@ -47,6 +48,9 @@ impl PpoAgent {
                 shape(b)
             )));
         }
+        let nvec = self.nets[0].nvec.clone();
+        let shape = Shape { inputs: self.inputs, nvec: &nvec, policies: self.nets.len() };
+        state.check(&shape).map_err(|e| ck(format!("ppo.json: {e}")))?;
         self.params.load(&dir.join("weights.safetensors")).map_err(|e| ck(e.to_string()))?;
         self.adam.load(&dir.join("optimizer.safetensors")).map_err(|e| ck(e.to_string()))?;
         self.adam.t = state.adam_t;
@@ -61,11 +65,13 @@ impl PpoAgent {
             .map_err(|e| ck(e.to_string()))?;
         let entry = self.views.len() * 3 * self.state.config.image_size.pow(2);
         let rollout_len = self.state.rollout.logp.len() * entry;
-        if images.len() < rollout_len {
+        let pending_len = self.state.pending.as_ref().map_or(0, |p| p.logp.len() * entry);
+        if images.len() != rollout_len + pending_len {
             return Err(ck(format!(
-                "{}: {} image bytes, the rollout needs {rollout_len}",
+                "{}: {} image bytes, the rollout and pending step need {}",
                 path.display(),
-                images.len()
+                images.len(),
+                rollout_len + pending_len
             )));
         }
         let pending = images.split_off(rollout_len);

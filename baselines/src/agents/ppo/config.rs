@@ -166,8 +166,27 @@ impl PpoConfig {
         if self.image_size < 32 {
             return Err(format!("image_size {} must be at least 32", self.image_size));
         }
-        if !(self.lr > 0.0 && self.lr_end > 0.0 && self.clip > 0.0 && self.max_grad_norm > 0.0) {
-            return Err("lr, lr_end, clip and max_grad_norm must be positive".into());
+        let positive = |v: f64| v > 0.0 && v.is_finite();
+        let (clip, norm) = (f64::from(self.clip), f64::from(self.max_grad_norm));
+        if !(positive(self.lr) && positive(self.lr_end) && positive(clip) && positive(norm)) {
+            return Err("lr, lr_end, clip and max_grad_norm must be positive and finite".into());
+        }
+        if !(self.value_coef.is_finite() && self.entropy_coef.is_finite()) {
+            return Err("value_coef and entropy_coef must be finite".into());
+        }
+        for (name, value, max) in [
+            ("rollout", self.rollout, 100_000),
+            ("epochs", self.epochs, 1_000),
+            ("minibatches", self.minibatches, 100_000),
+            ("hidden", self.hidden, 8_192),
+            ("image_size", self.image_size, 512),
+            ("prompt_dim", self.prompt_dim, 4_096),
+            ("prompt_vocab", self.prompt_vocab, 1 << 20),
+            ("recurrent", self.recurrent, 8_192),
+        ] {
+            if value > max {
+                return Err(format!("{name} = {value}; accepted: at most {max}"));
+            }
         }
         Ok(())
     }

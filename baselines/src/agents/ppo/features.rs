@@ -44,6 +44,27 @@ impl RunningNorm {
         Self { mean: vec![0.0; dim], var: vec![1.0; dim], count: 1e-4 }
     }
 
+    /// Whether these statistics fit `dim` features: one finite mean and non-negative variance
+    /// per feature and a positive count (a checkpoint's normaliser is checked before use).
+    pub fn check(&self, dim: usize) -> Result<(), String> {
+        if self.mean.len() != dim || self.var.len() != dim {
+            return Err(format!(
+                "the normaliser has {} means and {} variances, the network reads {dim} features",
+                self.mean.len(),
+                self.var.len()
+            ));
+        }
+        let ok = self.mean.iter().all(|m| m.is_finite())
+            && self.var.iter().all(|v| v.is_finite() && *v >= 0.0)
+            && self.count.is_finite()
+            && self.count > 0.0;
+        if ok {
+            Ok(())
+        } else {
+            Err("the normaliser holds a non-finite mean, a negative variance or a bad count".into())
+        }
+    }
+
     /// Merges a batch of rows of `dim` features.
     pub fn update(&mut self, rows: &[f32]) {
         let dim = self.mean.len();
