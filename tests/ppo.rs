@@ -128,6 +128,49 @@ fn corrupt_or_mismatched_checkpoints_are_clear_errors() {
 }
 
 #[test]
+fn a_ppo_json_whose_arrays_do_not_fit_the_network_is_refused_naming_the_array() {
+    let f = line();
+    let spec = common::spec_of(f.as_ref());
+    let dir = tempfile::tempdir().unwrap();
+    PpoAgent::new(&spec, small()).unwrap().save(dir.path()).unwrap();
+    let path = dir.path().join("ppo.json");
+    let saved: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let edits: [(&str, fn(&mut serde_json::Value), &str); 4] = [
+        (
+            "empty normaliser",
+            |v| v["norm"]["mean"] = serde_json::json!([]),
+            "the normaliser has 0 means",
+        ),
+        (
+            "negative variance",
+            |v| v["norm"]["var"][0] = serde_json::json!(-1.0),
+            "negative variance",
+        ),
+        (
+            "ragged rollout",
+            |v| {
+                v["rollout"]["logp"] = serde_json::json!([0.0]);
+                v["rollout"]["steps"] = serde_json::json!(1);
+            },
+            "`rollout.values` has 0 entries, the rest of the state needs 1",
+        ),
+        (
+            "zero rollout length",
+            |v| v["config"]["rollout"] = serde_json::json!(0),
+            "must be positive",
+        ),
+    ];
+    for (what, edit, want) in edits {
+        let mut v = saved.clone();
+        edit(&mut v);
+        std::fs::write(&path, serde_json::to_vec(&v).unwrap()).unwrap();
+        let mut agent = PpoAgent::new(&spec, small()).unwrap();
+        let e = agent.load(dir.path()).unwrap_err().to_string();
+        assert!(e.contains(want), "{what}: {e}");
+    }
+}
+
+#[test]
 fn ppo_runs_from_the_cli_with_settings_and_its_checkpoints_evaluate() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().to_str().unwrap();

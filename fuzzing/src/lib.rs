@@ -23,8 +23,11 @@ pub use checkpoint::ppo_checkpoint;
 pub use files::{leaderboard_entry, results_folder};
 pub use snapshot::task_snapshot;
 
+/// A fuzz target's entry point.
+pub type EntryPoint = fn(&[u8]);
+
 /// Every target: its name (the folder of its corpus and regressions) and its entry point.
-pub const TARGETS: [(&str, fn(&[u8])); 8] = [
+pub const TARGETS: [(&str, EntryPoint); 8] = [
     ("split_toml", split_toml),
     ("urdf", urdf),
     ("agent_config", agent_config),

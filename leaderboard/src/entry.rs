@@ -356,6 +356,32 @@ mod tests {
     }
 
     #[test]
+    fn committed_entries_pass_the_check_and_broken_ones_name_the_problem() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("entries");
+        let mut any = None;
+        for f in std::fs::read_dir(dir).unwrap() {
+            let path = f.unwrap().path();
+            if path.extension().is_none_or(|x| x != "json") {
+                continue;
+            }
+            let text = std::fs::read_to_string(path).unwrap();
+            let e: Entry = serde_json::from_str(&text).unwrap();
+            e.check().unwrap();
+            any = Some(e);
+        }
+        let good = any.expect("committed entries");
+        let mut e = good.clone();
+        e.name = "a | b".into();
+        assert!(e.check().unwrap_err().contains("name `a | b`"));
+        let mut e = good.clone();
+        e.splits.values_mut().next().unwrap().final_success = 1.5;
+        assert!(e.check().unwrap_err().contains("in [0, 1]"));
+        let mut e = good;
+        e.schema_version += 1;
+        assert!(e.check().unwrap_err().contains("entry schema"));
+    }
+
+    #[test]
     fn the_pareto_front_keeps_entries_no_other_beats_on_both_axes() {
         let pts = [(10.0, 0.5), (100.0, 0.6), (100.0, 0.4), (5.0, 0.5), (1000.0, 0.9)];
         assert_eq!(pareto(&pts), [false, true, false, true, true]);

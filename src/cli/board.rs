@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Args;
 use spp_benchmark::results::{read_json, write_atomic, write_json_atomic};
-use spp_leaderboard::entry::{board, entry_of, Entry, ENTRY_SCHEMA_VERSION};
+use spp_leaderboard::entry::{board, entry_of, Entry};
 use spp_leaderboard::{load_run, LoadedRun};
 
 use super::run::CRATE_VERSION;

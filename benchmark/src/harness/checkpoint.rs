@@ -141,15 +141,16 @@ pub fn checkpoints(root: &Path) -> Result<Vec<(u64, PathBuf)>, HarnessError> {
             found.push((steps, entry.path()));
         }
     }
-    found.sort_by(|a, b| b.0.cmp(&a.0));
+    found.sort_by_key(|c| std::cmp::Reverse(c.0));
     Ok(found)
 }
 
+/// A checkpoint: its total steps and its folder.
+pub type Found = (u64, PathBuf);
+
 /// The newest checkpoint under `root` whose files match its manifest, with the reasons the
 /// newer ones were passed over (a checkpoint torn by a crash, a corrupted file).
-pub fn latest_valid_checkpoint(
-    root: &Path,
-) -> Result<(Option<(u64, PathBuf)>, Vec<String>), HarnessError> {
+pub fn latest_valid_checkpoint(root: &Path) -> Result<(Option<Found>, Vec<String>), HarnessError> {
     let mut skipped = Vec::new();
     for (steps, path) in checkpoints(root)? {
         match verify(&path) {

@@ -26,9 +26,12 @@ fn err(path: &Path, message: impl std::fmt::Display) -> HarnessError {
     HarnessError::Checkpoint { path: path.to_path_buf(), message: message.to_string() }
 }
 
+/// Files (relative path with `/`, full path) and sub-folders under a folder.
+type Listing = (Vec<(String, PathBuf)>, Vec<PathBuf>);
+
 /// Every file under `dir` (recursively, sorted), with its path relative to `dir`; the
 /// manifest itself is left out. Sub-folders are returned second.
-fn walk(dir: &Path) -> Result<(Vec<(String, PathBuf)>, Vec<PathBuf>), HarnessError> {
+fn walk(dir: &Path) -> Result<Listing, HarnessError> {
     let mut files = Vec::new();
     let mut dirs = Vec::new();
     let mut stack = vec![(String::new(), dir.to_path_buf())];
