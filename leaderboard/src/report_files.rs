@@ -104,6 +104,40 @@ fn diagnostics(runs: &[LoadedRun]) -> String {
     s
 }
 
+/// The runs, each with its status and the commit(s) of the builds that wrote it; a warning
+/// first when they come from more than one commit.
+fn run_list(dirs: &[PathBuf], runs: &[LoadedRun]) -> String {
+    let commits_of = |r: &LoadedRun| -> Vec<String> {
+        let c = &r.run.commits;
+        if c.is_empty() {
+            vec![r.run.provenance.git_commit.clone()]
+        } else {
+            c.clone()
+        }
+    };
+    let all: std::collections::BTreeSet<String> = runs.iter().flat_map(commits_of).collect();
+    let mut s = String::new();
+    if all.len() > 1 {
+        s.push_str(&format!(
+            "**These runs were written by builds of {} commits**: runs are grouped by semantics \
+             version, so numbers of different semantics never share a curve, but other code \
+             changes between the commits are not detected.\n\n",
+            all.len()
+        ));
+    }
+    for (d, r) in dirs.iter().zip(runs) {
+        let short: Vec<String> =
+            commits_of(r).iter().map(|c| c.chars().take(10).collect()).collect();
+        let status = if r.run.status == spp_benchmark::results::RunStatus::Complete {
+            "complete"
+        } else {
+            "unfinished"
+        };
+        s.push_str(&format!("- {} ({status}; commit {})\n", d.display(), short.join(", ")));
+    }
+    s
+}
+
 /// Writes the report of the run folders in `paths` into `out` (created if missing); every
 /// file is written atomically. `crate_version` is the reader's version (run folders of
 /// another format are refused).
@@ -185,7 +219,7 @@ pub fn write_report(
         markdown(&rows, &budgets),
         diagnostics(&runs),
         traces,
-        dirs.iter().map(|d| format!("- {}\n", d.display())).collect::<String>()
+        run_list(&dirs, &runs)
     );
     let index_path = file("index.md");
     write(&index_path, index.as_bytes())?;

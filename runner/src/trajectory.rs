@@ -18,8 +18,8 @@ use crate::RunnerError;
 
 /// Most keys one trajectory line may hold.
 pub const MAX_KEYS: usize = 64;
-/// Most values one key may hold.
-pub const MAX_KEY_LEN: usize = 4096;
+/// Most values one key may hold (task keys hold 1-7; DTW costs grow with the square).
+pub const MAX_KEY_LEN: usize = 64;
 
 /// One check of the measure: the step (1-based line) it came at, the values and the decision.
 #[derive(Clone, Debug, PartialEq)]
@@ -161,12 +161,14 @@ fn read_step(
                     None if first => {
                         return Err(bad(at, format!("more than {MAX_KEYS} keys")));
                     }
-                    None => return Err(bad(
-                        at,
-                        format!(
+                    None => {
+                        return Err(bad(
+                            at,
+                            format!(
                             "key `{key}` is not on the first line; every line gives the same keys"
                         ),
-                    )),
+                        ))
+                    }
                 };
                 state.set(slot, &vals);
                 seen += 1;

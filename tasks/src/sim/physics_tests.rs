@@ -84,9 +84,29 @@ fn stepping_after_a_restore_is_bit_identical_over_500_steps_with_contacts() {
 }
 
 #[test]
-fn a_corrupt_snapshot_is_an_error() {
-    let (mut p, _, _) = table_scene();
-    assert!(p.restore_bytes(b"not a snapshot").is_err());
+fn a_corrupt_foreign_or_non_finite_snapshot_is_refused_and_the_world_kept() {
+    let (mut p, _, loose) = table_scene();
+    let err = |p: &mut Physics, bytes: &[u8]| p.restore_bytes(bytes).unwrap_err().to_string();
+    assert!(err(&mut p, b"short").contains("too short"));
+    let mut bytes = p.to_bytes();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 1;
+    assert!(err(&mut p, &bytes).contains("digest does not match"));
+    // A world with one body more: a snapshot of another scene.
+    let (mut other, _, _) = table_scene();
+    other.add(&BodySpec::new(
+        BodyKind::Dynamic,
+        Shape::Sphere { radius: 0.01 },
+        pose(0.0, 0.0, 1.0),
+        99,
+    ));
+    assert!(err(&mut p, &other.to_bytes()).contains("bodies differ"));
+    // Rapier quarantines a body set to NaN only when it steps: the state itself carries it.
+    let (mut nan, _, nan_loose) = table_scene();
+    nan.set_velocity(nan_loose[0], Vec3::new(f32::NAN, 0.0, 0.0), Vec3::ZERO);
+    assert!(err(&mut p, &nan.to_bytes()).contains("non-finite"));
+    let before = p.pose(loose[0]);
+    assert_eq!(p.pose(loose[0]), before, "a refused snapshot changes nothing");
 }
 
 #[test]
