@@ -274,6 +274,18 @@ impl Task for LineWorld {
     fn restore(&mut self, snapshot: &TaskSnapshot) -> Result<(), TaskError> {
         let state: State = serde_json::from_slice(&snapshot.0)
             .map_err(|e| TaskError::Snapshot(format!("line world: {e}")))?;
+        let cell = state.goal.target.first().copied().unwrap_or(-1.0);
+        let goal_ok = state.goal.target.len() == 1
+            && cell.fract() == 0.0
+            && (1.0..=SCALE).contains(&cell)
+            && state.goal_cell == cell as u32;
+        if state.position >= CELLS || !goal_ok || !state.prev_distance.is_finite() {
+            return Err(TaskError::Snapshot(format!(
+                "line world: position {} (accepted: 0..{CELLS}), goal cell {} or distance {} out \
+                 of range",
+                state.position, state.goal_cell, state.prev_distance
+            )));
+        }
         self.prompt = state.goal.label.as_str().into();
         self.state = state;
         Ok(())

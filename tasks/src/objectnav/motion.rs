@@ -103,6 +103,15 @@ impl Pose {
         direction(self.heading)
     }
 
+    /// Whether the pose is one the robot can take: finite position, heading in 0..HEADINGS,
+    /// tilt within the camera's range (checked on restored snapshots).
+    pub fn is_valid(&self) -> bool {
+        self.x.is_finite()
+            && self.y.is_finite()
+            && self.heading < HEADINGS
+            && (TILT_RANGE.0..=TILT_RANGE.1).contains(&self.tilt)
+    }
+
     /// The pose after `action` (no collision test; End and refused tilts leave it as it is).
     /// Returns whether the action changed anything.
     pub fn apply(&self, action: NavAction, nav: &NavGrid) -> Option<Pose> {

@@ -146,8 +146,10 @@ impl Task for ObjectNavTask {
 
     fn restore(&mut self, snapshot: &TaskSnapshot) -> Result<(), TaskError> {
         let (s, _): (Snapshot, usize) =
-            bincode::serde::decode_from_slice(&snapshot.0, bincode::config::standard())
+            bincode::serde::decode_from_slice(&snapshot.0, crate::sim::SNAPSHOT_DECODING)
                 .map_err(|e| TaskError::Snapshot(format!("objectnav: {e}")))?;
+        super::world::check_goal(&s.state.goal)
+            .map_err(|e| TaskError::Snapshot(format!("objectnav: {e}")))?;
         let house =
             self.houses.get(s.state.house).filter(|h| h.seed == s.house_seed).ok_or_else(|| {
                 TaskError::Snapshot(format!(
@@ -156,10 +158,11 @@ impl Task for ObjectNavTask {
                 ))
             })?;
         let (x, y) = (s.state.pose.x, s.state.pose.y);
-        if !(x.is_finite() && y.is_finite() && house.nav.outline.contains(x, y)) {
-            return Err(TaskError::Snapshot(
-                "objectnav: the robot stands outside its house".into(),
-            ));
+        if !(s.state.pose.is_valid() && house.nav.outline.contains(x, y)) {
+            return Err(TaskError::Snapshot(format!(
+                "objectnav: the robot's pose {:?} is not a pose in its house",
+                s.state.pose
+            )));
         }
         self.prompt = s.state.goal.label.as_str().into();
         self.hard_end = s.hard_end;

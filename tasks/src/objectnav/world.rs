@@ -258,15 +258,7 @@ impl ObjectNavTask {
 
     /// Checks a goal's target (one category index) and installs it.
     pub(super) fn set_goal_checked(&mut self, goal: &Goal) -> Result<(), TaskError> {
-        let ok = goal.target.len() == 1
-            && goal.target[0].fract() == 0.0
-            && (0.0..CATEGORY_COUNT as f32).contains(&goal.target[0]);
-        if !ok {
-            return Err(TaskError::InvalidGoal {
-                goal: goal.clone(),
-                reason: format!("target must be one category index in 0..{CATEGORY_COUNT}"),
-            });
-        }
+        check_goal(goal)?;
         let category = Category::ALL[goal.target[0] as usize];
         let mut g = goal.clone();
         g.label = prompt_for(category);
@@ -339,4 +331,19 @@ impl ObjectNavTask {
             .unwrap_or(here);
         Quat::from_rotation_z(-p.yaw()) * (nearest - here)
     }
+}
+
+/// Whether `goal` is one RM-ObjectNav can take (one category index); also checked on a
+/// restored snapshot's goal.
+pub(super) fn check_goal(goal: &Goal) -> Result<(), TaskError> {
+    let ok = goal.target.len() == 1
+        && goal.target[0].fract() == 0.0
+        && (0.0..CATEGORY_COUNT as f32).contains(&goal.target[0]);
+    if !ok {
+        return Err(TaskError::InvalidGoal {
+            goal: goal.clone(),
+            reason: format!("target must be one category index in 0..{CATEGORY_COUNT}"),
+        });
+    }
+    Ok(())
 }

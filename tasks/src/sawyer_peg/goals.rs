@@ -66,13 +66,7 @@ impl SawyerPegTask {
 
     /// Checks and installs `goal`.
     pub(super) fn set_goal_checked(&mut self, goal: &Goal) -> Result<(), TaskError> {
-        let point = goal.kind != GoalKind::Task;
-        if point && (goal.target.len() != 3 || goal.target.iter().any(|v| !v.is_finite())) {
-            return Err(TaskError::InvalidGoal {
-                goal: goal.clone(),
-                reason: "a point goal's target is a finite 3-d peg-head position (x, y, z)".into(),
-            });
-        }
+        check_goal(goal)?;
         self.install_goal(goal.clone());
         Ok(())
     }
@@ -103,4 +97,17 @@ impl SawyerPegTask {
     pub(super) fn goal_reached(&self) -> bool {
         self.peg_head().distance(self.goal_position()) <= SUCCESS_TOLERANCE
     }
+}
+
+/// Whether `goal` is one Sawyer-Peg can take (a point goal's target a finite 3-d peg-head
+/// position); also checked on a restored snapshot's goal.
+pub(super) fn check_goal(goal: &Goal) -> Result<(), TaskError> {
+    let point = goal.kind != GoalKind::Task;
+    if point && (goal.target.len() != 3 || goal.target.iter().any(|v| !v.is_finite())) {
+        return Err(TaskError::InvalidGoal {
+            goal: goal.clone(),
+            reason: "a point goal's target is a finite 3-d peg-head position (x, y, z)".into(),
+        });
+    }
+    Ok(())
 }

@@ -127,8 +127,10 @@ impl Task for SawyerPegTask {
 
     fn restore(&mut self, snapshot: &TaskSnapshot) -> Result<(), TaskError> {
         let (s, _): (Snapshot, usize) =
-            bincode::serde::decode_from_slice(&snapshot.0, bincode::config::standard())
+            bincode::serde::decode_from_slice(&snapshot.0, crate::sim::SNAPSHOT_DECODING)
                 .map_err(|e| TaskError::Snapshot(format!("sawyer-peg: {e}")))?;
+        super::goals::check_goal(&s.state.goal)
+            .map_err(|e| TaskError::Snapshot(format!("sawyer-peg: {e}")))?;
         s.state
             .q
             .iter()

@@ -15,6 +15,14 @@ pub mod robot;
 pub mod shapes;
 
 pub use drive::{DriveId, DriveLimits};
+/// How snapshots are decoded: bincode's standard format, with at most 256 MiB allocated while
+/// decoding, so a corrupt length prefix is an error instead of an allocation that aborts.
+pub const SNAPSHOT_DECODING: bincode::config::Configuration<
+    bincode::config::LittleEndian,
+    bincode::config::Varint,
+    bincode::config::Limit<{ 1 << 28 }>,
+> = bincode::config::standard().with_limit::<{ 1 << 28 }>();
+
 pub use physics::{
     BodyId, BodyKind, BodySpec, GuardEvent, Physics, PhysicsConfig, PhysicsState, Settled,
 };

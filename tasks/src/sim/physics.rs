@@ -351,7 +351,7 @@ impl Physics {
             return Err(bad("its digest does not match its bytes (corrupt or edited)"));
         }
         let (state, _): (PhysicsState, usize) =
-            bincode::serde::decode_from_slice(encoded, bincode::config::standard())
+            bincode::serde::decode_from_slice(encoded, crate::sim::SNAPSHOT_DECODING)
                 .map_err(|e| SnapshotError(e.to_string()))?;
         snapshot_check::compatible(&self.state, &state)?;
         self.state = state;

@@ -83,13 +83,7 @@ impl SppTask {
 
     /// Checks and installs `goal`, restarting the phase's shaping and pickup bonus.
     pub(super) fn set_goal_checked(&mut self, goal: &Goal) -> Result<(), TaskError> {
-        let point = goal.kind != GoalKind::Task;
-        if point && (goal.target.len() != 3 || goal.target.iter().any(|v| !v.is_finite())) {
-            return Err(TaskError::InvalidGoal {
-                goal: goal.clone(),
-                reason: "a point goal's target is a finite 3-d point (x, y, z)".into(),
-            });
-        }
+        check_goal(goal)?;
         self.install_goal(goal.clone());
         Ok(())
     }
@@ -147,4 +141,17 @@ impl SppTask {
             _ => self.object().distance(self.goal_position()) <= POINT_TOLERANCE,
         }
     }
+}
+
+/// Whether `goal` is one SPP can take (a point goal's target a finite 3-d point); also checked
+/// on a restored snapshot's goal.
+pub(super) fn check_goal(goal: &Goal) -> Result<(), TaskError> {
+    let point = goal.kind != GoalKind::Task;
+    if point && (goal.target.len() != 3 || goal.target.iter().any(|v| !v.is_finite())) {
+        return Err(TaskError::InvalidGoal {
+            goal: goal.clone(),
+            reason: "a point goal's target is a finite 3-d point (x, y, z)".into(),
+        });
+    }
+    Ok(())
 }
