@@ -11,30 +11,9 @@ use std::path::Path;
 
 use common::{assert_each_fails, bench, stderr, stdout};
 
-/// A line-world run into `out/<id>` (`extra` appended).
+/// A line-world run of the random agent (600 steps, 50 episodes) into `out/<id>`.
 fn line_run(out: &Path, id: &str, extra: &[&str]) -> std::process::Output {
-    let out = out.to_str().unwrap();
-    let base = [
-        "run",
-        "--split",
-        "far",
-        "--train-steps",
-        "600",
-        "--eval-every",
-        "200",
-        "--episodes",
-        "50",
-        "--envs",
-        "2",
-        "--agent",
-        "random",
-        "--out",
-        out,
-        "--run-id",
-        id,
-        "--quiet",
-    ];
-    bench(&[&base[..], extra].concat())
+    common::line_run(out, id, "600", "50", &[&["--agent", "random"][..], extra].concat())
 }
 
 #[test]

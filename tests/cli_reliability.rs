@@ -10,29 +10,9 @@ use std::path::Path;
 
 use common::{assert_each_fails, bench, stderr};
 
-/// A short line-world run into `out/<id>` with `episodes` evaluation episodes (`extra`
-/// appended).
+/// A short line-world run (400 steps) into `out/<id>` with `episodes` evaluation episodes.
 fn line_run(out: &Path, id: &str, episodes: &str, extra: &[&str]) -> std::process::Output {
-    let out = out.to_str().unwrap();
-    let base = [
-        "run",
-        "--split",
-        "far",
-        "--train-steps",
-        "400",
-        "--eval-every",
-        "200",
-        "--episodes",
-        episodes,
-        "--envs",
-        "2",
-        "--out",
-        out,
-        "--run-id",
-        id,
-        "--quiet",
-    ];
-    bench(&[&base[..], extra].concat())
+    common::line_run(out, id, "400", episodes, extra)
 }
 
 #[test]

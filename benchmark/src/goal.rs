@@ -57,3 +57,18 @@ pub struct Goal {
     /// Human-readable description (also the prompt where the task uses one).
     pub label: String,
 }
+
+impl Goal {
+    /// Refuses a point goal (random or backward) whose target is not a finite 3-d point;
+    /// `what` names the point in the error (`peg-head position`). Task goals pass.
+    pub fn check_point_target(&self, what: &str) -> Result<(), crate::TaskError> {
+        let point = self.kind != GoalKind::Task;
+        if point && (self.target.len() != 3 || self.target.iter().any(|v| !v.is_finite())) {
+            return Err(crate::TaskError::InvalidGoal {
+                goal: self.clone(),
+                reason: format!("a point goal's target is a finite 3-d {what} (x, y, z)"),
+            });
+        }
+        Ok(())
+    }
+}

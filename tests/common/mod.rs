@@ -194,6 +194,31 @@ pub fn spec_of(factory: &dyn TaskFactory) -> spp_benchmark::TaskSpec {
 
 /// Runs each `spp-bench` command line, which must fail with a message containing its text and
 /// leave nothing in `out`.
+/// A short line-world run into `out/<id>`: `train_steps` steps with a checkpoint every 200, K = 2,
+/// `episodes` evaluation episodes (`extra` appended).
+pub fn line_run(out: &Path, id: &str, train_steps: &str, episodes: &str, extra: &[&str]) -> Output {
+    let out = out.to_str().unwrap();
+    let base = [
+        "run",
+        "--split",
+        "far",
+        "--train-steps",
+        train_steps,
+        "--eval-every",
+        "200",
+        "--episodes",
+        episodes,
+        "--envs",
+        "2",
+        "--out",
+        out,
+        "--run-id",
+        id,
+        "--quiet",
+    ];
+    bench(&[&base[..], extra].concat())
+}
+
 pub fn assert_each_fails(cases: &[(&[&str], &str)], out: &Path) {
     for (args, expected) in cases {
         let o = bench(args);

@@ -99,15 +99,7 @@ impl SawyerPegTask {
     }
 }
 
-/// Whether `goal` is one Sawyer-Peg can take (a point goal's target a finite 3-d peg-head
-/// position); also checked on a restored snapshot's goal.
+/// Whether `goal` is one this task can take; also checked on a restored snapshot's goal.
 pub(super) fn check_goal(goal: &Goal) -> Result<(), TaskError> {
-    let point = goal.kind != GoalKind::Task;
-    if point && (goal.target.len() != 3 || goal.target.iter().any(|v| !v.is_finite())) {
-        return Err(TaskError::InvalidGoal {
-            goal: goal.clone(),
-            reason: "a point goal's target is a finite 3-d peg-head position (x, y, z)".into(),
-        });
-    }
-    Ok(())
+    goal.check_point_target("peg-head position")
 }

@@ -142,10 +142,14 @@ impl Task for SppTask {
                 .map_err(|e| TaskError::Snapshot(format!("spp: {e}")))?;
         super::goals::check_goal(&s.state.goal)
             .map_err(|e| TaskError::Snapshot(format!("spp: {e}")))?;
-        let within = s.state.q.iter().zip(&self.kin.limits).all(|(v, (lo, hi))| {
-            v.is_finite() && *v >= lo - 1e-6 && *v <= hi + 1e-6
-        });
-        let held_ok = s.state.held.is_none_or(|p| p.translation.is_finite() && p.rotation.is_finite());
+        let within = s
+            .state
+            .q
+            .iter()
+            .zip(&self.kin.limits)
+            .all(|(v, (lo, hi))| v.is_finite() && *v >= lo - 1e-6 && *v <= hi + 1e-6);
+        let held_ok =
+            s.state.held.is_none_or(|p| p.translation.is_finite() && p.rotation.is_finite());
         if !within || !held_ok {
             return Err(TaskError::Snapshot(format!(
                 "spp: joint positions {:?} outside the robot's limits, or a non-finite grasp",
