@@ -124,7 +124,10 @@ pub fn read_checkpoint(dir: &Path) -> Result<(CheckpointState, Vec<TaskSnapshot>
     Ok((state, snaps))
 }
 
-/// Every complete checkpoint under `root` (a manifest written), newest first.
+/// Every checkpoint folder under `root`, newest first: sealed ones (a manifest written) and
+/// older-format ones (a `harness.json` without a manifest), which [`latest_valid_checkpoint`]
+/// then refuses by name instead of silently starting over. Unrenamed temporary folders of a
+/// checkpoint torn by a crash are not listed.
 pub fn checkpoints(root: &Path) -> Result<Vec<(u64, PathBuf)>, HarnessError> {
     let mut found = Vec::new();
     for entry in fs::read_dir(root).map_err(|e| err(root, e))? {
@@ -137,8 +140,9 @@ pub fn checkpoints(root: &Path) -> Result<Vec<(u64, PathBuf)>, HarnessError> {
         else {
             continue;
         };
-        if entry.path().join(MANIFEST_FILE).exists() {
-            found.push((steps, entry.path()));
+        let p = entry.path();
+        if p.join(MANIFEST_FILE).exists() || p.join(STATE_FILE).exists() {
+            found.push((steps, p));
         }
     }
     found.sort_by_key(|c| std::cmp::Reverse(c.0));

@@ -77,6 +77,15 @@ pub fn seal(dir: &Path) -> Result<(), HarnessError> {
 /// Checks that `dir` holds exactly the files its manifest lists, each with its digest.
 pub fn verify(dir: &Path) -> Result<(), HarnessError> {
     let path = dir.join(MANIFEST_FILE);
+    if !path.exists() && dir.join("harness.json").exists() {
+        return Err(err(
+            dir,
+            format!(
+                "has no {MANIFEST_FILE}: written by an older spp-bench (checkpoint format 1); \
+                 resume the run with that build"
+            ),
+        ));
+    }
     let text = fs::read_to_string(&path).map_err(|e| {
         err(dir, format!("no readable {MANIFEST_FILE} ({e}): not a complete checkpoint"))
     })?;
@@ -129,5 +138,8 @@ mod tests {
         let dir = sealed();
         fs::remove_file(dir.path().join(MANIFEST_FILE)).unwrap();
         assert!(verify(dir.path()).unwrap_err().to_string().contains("not a complete"));
+        // A checkpoint of the format before manifests: refused by name, never skipped silently.
+        fs::write(dir.path().join("harness.json"), b"{}").unwrap();
+        assert!(verify(dir.path()).unwrap_err().to_string().contains("older spp-bench"));
     }
 }
