@@ -135,7 +135,8 @@ fn a_ppo_json_whose_arrays_do_not_fit_the_network_is_refused_naming_the_array() 
     PpoAgent::new(&spec, small()).unwrap().save(dir.path()).unwrap();
     let path = dir.path().join("ppo.json");
     let saved: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-    let edits: [(&str, fn(&mut serde_json::Value), &str); 4] = [
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit, &str); 4] = [
         (
             "empty normaliser",
             |v| v["norm"]["mean"] = serde_json::json!([]),
