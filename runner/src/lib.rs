@@ -7,6 +7,7 @@
 pub mod agent_config;
 pub mod execute;
 pub mod memory;
+pub mod new_run;
 pub mod registry;
 pub mod run_settings;
 pub mod trajectory;
@@ -19,9 +20,9 @@ use spp_benchmark::{AgentError, RegimeError, TaskError, TaskId, UnknownName};
 use thiserror::Error;
 
 pub use execute::{
-    check_run_id, execute, training_spec, Finished, Invocation, NewRun, Recording, RunPlan,
-    MAX_EPISODES, MAX_KEEP_CHECKPOINTS,
+    execute, training_spec, Finished, Invocation, Recording, RunPlan, MAX_KEEP_CHECKPOINTS,
 };
+pub use new_run::{check_run_id, NewRun, MAX_EPISODES};
 pub use registry::{AgentInfo, Registry, AGENTS};
 pub use run_settings::{provenance, track, train_config, EVAL_BATCH};
 
