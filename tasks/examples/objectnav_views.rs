@@ -11,7 +11,7 @@ use spp_benchmark::{
     eval_task_seed, stream, Action, GoalKind, ObsMode, TaskFactory, TaskMode, TaskRequest,
 };
 use spp_tasks::objectnav::{House, ObjectNavFactory, PRIVILEGED_OBS_LEN};
-use spp_tasks::sim::render::{save_png, shared_renderer, Camera, View};
+use spp_tasks::sim::render::{render_pool, save_png, Camera, View};
 
 const CEILING_ID: u32 = 3;
 
@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         env: 0,
     };
     let mut task = factory.make(&request)?;
-    let renderer = shared_renderer()?;
+    let renderer = render_pool()?;
     for house_index in 0..3u64 {
         let t = Instant::now();
         let house = House::generate(1001 + house_index)?;
@@ -48,11 +48,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let span = o.width().max(o.depth()) + 0.6;
         let eye = Vec3::new(cx, cy - 0.01, span / 2.0 / 20f32.to_radians().tan());
         let camera = Camera::look_at(eye, Vec3::new(cx, cy, 0.0), 40.0, 640, 640);
-        let frame = renderer.lock().map_err(|_| "renderer lock")?.render(
-            std::slice::from_ref(&scene),
-            &[View { scene: 0, camera }],
-            false,
-        )?;
+        let frame =
+            renderer.render(std::slice::from_ref(&scene), &[View { scene: 0, camera }], false)?;
         save_png(&frame[0].image, &out.join(format!("house{}_top.png", house_index + 1)))?;
         // Task index i is in house i % 15: the first task of this house.
         let seed = eval_task_seed(&factory.id(), "val", house_index);

@@ -15,7 +15,7 @@ use spp_benchmark::{
 use spp_tasks::sawyer_peg::{
     Arm, SawyerPegConfig, SawyerPegFactory, SawyerPegOracle, SawyerPegTask,
 };
-use spp_tasks::sim::render::{save_png, shared_renderer, Camera, View};
+use spp_tasks::sim::render::{render_pool, save_png, Camera, View};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = Path::new("docs/sawyer-peg");
@@ -26,7 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (split, seed) in [("in-domain", 3u64), ("novel-box", 11)] {
         let def = factory.splits().iter().find(|s| s.name == split).ok_or("split")?;
         let config = def.config::<SawyerPegConfig>()?;
-        let renderer = Some(shared_renderer()?);
+        let renderer = Some(render_pool()?);
         let mut task = SawyerPegTask::new(config, arm.clone(), ObsMode::Rgb, renderer)?;
         task.reset(seed)?;
         let mut oracle = SawyerPegOracle::new();
@@ -106,15 +106,12 @@ fn overview(
     out: &Path,
     split: &str,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let renderer = shared_renderer()?;
+    let renderer = render_pool()?;
     let scene = task.world_scene();
     let camera =
         Camera::look_at(Vec3::new(0.85, 1.25, 0.6), Vec3::new(-0.15, 0.6, 0.05), 45.0, 480, 360);
-    let frames = renderer.lock().map_err(|_| "renderer lock")?.render(
-        std::slice::from_ref(&scene),
-        &[View { scene: 0, camera }],
-        false,
-    )?;
+    let frames =
+        renderer.render(std::slice::from_ref(&scene), &[View { scene: 0, camera }], false)?;
     save_png(&frames[0].image, &out.join(format!("{split}-overview.png")))?;
     Ok(())
 }

@@ -8,7 +8,7 @@ use glam::Vec3;
 use spp_benchmark::{
     eval_task_seed, ObsMode, Observation, Task, TaskFactory, TaskMode, TaskOptions, TaskRequest,
 };
-use spp_tasks::sim::render::{save_png, shared_renderer, Camera, View};
+use spp_tasks::sim::render::{render_pool, save_png, Camera, View};
 use spp_tasks::spp::{SppFactory, SppTask};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -33,7 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("{} ({}): {}", split.name, obs.prompt, file.display());
     }
     // Third-person views of the training room and an All-OoD room, for the README.
-    let renderer = shared_renderer()?;
+    let renderer = render_pool()?;
     let catalogue = std::sync::Arc::new(spp_tasks::sim::assets::Catalogue::builtin());
     for name in ["train", "all-ood"] {
         let config = factory.split(name)?.config()?;
@@ -42,7 +42,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let eye = Vec3::new(1.3, 1.0, 1.6);
         let camera = Camera::look_at(eye, Vec3::new(0.0, -0.45, 0.6), 60.0, 480, 360);
         let view = View { scene: 0, camera };
-        let frame = renderer.lock().unwrap().render(&[task.room_scene()], &[view], false)?;
+        let frame = renderer.render(&[task.room_scene()], &[view], false)?;
         let file = out.join(format!("room-{name}.png"));
         save_png(&frame[0].image, &file)?;
         println!("third-person {name}: {}", file.display());

@@ -14,7 +14,7 @@ use super::house::House;
 use super::oracle::ObjectNavOracle;
 use super::spec::objectnav_id;
 use super::world::{EvalIndex, Locobot, ObjectNavTask};
-use crate::sim::render::shared_renderer;
+use crate::sim::render::render_pool;
 
 const SPLIT_FILES: [(&str, &str); 2] = [
     ("splits/objectnav/train.toml", include_str!("../../../splits/objectnav/train.toml")),
@@ -131,7 +131,7 @@ impl ObjectNavFactory {
             ),
         };
         let renderer = match request.obs_mode {
-            ObsMode::Rgb => Some(shared_renderer().map_err(|e| TaskError::Other(e.to_string()))?),
+            ObsMode::Rgb => Some(render_pool().map_err(|e| TaskError::Other(e.to_string()))?),
             ObsMode::State => None,
         };
         ObjectNavTask::new(

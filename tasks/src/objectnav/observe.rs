@@ -44,10 +44,11 @@ impl ObjectNavTask {
             return;
         }
         let camera = self.camera();
-        let frames = {
-            let mut r = renderer.lock().unwrap_or_else(|p| p.into_inner());
-            r.render(std::slice::from_ref(&self.house().scene), &[View { scene: 0, camera }], false)
-        };
+        let frames = renderer.render(
+            std::slice::from_ref(&self.house().scene),
+            &[View { scene: 0, camera }],
+            false,
+        );
         match frames {
             Ok(mut frames) if frames.len() == 1 => {
                 let image = frames.remove(0).image;

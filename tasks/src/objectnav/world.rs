@@ -3,7 +3,7 @@
 //! the success test (the goal's instance ID covers enough pixels of the view, within 1 m).
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use glam::{Quat, Vec3};
 use rand::{Rng, SeedableRng};
@@ -16,7 +16,7 @@ use super::frames::FrameCache;
 use super::house::House;
 use super::motion::{Pose, HEADINGS};
 use super::spec::{objectnav_spec, CAMERA};
-use crate::sim::render::{shared_renderer, Camera, Renderer, View};
+use crate::sim::render::{render_pool, Camera, RenderPool, View};
 use crate::sim::robot::{to_pose, RobotModel};
 
 /// Success distance: camera to the nearest point of the instance's box (m).
@@ -99,7 +99,7 @@ pub struct ObjectNavTask {
     pub(super) houses: Vec<Arc<House>>,
     pub(super) eval_index: Option<Arc<EvalIndex>>,
     pub(super) robot: Arc<Locobot>,
-    pub(super) renderer: Option<&'static Mutex<Renderer>>,
+    pub(super) renderer: Option<&'static RenderPool>,
     pub(super) state: State,
     pub(super) prompt: Arc<str>,
     pub(super) render_error: Option<String>,
@@ -123,7 +123,7 @@ impl ObjectNavTask {
         houses: Vec<Arc<House>>,
         eval_index: Option<Arc<EvalIndex>>,
         robot: Arc<Locobot>,
-        renderer: Option<&'static Mutex<Renderer>>,
+        renderer: Option<&'static RenderPool>,
     ) -> Result<Self, TaskError> {
         config.validate()?;
         if houses.is_empty() {
@@ -268,12 +268,12 @@ impl ObjectNavTask {
 
     /// The renderer: the task's own (rgb mode) or the shared one, opened at the first End in
     /// state mode (the success test always renders).
-    fn renderer(&mut self) -> Result<&'static Mutex<Renderer>, TaskError> {
+    fn renderer(&mut self) -> Result<&'static RenderPool, TaskError> {
         if let Some(r) = self.renderer {
             return Ok(r);
         }
-        let r = shared_renderer()
-            .map_err(|e| TaskError::Other(format!("the End test renders: {e}")))?;
+        let r =
+            render_pool().map_err(|e| TaskError::Other(format!("the End test renders: {e}")))?;
         self.renderer = Some(r);
         Ok(r)
     }
@@ -297,11 +297,9 @@ impl ObjectNavTask {
         }
         let renderer = self.renderer()?;
         let house = self.houses[self.state.house].clone();
-        let frames = {
-            let mut r = renderer.lock().unwrap_or_else(|p| p.into_inner());
-            r.render(std::slice::from_ref(&house.scene), &[View { scene: 0, camera }], true)
-        }
-        .map_err(|e| TaskError::Other(format!("the End test's render: {e}")))?;
+        let frames = renderer
+            .render(std::slice::from_ref(&house.scene), &[View { scene: 0, camera }], true)
+            .map_err(|e| TaskError::Other(format!("the End test's render: {e}")))?;
         let frame = frames
             .first()
             .ok_or_else(|| TaskError::Other("the renderer returned no frame".into()))?;

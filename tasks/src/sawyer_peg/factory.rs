@@ -13,7 +13,7 @@ use super::config::SawyerPegConfig;
 use super::oracle::SawyerPegOracle;
 use super::spec::sawyer_peg_id;
 use super::world::SawyerPegTask;
-use crate::sim::render::shared_renderer;
+use crate::sim::render::render_pool;
 
 const SPLIT_FILES: [(&str, &str); 3] = [
     ("splits/sawyer-peg/in-domain.toml", include_str!("../../../splits/sawyer-peg/in-domain.toml")),
@@ -77,7 +77,7 @@ impl TaskFactory for SawyerPegFactory {
             .config::<SawyerPegConfig>()
             .map_err(|e| TaskError::Config(e.to_string()))?;
         let renderer = match request.obs_mode {
-            ObsMode::Rgb => Some(shared_renderer().map_err(|e| TaskError::Other(e.to_string()))?),
+            ObsMode::Rgb => Some(render_pool().map_err(|e| TaskError::Other(e.to_string()))?),
             ObsMode::State => None,
         };
         Ok(Box::new(SawyerPegTask::new(config, self.arm.clone(), request.obs_mode, renderer)?))

@@ -53,10 +53,7 @@ impl SawyerPegTask {
             View { scene: 0, camera: self.third_person_camera() },
             View { scene: 0, camera: self.wrist_camera() },
         ];
-        let frames = {
-            let mut r = renderer.lock().unwrap_or_else(|p| p.into_inner());
-            r.render(std::slice::from_ref(&scene), &views, false)
-        };
+        let frames = renderer.render(std::slice::from_ref(&scene), &views, false);
         match frames {
             Ok(frames) if frames.len() == CAMERAS.len() => {
                 for (frame, (name, _, _)) in frames.into_iter().zip(CAMERAS) {

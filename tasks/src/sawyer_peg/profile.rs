@@ -13,7 +13,7 @@ use super::arm::Arm;
 use super::config::SawyerPegConfig;
 use super::world::SawyerPegTask;
 use crate::sim::bench::Figure;
-use crate::sim::render::{shared_renderer, View};
+use crate::sim::render::{render_pool, View};
 
 /// The phases of a step that [`StepTimes`] times.
 pub(super) const PHASES: [&str; 4] = [
@@ -102,7 +102,7 @@ pub fn profile(
     let observe = per_call(steps, || task.observe(&mut obs));
     fig("observe, state mode", observe * 1e6, "us");
     if rgb_frames > 0 {
-        let renderer = shared_renderer().map_err(|e| TaskError::Other(e.to_string()))?;
+        let renderer = render_pool().map_err(|e| TaskError::Other(e.to_string()))?;
         let mut rgb = SawyerPegTask::new(config.clone(), arm, ObsMode::Rgb, Some(renderer))?;
         rgb.reset(3)?;
         rgb.observe(&mut obs);
@@ -126,7 +126,7 @@ pub fn profile(
             let batch: Vec<View> = (0..envs)
                 .flat_map(|e| views.iter().map(move |v| View { scene: e, camera: v.camera }))
                 .collect();
-            let mut r = renderer.lock().unwrap_or_else(|p| p.into_inner());
+            let mut r = renderer.acquire().map_err(|e| TaskError::Other(e.to_string()))?;
             let t = per_call(rgb_frames / envs as u64 + 1, || {
                 r.render(&scenes, &batch, false).expect("render");
             });

@@ -368,8 +368,8 @@ fn a_snapshot_with_a_held_peg_resumes_bit_identically() {
 #[test]
 fn both_views_render_the_peg_and_the_box() {
     use super::scene::tags;
-    use crate::sim::render::{shared_renderer, View};
-    let renderer = shared_renderer().expect("a Vulkan adapter (lavapipe on CI)");
+    use crate::sim::render::{render_pool, View};
+    let renderer = render_pool().expect("a Vulkan adapter (lavapipe on CI)");
     let mut t = SawyerPegTask::new(
         in_domain(),
         Arc::new(Arm::sawyer().unwrap()),
@@ -401,7 +401,7 @@ fn both_views_render_the_peg_and_the_box() {
         View { scene: 0, camera: t.third_person_camera() },
         View { scene: 0, camera: t.wrist_camera() },
     ];
-    let frames = renderer.lock().unwrap().render(&[scene], &views, true).unwrap();
+    let frames = renderer.render(&[scene], &views, true).unwrap();
     assert!(frames[0].pixels_of(tags::PEG) > 20 && frames[0].pixels_of(tags::BOX) > 100);
     assert!(frames[1].pixels_of(tags::PEG) > 100, "the wrist camera looks at the peg");
 }

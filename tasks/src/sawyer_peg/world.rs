@@ -1,7 +1,7 @@
 //! The Sawyer-Peg task of one env: its world, the arm's configuration, the grasp, the goal,
 //! and fast resets (a restore of the built world plus the peg's spawn).
 
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use glam::Vec3;
 use nalgebra::Isometry3;
@@ -17,7 +17,7 @@ use super::profile::StepTimes;
 use super::recipe::{draw_recipe, Recipe};
 use super::scene::{peg_rest_pose, Bench};
 use super::spec::sawyer_peg_spec;
-use crate::sim::render::Renderer;
+use crate::sim::render::RenderPool;
 use crate::sim::PhysicsState;
 
 /// The grasp: the peg's pose in the hand frame, the finger opening that holds it and the
@@ -55,7 +55,7 @@ pub struct SawyerPegTask {
     pub(super) spec: TaskSpec,
     pub(super) config: SawyerPegConfig,
     pub(super) arm: Arc<Arm>,
-    pub(super) renderer: Option<&'static Mutex<Renderer>>,
+    pub(super) renderer: Option<&'static RenderPool>,
     pub(super) recipe: Recipe,
     pub(super) bench: Bench,
     /// The world of the current box layout as built (robot at its start), restored by resets.
@@ -77,7 +77,7 @@ impl SawyerPegTask {
         config: SawyerPegConfig,
         arm: Arc<Arm>,
         obs_mode: ObsMode,
-        renderer: Option<&'static Mutex<Renderer>>,
+        renderer: Option<&'static RenderPool>,
     ) -> Result<Self, TaskError> {
         config.validate()?;
         let recipe = draw_recipe(&config, &mut StreamRng::seed_from_u64(0));

@@ -12,7 +12,7 @@ use super::oracle::SppOracle;
 use super::spec::spp_id;
 use super::world::SppTask;
 use crate::sim::assets::Catalogue;
-use crate::sim::render::shared_renderer;
+use crate::sim::render::render_pool;
 
 const SPLIT_FILES: [(&str, &str); 5] = [
     ("splits/spp/train.toml", include_str!("../../../splits/spp/train.toml")),
@@ -77,7 +77,7 @@ impl TaskFactory for SppFactory {
         let config =
             request.split.config::<SppConfig>().map_err(|e| TaskError::Config(e.to_string()))?;
         let renderer = match request.obs_mode {
-            ObsMode::Rgb => Some(shared_renderer().map_err(|e| TaskError::Other(e.to_string()))?),
+            ObsMode::Rgb => Some(render_pool().map_err(|e| TaskError::Other(e.to_string()))?),
             ObsMode::State => None,
         };
         Ok(Box::new(SppTask::new(

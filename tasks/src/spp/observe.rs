@@ -63,10 +63,7 @@ impl SppTask {
         let Some(renderer) = self.renderer else { return };
         let scene = self.room.scene(&self.recipe.looks);
         let view = View { scene: 0, camera: self.wrist_camera() };
-        let frame = {
-            let mut r = renderer.lock().unwrap_or_else(|p| p.into_inner());
-            r.render(std::slice::from_ref(&scene), &[view], false)
-        };
+        let frame = renderer.render(std::slice::from_ref(&scene), &[view], false);
         let image = out.images.entry(WRIST_CAMERA.0.into()).or_default();
         match frame {
             Ok(mut frames) if !frames.is_empty() => *image = frames.swap_remove(0).image,

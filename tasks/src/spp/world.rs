@@ -1,6 +1,6 @@
 //! The SPP task: the room of one env, its robot configuration, the held object and the goal.
 
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use glam::Vec3;
 use nalgebra::Isometry3;
@@ -14,7 +14,7 @@ use super::placement::{draw_recipe, START};
 use super::scene::{Recipe, Room};
 use super::spec::spp_spec;
 use crate::sim::assets::Catalogue;
-use crate::sim::render::Renderer;
+use crate::sim::render::RenderPool;
 use crate::sim::robot::{robot, RobotModel};
 
 /// The Stretch model and the indices SPP needs from it.
@@ -77,7 +77,7 @@ pub struct SppTask {
     pub(super) budget: usize,
     pub(super) catalogue: Arc<Catalogue>,
     pub(super) kin: Kinematics,
-    pub(super) renderer: Option<&'static Mutex<Renderer>>,
+    pub(super) renderer: Option<&'static RenderPool>,
     pub(super) recipe: Recipe,
     pub(super) room: Room,
     pub(super) state: State,
@@ -98,7 +98,7 @@ impl SppTask {
         budget: usize,
         catalogue: Arc<Catalogue>,
         obs_mode: spp_benchmark::ObsMode,
-        renderer: Option<&'static Mutex<Renderer>>,
+        renderer: Option<&'static RenderPool>,
     ) -> Result<Self, TaskError> {
         config.validate(&catalogue)?;
         let kin = Kinematics::stretch()?;

@@ -94,11 +94,54 @@ pub(crate) fn pack(views: &[View]) -> Result<Layout, RenderError> {
     Ok(Layout { offsets, width, height: y + row_h })
 }
 
-/// Maps `buffer`, waits for the GPU and copies its bytes out.
-pub(crate) fn read_back(
+/// Where one view's pixels sit in a mapped atlas readback (4 bytes per pixel).
+pub(crate) struct Region {
+    /// Byte offset of the view's first pixel.
+    pub start: usize,
+    /// Bytes per atlas row (padded).
+    pub row: usize,
+    /// View width in pixels.
+    pub width: usize,
+    /// View height in pixels.
+    pub height: usize,
+}
+
+impl Region {
+    fn rows<'a>(&'a self, bytes: &'a [u8]) -> impl Iterator<Item = &'a [u8]> + 'a {
+        (0..self.height).map(move |r| {
+            let at = self.start + r * self.row;
+            &bytes[at..at + self.width * 4]
+        })
+    }
+
+    /// The view's RGB8 pixels, row-major, from RGBA8 atlas bytes.
+    pub fn rgb(&self, bytes: &[u8]) -> Vec<u8> {
+        let mut out = vec![0u8; self.width * self.height * 3];
+        for (dst, src) in out.chunks_exact_mut(self.width * 3).zip(self.rows(bytes)) {
+            for (d, s) in dst.chunks_exact_mut(3).zip(src.chunks_exact(4)) {
+                d.copy_from_slice(&s[..3]);
+            }
+        }
+        out
+    }
+
+    /// The view's instance IDs, row-major, from R32Uint atlas bytes.
+    pub fn ids(&self, bytes: &[u8]) -> Vec<u32> {
+        let mut out = Vec::with_capacity(self.width * self.height);
+        for src in self.rows(bytes) {
+            out.extend(src.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])));
+        }
+        out
+    }
+}
+
+/// Maps `buffer`, waits for the GPU and hands its bytes to `read` (no copy of the whole
+/// atlas: `read` takes out only the views' pixels).
+pub(crate) fn read_back<R>(
     device: &wgpu::Device,
     buffer: &wgpu::Buffer,
-) -> Result<Vec<u8>, RenderError> {
+    read: impl FnOnce(&[u8]) -> R,
+) -> Result<R, RenderError> {
     let (tx, rx) = std::sync::mpsc::channel();
     buffer.map_async(wgpu::MapMode::Read, .., move |r| {
         let _ = tx.send(r);
@@ -109,8 +152,11 @@ pub(crate) fn read_back(
     rx.recv()
         .map_err(|e| RenderError::Readback(e.to_string()))?
         .map_err(|e| RenderError::Readback(e.to_string()))?;
-    let bytes =
-        buffer.get_mapped_range(..).map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
+    let out = {
+        let mapped =
+            buffer.get_mapped_range(..).map_err(|e| RenderError::Readback(e.to_string()))?;
+        read(&mapped)
+    };
     buffer.unmap();
-    Ok(bytes)
+    Ok(out)
 }

@@ -57,6 +57,23 @@ pub struct Gpu {
     pub facts: AdapterFacts,
 }
 
+/// llvmpipe's own variable: rasterizer threads per device.
+pub const LLVMPIPE_THREADS_ENV: &str = "LP_NUM_THREADS";
+/// The rasterizer threads each llvmpipe device gets when the user has not set
+/// `LP_NUM_THREADS` (measured in `spp-bench bench`: see the README's speed section).
+pub const DEFAULT_LLVMPIPE_THREADS: &str = "0";
+
+/// Sets `LP_NUM_THREADS` to [`DEFAULT_LLVMPIPE_THREADS`] once, before the first Vulkan instance
+/// of the process loads the driver, unless the user has set it. Hardware drivers ignore it.
+fn default_llvmpipe_threads() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        if std::env::var_os(LLVMPIPE_THREADS_ENV).is_none() {
+            std::env::set_var(LLVMPIPE_THREADS_ENV, DEFAULT_LLVMPIPE_THREADS);
+        }
+    });
+}
+
 fn rank(t: wgpu::DeviceType) -> u8 {
     match t {
         wgpu::DeviceType::DiscreteGpu => 0,
@@ -71,6 +88,7 @@ impl Gpu {
     /// Opens the best adapter (or the one `SPP_BENCH_ADAPTER` names). Takes about 0.2 s on
     /// lavapipe: open one per process.
     pub fn open() -> Result<Self, RenderError> {
+        default_llvmpipe_threads();
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
         desc.backends = wgpu::Backends::VULKAN;
         let instance = wgpu::Instance::new(desc);

@@ -4,14 +4,15 @@
 mod atlas;
 pub mod gpu;
 pub mod mesh;
+mod pipelines;
 pub mod png;
+pub mod pool;
 pub mod renderer;
 pub mod scene;
-mod shared;
 
 pub use gpu::{AdapterFacts, Gpu, RenderError, ADAPTER_ENV};
 pub use mesh::MeshKind;
 pub use png::save_png;
+pub use pool::{render_pool, RenderPool, RENDERERS_ENV};
 pub use renderer::{Frame, Renderer};
 pub use scene::{Camera, Instance, Light, Material, Pattern, Scene, View, MAX_LIGHTS};
-pub use shared::shared_renderer;

@@ -10,11 +10,10 @@ use glam::Vec4;
 use spp_benchmark::Image;
 use wgpu::util::DeviceExt;
 
-use super::atlas::{
-    pack, padded_row, read_back, Atlas, Layout, COLOR_FORMAT, DEPTH_FORMAT, ID_FORMAT,
-};
+use super::atlas::{pack, padded_row, read_back, Atlas, Layout, Region};
 use super::gpu::{Gpu, RenderError};
-use super::mesh::{MeshKind, MeshSet, Vertex};
+use super::mesh::{MeshKind, MeshSet};
+use super::pipelines::Pipelines;
 use super::scene::{InstanceRaw, Scene, View, ViewRaw};
 
 /// One rendered view: the RGB image and, when asked for, the instance ID of every pixel.
@@ -36,9 +35,7 @@ impl Frame {
 /// A batched renderer on one GPU device.
 pub struct Renderer {
     gpu: Gpu,
-    pipeline: wgpu::RenderPipeline,
-    clear_pipeline: wgpu::RenderPipeline,
-    view_layout: wgpu::BindGroupLayout,
+    pipelines: Pipelines,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     ranges: Vec<Range<u32>>,
@@ -49,119 +46,11 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    /// Opens the GPU and builds the pipeline.
+    /// Opens the GPU and builds the pipelines.
     pub fn new() -> Result<Self, RenderError> {
         let gpu = Gpu::open()?;
         let device = &gpu.device;
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("spp-bench shader"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
-        });
-        let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("view"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: true },
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<ViewRaw>() as u64),
-                },
-                count: None,
-            }],
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("layout"),
-            bind_group_layouts: &[Some(&view_layout)],
-            immediate_size: 0,
-        });
-        let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-        let instance_attrs = wgpu::vertex_attr_array![
-            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
-            6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Uint32, 10 => Uint32
-        ];
-        let targets = [
-            Some(wgpu::ColorTargetState {
-                format: COLOR_FORMAT,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            }),
-            Some(wgpu::ColorTargetState {
-                format: ID_FORMAT,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            }),
-        ];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("primitives"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<Vertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &vertex_attrs,
-                    }),
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<InstanceRaw>() as u64,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &instance_attrs,
-                    }),
-                ],
-            },
-            // Every mesh is closed with outward counter-clockwise faces and no camera sits inside
-            // one: back faces are hidden, and culling them halves the fragments llvmpipe shades.
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let clear_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("background"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_clear"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::Always),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_clear"),
-                compilation_options: Default::default(),
-                targets: &targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipelines = Pipelines::new(device);
         let meshes = MeshSet::primitives();
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("vertices"),
@@ -176,9 +65,7 @@ impl Renderer {
         let uniform_stride = std::mem::size_of::<ViewRaw>() as u64;
         Ok(Self {
             gpu,
-            pipeline,
-            clear_pipeline,
-            view_layout,
+            pipelines,
             vertices,
             indices,
             ranges: meshes.ranges,
@@ -207,7 +94,7 @@ impl Renderer {
             });
             let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("views"),
-                layout: &self.view_layout,
+                layout: &self.pipelines.view_layout,
                 entries: &[wgpu::BindGroupEntry { binding: 0, resource: buf.as_entire_binding() }],
             });
             self.uniforms = Some((buf, bind, size));
@@ -302,28 +189,30 @@ impl Renderer {
             let color_view = atlas.color.create_view(&Default::default());
             let id_view = atlas.ids.create_view(&Default::default());
             let depth_view = atlas.depth.create_view(&Default::default());
+            let color = wgpu::RenderPassColorAttachment {
+                view: &color_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear_color),
+                    store: wgpu::StoreOp::Store,
+                },
+            };
+            let id = wgpu::RenderPassColorAttachment {
+                view: &id_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            };
+            let with_ids = [Some(color.clone()), Some(id)];
+            let rgb_only = [Some(color)];
+            let pipelines = self.pipelines.pair(ids);
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("views"),
-                color_attachments: &[
-                    Some(wgpu::RenderPassColorAttachment {
-                        view: &color_view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(clear_color),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    }),
-                    Some(wgpu::RenderPassColorAttachment {
-                        view: &id_view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    }),
-                ],
+                color_attachments: if ids { &with_ids } else { &rgb_only },
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &depth_view,
                     depth_ops: Some(wgpu::Operations {
@@ -340,13 +229,13 @@ impl Renderer {
             pass.set_vertex_buffer(1, ibuf.slice(..));
             pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.set_bind_group(0, bind, &[]);
-            pass.set_pipeline(&self.clear_pipeline);
+            pass.set_pipeline(&pipelines.background);
             for (i, v) in views.iter().enumerate() {
                 if scenes[v.scene].background != clear {
                     pass.draw(0..3, i as u32..i as u32 + 1);
                 }
             }
-            pass.set_pipeline(&self.pipeline);
+            pass.set_pipeline(&pipelines.primitives);
             for (mesh, inst) in &draws {
                 pass.draw_indexed(self.ranges[*mesh].clone(), 0, inst.clone());
             }
@@ -375,30 +264,36 @@ impl Renderer {
             copy(&mut encoder, &atlas.ids, &atlas.ids_read);
         }
         self.gpu.queue.submit([encoder.finish()]);
-        let color = read_back(&self.gpu.device, &atlas.color_read)?;
-        let id_bytes = if ids { Some(read_back(&self.gpu.device, &atlas.ids_read)?) } else { None };
         let row = padded_row(width) as usize;
-        let frames = views
+        let regions: Vec<Region> = views
             .iter()
             .zip(&offsets)
-            .map(|(v, &(x, y))| {
-                let (w, h) = (v.camera.width as usize, v.camera.height as usize);
-                let mut rgb = Vec::with_capacity(w * h * 3);
-                let mut id_out = id_bytes.as_ref().map(|_| Vec::with_capacity(w * h));
-                for r in 0..h {
-                    let start = (y as usize + r) * row + x as usize * 4;
-                    for c in 0..w {
-                        let at = start + c * 4;
-                        let id = id_bytes
-                            .as_ref()
-                            .map(|b| u32::from_le_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]]));
-                        rgb.extend_from_slice(&color[at..at + 3]);
-                        if let (Some(out), Some(id)) = (id_out.as_mut(), id) {
-                            out.push(id);
-                        }
-                    }
-                }
-                Frame { image: Image { width: w as u32, height: h as u32, rgb }, ids: id_out }
+            .map(|(v, &(x, y))| Region {
+                start: y as usize * row + x as usize * 4,
+                row,
+                width: v.camera.width as usize,
+                height: v.camera.height as usize,
+            })
+            .collect();
+        let device = &self.gpu.device;
+        let images = read_back(device, &atlas.color_read, |bytes| {
+            regions.iter().map(|r| r.rgb(bytes)).collect::<Vec<_>>()
+        })?;
+        let id_maps = if ids {
+            let maps = read_back(device, &atlas.ids_read, |bytes| {
+                regions.iter().map(|r| r.ids(bytes)).collect::<Vec<_>>()
+            })?;
+            maps.into_iter().map(Some).collect()
+        } else {
+            vec![None; regions.len()]
+        };
+        let frames = images
+            .into_iter()
+            .zip(id_maps)
+            .zip(&regions)
+            .map(|((rgb, ids), r)| Frame {
+                image: Image { width: r.width as u32, height: r.height as u32, rgb },
+                ids,
             })
             .collect();
         Ok(frames)

@@ -52,8 +52,9 @@ struct VsOut {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) local: vec3<f32>,
-    @location(3) color: vec4<f32>,
-    @location(4) params: vec4<f32>,
+    // Per instance: flat, so llvmpipe sets up no interpolation for them.
+    @location(3) @interpolate(flat) color: vec4<f32>,
+    @location(4) @interpolate(flat) params: vec4<f32>,
     @location(5) @interpolate(flat) id: u32,
     // Ambient + diffuse light, computed per vertex: lavapipe shades on the CPU, and per-pixel
     // lighting was most of the frame time.
@@ -67,8 +68,9 @@ struct FsIn {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) local: vec3<f32>,
-    @location(3) color: vec4<f32>,
-    @location(4) params: vec4<f32>,
+    // Per instance: flat, so llvmpipe sets up no interpolation for them.
+    @location(3) @interpolate(flat) color: vec4<f32>,
+    @location(4) @interpolate(flat) params: vec4<f32>,
     @location(5) @interpolate(flat) id: u32,
     @location(6) diffuse: vec3<f32>,
     @location(7) @interpolate(flat) view_index: u32,
@@ -88,10 +90,9 @@ fn vs_main(v: VsIn) -> VsOut {
     let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
     let local = v.position * v.scale.xyz;
     let world = model * vec4<f32>(local, 1.0);
-    let view = views[v.view_index];
-    let clip = view.view_proj * world;
+    let clip = views[v.view_index].view_proj * world;
     var out: VsOut;
-    out.clip = to_atlas(clip, view.region);
+    out.clip = to_atlas(clip, views[v.view_index].region);
     out.clip_distances = region_clip(clip);
     out.view_index = v.view_index;
     out.world = world.xyz;
@@ -100,9 +101,10 @@ fn vs_main(v: VsIn) -> VsOut {
     out.color = v.color;
     out.params = v.params;
     out.id = v.id;
-    var light = view.ambient.rgb;
-    for (var i = 0u; i < view.light_count.x; i = i + 1u) {
-        let l = view.lights[i];
+    var light = views[v.view_index].ambient.rgb;
+    let count = views[v.view_index].light_count.x;
+    for (var i = 0u; i < count; i = i + 1u) {
+        let l = views[v.view_index].lights[i];
         let dp = light_dir(l, out.world);
         light = light + l.color.rgb * dp.w * max(dot(out.normal, dp.xyz), 0.0);
     }
@@ -164,26 +166,39 @@ struct FsOut {
     @location(1) id: u32,
 };
 
-@fragment
-fn fs_main(f: FsIn) -> FsOut {
-    let view = views[f.view_index];
+// The lit, patterned colour of a fragment.
+fn shade(f: FsIn) -> vec4<f32> {
+    // Fields are read through the storage pointer, never the whole view: llvmpipe gathers
+    // every loaded field per fragment lane.
     let base = pattern(f.params.x, f.params.y, f.local, f.color.rgb);
     var spec = vec3<f32>(0.0);
     // Specular highlights only for shiny materials (metal): per pixel, as a highlight must be.
     if (f.color.a > 0.2) {
         let n = normalize(f.normal);
-        let v = normalize(view.eye.xyz - f.world);
-        for (var i = 0u; i < view.light_count.x; i = i + 1u) {
-            let l = view.lights[i];
+        let v = normalize(views[f.view_index].eye.xyz - f.world);
+        let count = views[f.view_index].light_count.x;
+        for (var i = 0u; i < count; i = i + 1u) {
+            let l = views[f.view_index].lights[i];
             let dp = light_dir(l, f.world);
             let h = normalize(dp.xyz + v);
             spec = spec + l.color.rgb * dp.w * pow(max(dot(n, h), 0.0), f.params.z) * f.color.a * step(0.0, dot(n, dp.xyz));
         }
     }
+    return vec4<f32>(clamp(base * f.diffuse + spec, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+}
+
+@fragment
+fn fs_main(f: FsIn) -> FsOut {
     var out: FsOut;
-    out.color = vec4<f32>(clamp(base * f.diffuse + spec, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+    out.color = shade(f);
     out.id = f.id;
     return out;
+}
+
+// Colour only, for frames whose instance IDs nobody reads.
+@fragment
+fn fs_rgb(f: FsIn) -> @location(0) vec4<f32> {
+    return shade(f);
 }
 
 // The background of a view whose clear colour differs from the pass's: one triangle covering
@@ -215,4 +230,9 @@ fn fs_clear(f: ClearIn) -> FsOut {
     out.color = vec4<f32>(views[f.view_index].background.rgb, 1.0);
     out.id = 0u;
     return out;
+}
+
+@fragment
+fn fs_clear_rgb(f: ClearIn) -> @location(0) vec4<f32> {
+    return vec4<f32>(views[f.view_index].background.rgb, 1.0);
 }
