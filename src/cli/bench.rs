@@ -140,6 +140,14 @@ fn sim(args: &BenchArgs) -> Result<()> {
     for f in figures {
         println!("  {:<62} {:>12.1} {}", f.name, f.value, f.unit);
     }
+    for split in ["train", "all-ood"] {
+        let rate = spp_tasks::spp::bench_view::wrist_view_frames_per_second(
+            split,
+            100 * args.repeat.max(1),
+        )?;
+        let name = format!("one SPP 224x224 wrist view + readback ({split})");
+        println!("  {name:<62} {rate:>12.1} frames/s");
+    }
     Ok(())
 }
 

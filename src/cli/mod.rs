@@ -115,6 +115,7 @@ pub struct RunArgs {
     pub record_mcap: Option<PathBuf>,
     /// Record the final evaluation's chosen episodes and the training curves (per-phase
     /// success, resets, measures, reset events) to this rerun file (`rerun FILE.rrd` shows it).
+    /// Needs a build with the `rerun` cargo feature (`cargo build --release --features rerun`).
     #[arg(long, value_name = "FILE.rrd")]
     pub record_rerun: Option<PathBuf>,
     /// Task indices to record (in every evaluated split).

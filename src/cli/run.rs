@@ -45,13 +45,37 @@ fn recording(args: &RunArgs) -> Result<Option<Recording>> {
         recorders.push(Box::new(spp_benchmark::record::mcap::McapRecorder::create(path, false)?));
     }
     if let Some(path) = &args.record_rerun {
-        recorders.push(Box::new(spp_benchmark::record::rerun::RerunRecorder::create(path)?));
+        recorders.push(rerun_recorder(path)?);
     }
     if recorders.is_empty() {
         return Ok(None);
     }
     let fanout: Box<dyn Recorder> = Box::new(spp_benchmark::record::Fanout(recorders));
     Ok(Some((args.record_episodes.clone(), fanout)))
+}
+
+/// The .rrd recorder (cargo feature `rerun`).
+#[cfg(feature = "rerun")]
+fn rerun_recorder(path: &std::path::Path) -> Result<Box<dyn Recorder>> {
+    Ok(Box::new(spp_benchmark::record::rerun::RerunRecorder::create(path)?))
+}
+
+/// Without the `rerun` feature: an error telling how to build it in.
+#[cfg(not(feature = "rerun"))]
+fn rerun_recorder(path: &std::path::Path) -> Result<Box<dyn Recorder>> {
+    Err(anyhow::anyhow!(rerun_missing(path)))
+}
+
+/// What `--record-rerun` says in a build without the rerun SDK (unit-tested in every build).
+#[cfg_attr(feature = "rerun", allow(dead_code))]
+pub fn rerun_missing(path: &std::path::Path) -> String {
+    format!(
+        "--record-rerun {}: this spp-bench was built without the rerun SDK (cargo feature \
+         `rerun`, off by default: it more than doubles the first build); rebuild with \
+         `cargo build --release --features rerun` or run `cargo run --release --features rerun \
+         -- run ...` (--record-mcap needs no feature)",
+        path.display()
+    )
 }
 
 /// Runs `spp-bench run`.
@@ -73,4 +97,13 @@ pub fn run(args: RunArgs) -> Result<()> {
     println!("{}", summary_table(&finished.summary.evals, &finished.summary.totals));
     println!("results: {}", finished.root.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_missing_rerun_message_names_the_file_and_the_feature() {
+        let m = super::rerun_missing(std::path::Path::new("ep.rrd"));
+        assert!(m.contains("ep.rrd") && m.contains("--features rerun"), "{m}");
+    }
 }

@@ -12,6 +12,7 @@
 //! Choices where the paper is silent are documented on the items they concern (layout, goal
 //! vector, trigger box, blocked moves) and in the README section "SPP".
 
+pub mod bench_view;
 mod config;
 mod factory;
 mod goals;

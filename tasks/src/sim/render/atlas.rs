@@ -18,9 +18,13 @@ pub(crate) struct Atlas {
     pub height: u32,
     pub color: wgpu::Texture,
     pub ids: wgpu::Texture,
-    pub depth: wgpu::Texture,
     pub color_read: wgpu::Buffer,
     pub ids_read: wgpu::Buffer,
+    /// Views of the three targets, made once (not per frame); the depth target is only ever
+    /// used through its view (which keeps it alive).
+    pub color_view: wgpu::TextureView,
+    pub ids_view: wgpu::TextureView,
+    pub depth_view: wgpu::TextureView,
 }
 
 pub(crate) fn padded_row(width: u32) -> u32 {
@@ -51,12 +55,17 @@ impl Atlas {
                 mapped_at_creation: false,
             })
         };
+        let color = tex(COLOR_FORMAT, target, "color");
+        let ids = tex(ID_FORMAT, target, "ids");
+        let depth = tex(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT, "depth");
         Self {
             width,
             height,
-            color: tex(COLOR_FORMAT, target, "color"),
-            ids: tex(ID_FORMAT, target, "ids"),
-            depth: tex(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT, "depth"),
+            color_view: color.create_view(&Default::default()),
+            ids_view: ids.create_view(&Default::default()),
+            depth_view: depth.create_view(&Default::default()),
+            color,
+            ids,
             color_read: read("color readback"),
             ids_read: read("id readback"),
         }

@@ -6,10 +6,12 @@ use super::atlas::{COLOR_FORMAT, DEPTH_FORMAT, ID_FORMAT};
 use super::mesh::Vertex;
 use super::scene::{InstanceRaw, ViewRaw};
 
-/// One pipeline pair (primitives, backgrounds) for one set of colour targets.
+/// The pipelines of one set of colour targets.
 pub(crate) struct PipelinePair {
-    /// Instanced primitives.
+    /// Instanced primitives of shiny materials (per-pixel specular).
     pub primitives: wgpu::RenderPipeline,
+    /// Instanced primitives of matte materials.
+    pub matte: wgpu::RenderPipeline,
     /// Full-view background triangles.
     pub background: wgpu::RenderPipeline,
 }
@@ -65,14 +67,17 @@ impl Pipelines {
         });
         let with_ids = [target(COLOR_FORMAT), target(ID_FORMAT)];
         let rgb_only = [target(COLOR_FORMAT)];
-        let pair =
-            |targets: &[Option<wgpu::ColorTargetState>], fs: &str, fs_clear: &str| PipelinePair {
-                primitives: primitives(device, &layout, &shader, targets, fs),
+        let pair = |targets: &[Option<wgpu::ColorTargetState>],
+                    [fs, fs_matte, fs_clear]: [&str; 3]| {
+            PipelinePair {
+                primitives: primitives(device, &layout, &shader, targets, ["vs_main", fs]),
+                matte: primitives(device, &layout, &shader, targets, ["vs_matte", fs_matte]),
                 background: background(device, &layout, &shader, targets, fs_clear),
-            };
+            }
+        };
         Self {
-            with_ids: pair(&with_ids, "fs_main", "fs_clear"),
-            rgb_only: pair(&rgb_only, "fs_rgb", "fs_clear_rgb"),
+            with_ids: pair(&with_ids, ["fs_main", "fs_matte", "fs_clear"]),
+            rgb_only: pair(&rgb_only, ["fs_rgb", "fs_matte_rgb", "fs_clear_rgb"]),
             view_layout,
         }
     }
@@ -92,7 +97,7 @@ fn primitives(
     layout: &wgpu::PipelineLayout,
     shader: &wgpu::ShaderModule,
     targets: &[Option<wgpu::ColorTargetState>],
-    fs: &str,
+    [vs, fs]: [&str; 2],
 ) -> wgpu::RenderPipeline {
     let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
     let instance_attrs = wgpu::vertex_attr_array![
@@ -104,7 +109,7 @@ fn primitives(
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module: shader,
-            entry_point: Some("vs_main"),
+            entry_point: Some(vs),
             compilation_options: Default::default(),
             buffers: &[
                 Some(wgpu::VertexBufferLayout {

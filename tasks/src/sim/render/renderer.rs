@@ -32,6 +32,13 @@ impl Frame {
     }
 }
 
+/// One instanced draw: a mesh, its pipeline (matte or shiny) and a run of instances.
+struct Draw {
+    mesh: usize,
+    shiny: bool,
+    instances: Range<u32>,
+}
+
 /// A batched renderer on one GPU device.
 pub struct Renderer {
     gpu: Gpu,
@@ -133,29 +140,42 @@ impl Renderer {
             )));
         }
         let Layout { offsets, width, height } = pack(views)?;
-        // Every view's instances, grouped by mesh kind: one instanced draw per mesh for the batch.
+        // Every view's instances, grouped by mesh kind and matte or shiny: one instanced draw
+        // per group for the whole batch.
         let mut raw: Vec<InstanceRaw> = Vec::new();
-        let mut draws: Vec<(usize, Range<u32>)> = Vec::new();
+        let mut draws: Vec<Draw> = Vec::new();
         let frusta: Vec<[Vec4; 6]> = views.iter().map(|v| frustum_planes(&v.camera)).collect();
         for kind in MeshKind::ALL {
-            let start = raw.len() as u32;
-            for (i, v) in views.iter().enumerate() {
-                // Instances wholly outside the view's frustum would draw no pixel: skipping
-                // them saves llvmpipe their vertex and clipping work, and changes no pixel.
-                // The rest go nearest first, so llvmpipe's early depth test skips most hidden
-                // fragments.
-                let eye = v.camera.position;
-                let mut of_kind: Vec<(f32, &super::scene::Instance)> = scenes[v.scene]
-                    .instances
-                    .iter()
-                    .filter(|inst| inst.mesh == kind && may_be_visible(inst, &frusta[i]))
-                    .map(|inst| (inst.transform.w_axis.truncate().distance_squared(eye), inst))
-                    .collect();
-                of_kind.sort_by(|a, b| a.0.total_cmp(&b.0));
-                raw.extend(of_kind.into_iter().map(|(_, inst)| InstanceRaw::new(inst, i as u32)));
-            }
-            if raw.len() as u32 > start {
-                draws.push((kind.index(), start..raw.len() as u32));
+            for shiny in [false, true] {
+                let start = raw.len() as u32;
+                for (i, v) in views.iter().enumerate() {
+                    // Instances wholly outside the view's frustum would draw no pixel: skipping
+                    // them saves llvmpipe their vertex and clipping work, and changes no pixel.
+                    // The rest go nearest first, so llvmpipe's early depth test skips most
+                    // hidden fragments.
+                    let eye = v.camera.position;
+                    let mut of_group: Vec<(f32, &super::scene::Instance)> = scenes[v.scene]
+                        .instances
+                        .iter()
+                        .filter(|inst| {
+                            inst.mesh == kind
+                                && inst.material.is_shiny() == shiny
+                                && may_be_visible(inst, &frusta[i])
+                        })
+                        .map(|inst| (inst.transform.w_axis.truncate().distance_squared(eye), inst))
+                        .collect();
+                    of_group.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    raw.extend(
+                        of_group.into_iter().map(|(_, inst)| InstanceRaw::new(inst, i as u32)),
+                    );
+                }
+                if raw.len() as u32 > start {
+                    draws.push(Draw {
+                        mesh: kind.index(),
+                        shiny,
+                        instances: start..raw.len() as u32,
+                    });
+                }
             }
         }
         self.ensure_buffers(views.len(), raw.len(), width, height);
@@ -186,11 +206,8 @@ impl Renderer {
         };
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         {
-            let color_view = atlas.color.create_view(&Default::default());
-            let id_view = atlas.ids.create_view(&Default::default());
-            let depth_view = atlas.depth.create_view(&Default::default());
             let color = wgpu::RenderPassColorAttachment {
-                view: &color_view,
+                view: &atlas.color_view,
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
@@ -199,7 +216,7 @@ impl Renderer {
                 },
             };
             let id = wgpu::RenderPassColorAttachment {
-                view: &id_view,
+                view: &atlas.ids_view,
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
@@ -214,7 +231,7 @@ impl Renderer {
                 label: Some("views"),
                 color_attachments: if ids { &with_ids } else { &rgb_only },
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
+                    view: &atlas.depth_view,
                     depth_ops: Some(wgpu::Operations {
                         load: wgpu::LoadOp::Clear(1.0),
                         store: wgpu::StoreOp::Discard,
@@ -235,9 +252,9 @@ impl Renderer {
                     pass.draw(0..3, i as u32..i as u32 + 1);
                 }
             }
-            pass.set_pipeline(&pipelines.primitives);
-            for (mesh, inst) in &draws {
-                pass.draw_indexed(self.ranges[*mesh].clone(), 0, inst.clone());
+            for d in &draws {
+                pass.set_pipeline(if d.shiny { &pipelines.primitives } else { &pipelines.matte });
+                pass.draw_indexed(self.ranges[d.mesh].clone(), 0, d.instances.clone());
             }
         }
         let copy = |enc: &mut wgpu::CommandEncoder, tex: &wgpu::Texture, buf: &wgpu::Buffer| {

@@ -59,6 +59,9 @@ pub struct Material {
     pub specular: f32,
 }
 
+/// Specular strength above which a material is shiny (`shader.wgsl` uses the same number).
+pub const SHINY_SPECULAR: f32 = 0.2;
+
 fn default_pattern_scale() -> f32 {
     10.0
 }
@@ -67,6 +70,12 @@ impl Material {
     /// A plain, matte colour.
     pub fn plain(color: [f32; 3]) -> Self {
         Self { color, pattern: Pattern::Plain, pattern_scale: 10.0, specular: 0.05 }
+    }
+
+    /// Whether the material has a per-pixel specular highlight (the shader's test on the
+    /// same `f32`: specular above 0.2); matte ones draw on a cheaper pipeline.
+    pub fn is_shiny(&self) -> bool {
+        self.specular > SHINY_SPECULAR
     }
 
     /// A colour with a pattern (metal gets its specular highlight).

@@ -76,6 +76,27 @@ struct FsIn {
     @location(7) @interpolate(flat) view_index: u32,
 };
 
+// Matte materials (specular <= 0.2) need no world position or normal per fragment: their
+// pipeline interpolates six fewer values (the same colour, bit for bit).
+struct VsMatteOut {
+    @builtin(position) clip: vec4<f32>,
+    @builtin(clip_distances) clip_distances: array<f32, 4>,
+    @location(2) local: vec3<f32>,
+    @location(3) @interpolate(flat) color: vec4<f32>,
+    @location(4) @interpolate(flat) params: vec4<f32>,
+    @location(5) @interpolate(flat) id: u32,
+    @location(6) diffuse: vec3<f32>,
+};
+
+struct FsMatteIn {
+    @builtin(position) clip: vec4<f32>,
+    @location(2) local: vec3<f32>,
+    @location(3) @interpolate(flat) color: vec4<f32>,
+    @location(4) @interpolate(flat) params: vec4<f32>,
+    @location(5) @interpolate(flat) id: u32,
+    @location(6) diffuse: vec3<f32>,
+};
+
 fn light_dir(l: Light, p: vec3<f32>) -> vec4<f32> {
     // Direction toward the light, and its power at p.
     if (l.pos.w > 0.5) {
@@ -87,6 +108,25 @@ fn light_dir(l: Light, p: vec3<f32>) -> vec4<f32> {
 
 @vertex
 fn vs_main(v: VsIn) -> VsOut {
+    return transform(v);
+}
+
+@vertex
+fn vs_matte(v: VsIn) -> VsMatteOut {
+    let full = transform(v);
+    var out: VsMatteOut;
+    out.clip = full.clip;
+    out.clip_distances = full.clip_distances;
+    out.local = full.local;
+    out.color = full.color;
+    out.params = full.params;
+    out.id = full.id;
+    out.diffuse = full.diffuse;
+    return out;
+}
+
+// Placement, clip-space position and per-vertex light of a vertex of an instance.
+fn transform(v: VsIn) -> VsOut {
     let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
     let local = v.position * v.scale.xyz;
     let world = model * vec4<f32>(local, 1.0);
@@ -199,6 +239,25 @@ fn fs_main(f: FsIn) -> FsOut {
 @fragment
 fn fs_rgb(f: FsIn) -> @location(0) vec4<f32> {
     return shade(f);
+}
+
+// The colour of a matte fragment: `shade` without its specular term.
+fn shade_matte(f: FsMatteIn) -> vec4<f32> {
+    let base = pattern(f.params.x, f.params.y, f.local, f.color.rgb);
+    return vec4<f32>(clamp(base * f.diffuse, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+}
+
+@fragment
+fn fs_matte(f: FsMatteIn) -> FsOut {
+    var out: FsOut;
+    out.color = shade_matte(f);
+    out.id = f.id;
+    return out;
+}
+
+@fragment
+fn fs_matte_rgb(f: FsMatteIn) -> @location(0) vec4<f32> {
+    return shade_matte(f);
 }
 
 // The background of a view whose clear colour differs from the pass's: one triangle covering
