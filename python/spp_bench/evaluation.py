@@ -7,7 +7,7 @@ from typing import Any
 
 from spp_bench import _native
 from spp_bench._policy import Policy, adapt
-from spp_bench.vector import VectorEnv, _options
+from spp_bench.vector import VectorEnv, _options, default_threads
 
 
 def evaluate(
@@ -19,7 +19,7 @@ def evaluate(
     obs_mode: str = "state",
     options: dict[str, Any] | None = None,
     greedy: bool = False,
-    threads: int = 1,
+    threads: int | None = None,
     privileged: bool = False,
     agent_name: str = "python-policy",
 ) -> dict[str, Any]:
@@ -33,6 +33,8 @@ def evaluate(
     ``uint64`` per episode from its seeded ``agent`` stream (sample from
     ``np.random.default_rng(seed)`` to be reproducible) and ``episode_start`` a bool per
     episode. ``policy`` may also be a Rust agent name (``"random"``, ``"oracle"``).
+
+    ``threads`` (default one per core) never changes a number.
 
     Evaluation takes no run seed on purpose: every evaluation of a split uses the same tasks,
     so two agents' numbers are comparable.
@@ -53,7 +55,7 @@ def evaluate(
         obs_mode,
         _options(options),
         bool(greedy),
-        int(threads),
+        int(default_threads() if threads is None else threads),
         bool(privileged),
         agent_name,
     )

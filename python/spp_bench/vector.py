@@ -9,6 +9,7 @@ reset follows, and every reset is counted (``counters``), as in ``spp-bench run`
 from __future__ import annotations
 
 import json
+import os
 from typing import Any
 
 import gymnasium as gym
@@ -57,6 +58,11 @@ def _seed(seed: Any) -> int:
     return int(seed)
 
 
+def default_threads() -> int:
+    """Worker threads when none are given: one per core (at most 256)."""
+    return max(1, min(os.cpu_count() or 1, 256))
+
+
 class VectorEnv(gym.vector.VectorEnv):
     """K envs of one task under a reset regime, stepped together in Rust.
 
@@ -71,7 +77,9 @@ class VectorEnv(gym.vector.VectorEnv):
         obs_mode: ``state`` or ``rgb``.
         seed: run seed (every env's named RNG streams derive from it and the env index).
         options: task options (``{"budget": 2}``), as ``spp-bench run --option``.
-        threads: worker threads for stepping and rendering (results never depend on it).
+        threads: worker threads for stepping and rendering (results never depend on it);
+            default ``None``: one per core (``os.cpu_count()``), as ``spp-bench run`` does.
+            Camera envs render on every thread (a renderer per core).
         autoreset_mode: ``NEXT_STEP`` (default; RLlib, CleanRL) or ``SAME_STEP`` (SB3).
         privileged: add ``obs["privileged"]`` (object poses; state mode only), the vector the
             Rust PPO reads in state mode (part of the ``state`` track, not an oracle channel).
@@ -97,7 +105,7 @@ class VectorEnv(gym.vector.VectorEnv):
         obs_mode: str = "state",
         seed: int = 0,
         options: dict[str, Any] | None = None,
-        threads: int = 1,
+        threads: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         privileged: bool = False,
         render_mode: str | None = None,
@@ -126,11 +134,12 @@ class VectorEnv(gym.vector.VectorEnv):
             num_envs = int(json.loads(probe.spec_json())["defaults"]["num_envs"])
         if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer):
             raise TypeError(f"num_envs must be an integer, got {num_envs!r}")
+        threads = default_threads() if threads is None else threads
         if isinstance(threads, bool) or not isinstance(threads, int | np.integer):
-            raise TypeError(f"threads must be an integer, got {threads!r}")
+            raise TypeError(f"threads must be an integer or None, got {threads!r}")
         if not 0 <= int(num_envs) <= 4096:
             raise ValueError(f"num_envs = {num_envs}; accepted: 1..=4096")
-        if not 0 <= int(threads) <= 256:
+        if not 1 <= int(threads) <= 256:
             raise ValueError(f"threads = {threads}; accepted: 1..=256")
         self._seed_value = _seed(seed)
         self._native = _native.NativeVecEnv(
