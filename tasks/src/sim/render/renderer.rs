@@ -1,8 +1,10 @@
 //! The batched offscreen renderer: many views (cameras of many envs) in one submission.
 //!
 //! Views are packed into one atlas texture (colour + instance ID + depth) and drawn in one
-//! render pass, one viewport each; one copy and one map bring every image back. On lavapipe
-//! the cost is per submission, not per pixel, so batching is what makes rendering fast.
+//! render pass, one region each (clip distances keep a view inside its own); one copy and one
+//! map bring every image back. On lavapipe a frame's cost is mostly fragment shading (README
+//! "Camera speed"): frames without instance IDs and matte materials get cheaper pipelines, and
+//! envs on several threads render on the pool's several renderers (`pool.rs`).
 
 use std::ops::Range;
 
