@@ -92,42 +92,34 @@ impl Pipelines {
     }
 }
 
-fn primitives(
+/// The parts in which the two kinds of pipeline differ.
+struct Stages<'a> {
+    label: &'a str,
+    entry_points: [&'a str; 2],
+    buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    primitive: wgpu::PrimitiveState,
+    depth: Option<wgpu::DepthStencilState>,
+}
+
+fn pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     shader: &wgpu::ShaderModule,
     targets: &[Option<wgpu::ColorTargetState>],
-    [vs, fs]: [&str; 2],
+    stages: Stages<'_>,
 ) -> wgpu::RenderPipeline {
-    let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-    let instance_attrs = wgpu::vertex_attr_array![
-        2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
-        6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Uint32, 10 => Uint32
-    ];
+    let [vs, fs] = stages.entry_points;
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("primitives"),
+        label: Some(stages.label),
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module: shader,
             entry_point: Some(vs),
             compilation_options: Default::default(),
-            buffers: &[
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &vertex_attrs,
-                }),
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<InstanceRaw>() as u64,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &instance_attrs,
-                }),
-            ],
+            buffers: stages.buffers,
         },
-        // Every mesh is closed with outward counter-clockwise faces and no camera sits inside
-        // one: back faces are hidden, and culling them halves the fragments llvmpipe shades.
-        primitive: wgpu::PrimitiveState { cull_mode: Some(wgpu::Face::Back), ..Default::default() },
-        depth_stencil: depth(true, wgpu::CompareFunction::Less),
+        primitive: stages.primitive,
+        depth_stencil: stages.depth,
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
             module: shader,
@@ -140,6 +132,42 @@ fn primitives(
     })
 }
 
+fn primitives(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    targets: &[Option<wgpu::ColorTargetState>],
+    entry_points: [&str; 2],
+) -> wgpu::RenderPipeline {
+    let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+    let instance_attrs = wgpu::vertex_attr_array![
+        2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+        6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Uint32, 10 => Uint32
+    ];
+    let buffers = [
+        Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &vertex_attrs,
+        }),
+        Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<InstanceRaw>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &instance_attrs,
+        }),
+    ];
+    let stages = Stages {
+        label: "primitives",
+        entry_points,
+        buffers: &buffers,
+        // Every mesh is closed with outward counter-clockwise faces and no camera sits inside
+        // one: back faces are hidden, and culling them halves the fragments llvmpipe shades.
+        primitive: wgpu::PrimitiveState { cull_mode: Some(wgpu::Face::Back), ..Default::default() },
+        depth: depth(true, wgpu::CompareFunction::Less),
+    };
+    pipeline(device, layout, shader, targets, stages)
+}
+
 fn background(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
@@ -147,25 +175,12 @@ fn background(
     targets: &[Option<wgpu::ColorTargetState>],
     fs: &str,
 ) -> wgpu::RenderPipeline {
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("background"),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module: shader,
-            entry_point: Some("vs_clear"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
+    let stages = Stages {
+        label: "background",
+        entry_points: ["vs_clear", fs],
+        buffers: &[],
         primitive: Default::default(),
-        depth_stencil: depth(false, wgpu::CompareFunction::Always),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: shader,
-            entry_point: Some(fs),
-            compilation_options: Default::default(),
-            targets,
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+        depth: depth(false, wgpu::CompareFunction::Always),
+    };
+    pipeline(device, layout, shader, targets, stages)
 }

@@ -143,41 +143,39 @@ impl Renderer {
         }
         let Layout { offsets, width, height } = pack(views)?;
         // Every view's instances, grouped by mesh kind and matte or shiny: one instanced draw
-        // per group for the whole batch.
-        let mut raw: Vec<InstanceRaw> = Vec::new();
+        // per group for the whole batch. Instances wholly outside a view's frustum would draw
+        // no pixel: skipping them saves llvmpipe their vertex and clipping work and changes no
+        // pixel. The rest go nearest first (a stable sort, so each group keeps that order), so
+        // llvmpipe's early depth test skips most hidden fragments.
+        let group_of = |inst: &super::scene::Instance| {
+            inst.mesh.index() * 2 + usize::from(inst.material.is_shiny())
+        };
+        let mut groups: Vec<Vec<InstanceRaw>> = vec![Vec::new(); MeshKind::ALL.len() * 2];
+        for (i, v) in views.iter().enumerate() {
+            let planes = frustum_planes(&v.camera);
+            let eye = v.camera.position;
+            let mut visible: Vec<(f32, &super::scene::Instance)> = scenes[v.scene]
+                .instances
+                .iter()
+                .filter(|inst| may_be_visible(inst, &planes))
+                .map(|inst| (inst.transform.w_axis.truncate().distance_squared(eye), inst))
+                .collect();
+            visible.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for (_, inst) in visible {
+                groups[group_of(inst)].push(InstanceRaw::new(inst, i as u32));
+            }
+        }
+        let mut raw: Vec<InstanceRaw> = Vec::with_capacity(groups.iter().map(Vec::len).sum());
         let mut draws: Vec<Draw> = Vec::new();
-        let frusta: Vec<[Vec4; 6]> = views.iter().map(|v| frustum_planes(&v.camera)).collect();
-        for kind in MeshKind::ALL {
-            for shiny in [false, true] {
+        for (g, group) in groups.iter().enumerate() {
+            if !group.is_empty() {
                 let start = raw.len() as u32;
-                for (i, v) in views.iter().enumerate() {
-                    // Instances wholly outside the view's frustum would draw no pixel: skipping
-                    // them saves llvmpipe their vertex and clipping work, and changes no pixel.
-                    // The rest go nearest first, so llvmpipe's early depth test skips most
-                    // hidden fragments.
-                    let eye = v.camera.position;
-                    let mut of_group: Vec<(f32, &super::scene::Instance)> = scenes[v.scene]
-                        .instances
-                        .iter()
-                        .filter(|inst| {
-                            inst.mesh == kind
-                                && inst.material.is_shiny() == shiny
-                                && may_be_visible(inst, &frusta[i])
-                        })
-                        .map(|inst| (inst.transform.w_axis.truncate().distance_squared(eye), inst))
-                        .collect();
-                    of_group.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    raw.extend(
-                        of_group.into_iter().map(|(_, inst)| InstanceRaw::new(inst, i as u32)),
-                    );
-                }
-                if raw.len() as u32 > start {
-                    draws.push(Draw {
-                        mesh: kind.index(),
-                        shiny,
-                        instances: start..raw.len() as u32,
-                    });
-                }
+                raw.extend_from_slice(group);
+                draws.push(Draw {
+                    mesh: g / 2,
+                    shiny: g % 2 == 1,
+                    instances: start..raw.len() as u32,
+                });
             }
         }
         self.ensure_buffers(views.len(), raw.len(), width, height);
