@@ -26,6 +26,22 @@ fn calibrate_prints_each_measure_in_normal_play_and_in_irreversible_states() {
 }
 
 #[test]
+fn calibrate_probes_the_agents_it_is_given_and_names_an_unknown_one() {
+    let args = ["calibrate", "--task", "line", "--steps", "1500", "--envs", "2"];
+    let o = bench(&[&args[..], &["--agent", "oracle"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("oracle agent") && !text.contains("random agent"), "{text}");
+    let bad = bench(&[&args[..], &["--agent", "oracel"]].concat());
+    assert!(!bad.status.success());
+    assert!(
+        stderr(&bad).contains("`oracel`") && stderr(&bad).contains("oracle"),
+        "{}",
+        stderr(&bad)
+    );
+}
+
+#[test]
 fn measure_replays_a_trajectory_with_the_decisions_of_ours() {
     let tmp = tempfile::tempdir().unwrap();
     let file = tmp.path().join("traj.jsonl");

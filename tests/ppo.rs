@@ -205,9 +205,50 @@ fn ppo_runs_from_the_cli_with_settings_and_its_checkpoints_evaluate() {
     ]);
     assert!(e.status.success(), "{}", common::stderr(&e));
     assert!(common::stdout(&e).contains("evaluation only"), "{}", common::stdout(&e));
+    // The trained checkpoint is also an agent `calibrate` probes (acting, not learning).
+    let c = common::bench(&[
+        "calibrate",
+        "--task",
+        "line",
+        "--steps",
+        "1500",
+        "--envs",
+        "2",
+        "--agent",
+        ckpt.to_str().unwrap(),
+    ]);
+    assert!(c.status.success(), "{}", common::stderr(&c));
+    let text = common::stdout(&c);
+    assert!(text.contains(&format!("with the {} agent", ckpt.display())), "{text}");
+    assert!(text.contains("std/agent") && !text.contains("oracle agent"), "{text}");
     let bad = common::bench(&[&common[..], &["--agent-option", "rollut=3", "--out", out]].concat());
     let msg = common::stderr(&bad);
     assert!(msg.contains("unknown PPO setting `rollut`") && msg.contains("rollout"), "{msg}");
+}
+
+#[test]
+fn a_checkpoint_agent_acts_in_training_phases_without_learning() {
+    let f = line();
+    let spec = common::spec_of(f.as_ref());
+    let cfg = PpoConfig { rollout: 16, hidden: 16, ..small() };
+    let mut agent = PpoAgent::new(&spec, cfg).unwrap();
+    let mut t = trainer(f.as_ref(), config(4, 400, 400, &[]), 1, "episodic");
+    t.run(&mut agent, &mut MemoryOutput::default(), &mut ()).unwrap();
+    let saved = tempfile::tempdir().unwrap();
+    agent.save(saved.path()).unwrap();
+    // Loaded frozen, it trains on other env counts (2 and 3) through many rollouts' worth of
+    // steps: no error, no update, the same weights.
+    let mut frozen = PpoAgent::from_checkpoint(&spec, saved.path()).unwrap();
+    assert!(!frozen.learns());
+    for envs in [2, 3] {
+        let mut t = trainer(f.as_ref(), config(envs, 600, 600, &[]), 1, "periodic-200");
+        t.run(&mut frozen, &mut MemoryOutput::default(), &mut ()).unwrap();
+    }
+    assert_eq!(frozen.updates(), agent.updates());
+    let after = tempfile::tempdir().unwrap();
+    frozen.save(after.path()).unwrap();
+    let bytes = |d: &std::path::Path| std::fs::read(d.join("weights.safetensors")).unwrap();
+    assert!(bytes(saved.path()) == bytes(after.path()), "a frozen agent's weights changed");
 }
 
 #[test]

@@ -1,15 +1,15 @@
 //! `spp-bench calibrate --task T`: each measure's values in normal play and in ground-truth
-//! irreversible states, for the random agent and the task's oracle, to choose thresholds.
+//! irreversible states, for the random agent and the task's oracle (or the agents given with
+//! `--agent`, a trained checkpoint included), to choose thresholds.
 
 use std::collections::BTreeMap;
 
 use anyhow::Result;
 use clap::Args;
 use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
-use spp_baselines::RandomAgent;
 use spp_benchmark::harness::{TrainConfig, Trainer};
-use spp_benchmark::results::MemoryOutput;
-use spp_benchmark::{Agent, ObsMode};
+use spp_benchmark::results::{MemoryOutput, PhaseRecord};
+use spp_benchmark::{MeasureThresholds, ObsMode};
 
 use spp_runner::Registry;
 
@@ -32,6 +32,11 @@ pub struct CalibrateArgs {
     /// the distance measures' 600-state history fills).
     #[arg(long)]
     interval: Option<u64>,
+    /// Agents to probe, in order (repeatable): `random`, `oracle`, `adversary` or a trained
+    /// checkpoint folder (`results/<id>/ckpt-N`, acting as in training, without learning).
+    /// Default: `random`, then the task's oracle if it has one.
+    #[arg(long = "agent")]
+    agents: Vec<String>,
 }
 
 fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -52,11 +57,118 @@ fn summary(v: &mut [f64]) -> String {
     )
 }
 
+/// The task's threshold of each measure/group name (`std/tcp`, `ent/tcp+peg`, ...), and whether
+/// a value equal to it is low (l2, dtw: at most; std, ent: below).
+fn thresholds_by_name(m: &MeasureThresholds) -> BTreeMap<String, (f64, bool)> {
+    let mut out = BTreeMap::new();
+    let mut add = |measure: &str, keys: &[String], threshold: f64, inclusive: bool| {
+        out.insert(format!("{measure}/{}", keys.join("+")), (threshold, inclusive));
+    };
+    for g in &m.std {
+        add("std", &g.keys, g.threshold, false);
+    }
+    for g in &m.ent {
+        add("ent", &g.keys, g.threshold, false);
+    }
+    for (measure, groups) in [("l2", &m.l2), ("dtw", &m.dtw), ("dtw-window", &m.dtw_window)] {
+        for g in groups {
+            add(measure, &g.keys, g.threshold, true);
+        }
+    }
+    out
+}
+
+fn is_low(value: f64, (threshold, inclusive): (f64, bool)) -> bool {
+    if inclusive {
+        value <= threshold
+    } else {
+        value < threshold
+    }
+}
+
+/// `12.5 % of 64` (the share of checks that are low), or `-` without checks.
+fn share(low: usize, of: usize) -> String {
+    if of == 0 {
+        "-".into()
+    } else {
+        format!("{:.1} % of {of}", 100.0 * low as f64 / of as f64)
+    }
+}
+
+/// One agent's table: per measure/group the values in normal play and in ground-truth
+/// irreversible phases, the share of checks below the task's threshold in each, and per measure
+/// of several groups the share of checks where every group is low (what `ours-*` decides on).
+fn table(phases: &[PhaseRecord], thresholds: &BTreeMap<String, (f64, bool)>) -> Table {
+    let mut values: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    // Per measure: (checks, checks with every group low), normal and irreversible.
+    let mut every: BTreeMap<String, ([usize; 2], [usize; 2], usize)> = BTreeMap::new();
+    for p in phases {
+        let stuck = p.ground_truth_irreversible;
+        let mut groups: BTreeMap<&str, (usize, bool)> = BTreeMap::new();
+        for m in &p.measures {
+            let e = values.entry(m.name.clone()).or_default();
+            if stuck {
+                e.1.push(m.value)
+            } else {
+                e.0.push(m.value)
+            }
+            if let Some(&t) = thresholds.get(&m.name) {
+                let measure = m.name.split('/').next().unwrap_or_default();
+                let g = groups.entry(measure).or_insert((0, true));
+                g.0 += 1;
+                g.1 &= is_low(m.value, t);
+            }
+        }
+        for (measure, (n, all_low)) in groups {
+            let e = every.entry(measure.to_string()).or_default();
+            let side = if stuck { &mut e.1 } else { &mut e.0 };
+            side[0] += 1;
+            side[1] += usize::from(all_low);
+            e.2 = e.2.max(n);
+        }
+    }
+    let mut t = Table::new();
+    t.load_preset(UTF8_FULL_CONDENSED).set_header(vec![
+        "measure/group",
+        "normal play",
+        "ground-truth irreversible",
+        "low: normal play",
+        "low: irreversible",
+    ]);
+    for (name, (mut normal, mut stuck)) in values {
+        let (low_normal, low_stuck) = match thresholds.get(&name) {
+            Some(&th) => {
+                let count = |v: &[f64]| v.iter().filter(|&&x| is_low(x, th)).count();
+                (share(count(&normal), normal.len()), share(count(&stuck), stuck.len()))
+            }
+            None => ("-".into(), "-".into()),
+        };
+        t.add_row(vec![name, summary(&mut normal), summary(&mut stuck), low_normal, low_stuck]);
+    }
+    for (measure, (normal, stuck, groups)) in every {
+        if groups > 1 {
+            t.add_row(vec![
+                format!("{measure}: every group"),
+                String::new(),
+                String::new(),
+                share(normal[1], normal[0]),
+                share(stuck[1], stuck[0]),
+            ]);
+        }
+    }
+    t
+}
+
 /// Runs the calibration and prints one table per agent.
 pub fn calibrate(args: CalibrateArgs) -> Result<()> {
     let registry = Registry::load()?;
     let factory = registry.task(&args.task)?;
-    for agent_name in ["random", "oracle"] {
+    let task_thresholds = trainer_thresholds(factory)?;
+    let thresholds = thresholds_by_name(&task_thresholds);
+    let explicit = !args.agents.is_empty();
+    let agents =
+        if explicit { args.agents.clone() } else { vec!["random".into(), "oracle".into()] };
+    for agent_name in &agents {
         let config = TrainConfig::training_only(args.seed, args.envs as usize, args.steps);
         let interval = args.interval;
         let mut trainer = Trainer::new(factory, config, 1, &|spec| {
@@ -64,35 +176,13 @@ pub fn calibrate(args: CalibrateArgs) -> Result<()> {
             registry.regime(&format!("probe-{n}"), spec)
         })?;
         let spec = trainer.spec().clone();
-        let mut agent: Box<dyn Agent> = match agent_name {
-            "random" => Box::new(RandomAgent::new(spec.action_space.clone())),
-            _ => match factory.oracle(&spec) {
-                Some(o) => o,
-                None => continue,
-            },
-        };
+        if !explicit && agent_name == "oracle" && factory.oracle(&spec).is_none() {
+            continue;
+        }
+        let mut agent = registry.agent(agent_name, factory, &spec, None, args.steps, "probe")?;
         let mut out = MemoryOutput { keep_phases: true, ..Default::default() };
         trainer.run(agent.as_mut(), &mut out, &mut ())?;
-        let mut values: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
-        for p in &out.phases {
-            for m in &p.measures {
-                let e = values.entry(m.name.clone()).or_default();
-                if p.ground_truth_irreversible {
-                    e.1.push(m.value)
-                } else {
-                    e.0.push(m.value)
-                }
-            }
-        }
-        let mut t = Table::new();
-        t.load_preset(UTF8_FULL_CONDENSED).set_header(vec![
-            "measure/group",
-            "normal play",
-            "ground-truth irreversible",
-        ]);
-        for (name, (mut normal, mut stuck)) in values {
-            t.add_row(vec![name, summary(&mut normal), summary(&mut stuck)]);
-        }
+        let t = table(&out.phases, &thresholds);
         let checks = out.phases.iter().filter(|p| !p.measures.is_empty()).count();
         println!(
             "{} with the {agent_name} agent, {} env steps, {checks} failed-phase checks:\n{t}",
@@ -100,13 +190,11 @@ pub fn calibrate(args: CalibrateArgs) -> Result<()> {
             args.steps
         );
     }
-    println!("the task's thresholds: {}", serde_json::to_string(&trainer_thresholds(factory)?)?);
+    println!("the task's thresholds: {}", serde_json::to_string(&task_thresholds)?);
     Ok(())
 }
 
-fn trainer_thresholds(
-    factory: &dyn spp_benchmark::TaskFactory,
-) -> Result<spp_benchmark::MeasureThresholds> {
+fn trainer_thresholds(factory: &dyn spp_benchmark::TaskFactory) -> Result<MeasureThresholds> {
     let task = factory.make(&spp_benchmark::TaskRequest {
         split: factory.train_split(),
         mode: spp_benchmark::TaskMode::Train,

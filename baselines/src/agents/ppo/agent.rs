@@ -255,7 +255,9 @@ impl PpoAgent {
         let tokens = self.tokens_of(input.observations.iter());
         let which: Vec<usize> =
             input.observations.iter().map(|o| policy_of(o, self.nets.len())).collect();
-        let train = matches!(input.mode, ActMode::Train);
+        // A checkpoint loaded as an agent acts in training phases (calibrate probes it) but
+        // never learns: no normaliser update, no rollout, no update.
+        let train = matches!(input.mode, ActMode::Train) && !self.frozen;
         if train {
             self.state.norm.update(&feats);
         }
@@ -318,6 +320,9 @@ impl PpoAgent {
     }
 
     fn observe_inner(&mut self, transitions: &[Transition]) -> Result<(), PpoError> {
+        if self.frozen {
+            return Ok(());
+        }
         let p = self.state.pending.take().ok_or_else(|| {
             PpoError::Incompatible("observe without a training act before it".into())
         })?;
