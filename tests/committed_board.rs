@@ -47,9 +47,8 @@ fn every_committed_entry_is_made_under_the_current_semantics() {
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             // Entries made before the field existed are semantics v1.
             let version = v.get("semantics_version").and_then(|x| x.as_u64()).unwrap_or(1);
-            (version != u64::from(SEMANTICS_VERSION)).then(|| {
-                format!("{} (v{version})", p.file_name().unwrap().to_string_lossy())
-            })
+            (version != u64::from(SEMANTICS_VERSION))
+                .then(|| format!("{} (v{version})", p.file_name().unwrap().to_string_lossy()))
         })
         .collect();
     assert!(
