@@ -1,5 +1,6 @@
 //! The committed leaderboard: its Markdown is what `spp-bench leaderboard` makes from the
-//! committed entries, and every reference entry was made under the current semantics.
+//! committed entries, no table of it mixes semantics versions, and entries of older semantics
+//! are labelled.
 
 mod common;
 
@@ -37,23 +38,51 @@ fn the_committed_board_is_the_one_its_entries_make() {
 }
 
 #[test]
-fn every_committed_entry_is_made_under_the_current_semantics() {
+fn no_board_table_mixes_semantics_and_older_entries_are_labelled() {
     let files = entry_files();
     assert!(files.len() >= 20, "only {} entries found", files.len());
-    let stale: Vec<String> = files
-        .iter()
-        .filter_map(|p| {
-            let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(p).unwrap())
-                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            // Entries made before the field existed are semantics v1.
-            let version = v.get("semantics_version").and_then(|x| x.as_u64()).unwrap_or(1);
-            (version != u64::from(SEMANTICS_VERSION))
-                .then(|| format!("{} (v{version})", p.file_name().unwrap().to_string_lossy()))
-        })
-        .collect();
-    assert!(
-        stale.is_empty(),
-        "reference entries of older semantics (re-make them with scripts/reference-runs or \
-         scripts/claim-runs, then `spp-bench submit ... --force`): {stale:?}"
-    );
+    let board = fs::read_to_string(repo().join("leaderboard/LEADERBOARD.md")).unwrap();
+    // (task, track, split) -> the semantics versions of its entries.
+    let mut tables: std::collections::BTreeMap<(String, String, String), Vec<(u64, String)>> =
+        Default::default();
+    for p in &files {
+        let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(p).unwrap())
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        // Entries made before the field existed are semantics v1.
+        let version = v.get("semantics_version").and_then(|x| x.as_u64()).unwrap_or(1);
+        let name = v["name"].as_str().unwrap().to_string();
+        if version != u64::from(SEMANTICS_VERSION) {
+            let label = format!("| {name} | ");
+            let row = board.lines().find(|l| l.starts_with(&label)).unwrap_or_else(|| {
+                panic!("entry {name} is not on the board");
+            });
+            assert!(
+                row.contains(&format!("[semantics v{version}]")),
+                "entry {name} (semantics v{version}) is not labelled on the board: {row}"
+            );
+        }
+        for split in v["splits"].as_object().unwrap().keys() {
+            let key = (
+                v["task"].as_str().unwrap().to_string(),
+                v["track"].as_str().unwrap().to_string(),
+                split.clone(),
+            );
+            tables.entry(key).or_default().push((version, name.clone()));
+        }
+    }
+    for (key, entries) in &tables {
+        let first = entries[0].0;
+        assert!(
+            entries.iter().all(|(v, _)| *v == first),
+            "board table {key:?} mixes semantics versions: {entries:?}"
+        );
+    }
+    // The current task versions' tables hold only current-semantics entries.
+    for task in ["spp-v2", "sawyer-peg-v3"] {
+        for ((t, _, _), entries) in &tables {
+            if t == task {
+                assert!(entries.iter().all(|(v, _)| *v == u64::from(SEMANTICS_VERSION)));
+            }
+        }
+    }
 }

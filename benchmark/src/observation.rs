@@ -15,10 +15,11 @@ use crate::space::{ActionError, BoxSpace};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ObsMode {
-    /// Low-dimensional state plus privileged object poses; no images (fast CPU experiments).
+    /// Low-dimensional vectors plus the task's state vector (egocentric, what the camera would
+    /// show: no absolute poses for SPP and Sawyer-Peg); no images (fast CPU experiments).
     #[default]
     State,
-    /// Camera images plus the low-dimensional vectors; no privileged state.
+    /// Camera images plus the low-dimensional vectors; no state vector.
     Rgb,
 }
 
@@ -84,8 +85,10 @@ pub struct Observation {
     pub goal_kind: Option<GoalKind>,
     /// The natural-language instruction.
     pub prompt: Arc<str>,
-    /// Privileged object poses, only in `state` mode.
-    pub privileged: Option<Vec<f32>>,
+    /// The task's state vector, only in `state` mode: the low-dimensional stand-in for the
+    /// cameras (README "Observations" lists each task's). Not the oracle channel
+    /// ([`crate::Task::privileged_state`]).
+    pub state: Option<Vec<f32>>,
 }
 
 fn bits_eq(a: &[f32], b: &[f32]) -> bool {
@@ -100,7 +103,7 @@ impl Observation {
             && bits_eq(&self.goal, &other.goal)
             && self.goal_kind == other.goal_kind
             && self.prompt == other.prompt
-            && match (&self.privileged, &other.privileged) {
+            && match (&self.state, &other.state) {
                 (Some(a), Some(b)) => bits_eq(a, b),
                 (None, None) => true,
                 _ => false,
@@ -128,8 +131,8 @@ pub struct ObservationSpace {
     pub proprio: BoxSpace,
     /// Bounds of the goal vector.
     pub goal: BoxSpace,
-    /// Bounds of the privileged vector, present in `state` mode only.
-    pub privileged: Option<BoxSpace>,
+    /// Bounds of the state vector, present in `state` mode only.
+    pub state: Option<BoxSpace>,
 }
 
 /// Why an observation lies outside its space.
@@ -154,9 +157,9 @@ pub enum ObservationError {
         /// The violation.
         error: ActionError,
     },
-    /// The privileged vector is present when it must not be, or missing.
-    #[error("privileged state {0}")]
-    Privileged(&'static str),
+    /// The state vector is present when it must not be, or missing.
+    #[error("state vector {0}")]
+    StateVector(&'static str),
     /// The goal kind is not set.
     #[error("observation carries no goal kind")]
     NoGoalKind,
@@ -192,12 +195,12 @@ impl ObservationSpace {
         let field = |field, error| ObservationError::Field { field, error };
         self.proprio.check(&obs.proprio).map_err(|e| field("proprio", e))?;
         self.goal.check(&obs.goal).map_err(|e| field("goal", e))?;
-        match (&self.privileged, &obs.privileged) {
-            (Some(space), Some(v)) => space.check(v).map_err(|e| field("privileged", e))?,
+        match (&self.state, &obs.state) {
+            (Some(space), Some(v)) => space.check(v).map_err(|e| field("state", e))?,
             (None, None) => {}
-            (Some(_), None) => return Err(ObservationError::Privileged("is missing")),
+            (Some(_), None) => return Err(ObservationError::StateVector("is missing")),
             (None, Some(_)) => {
-                return Err(ObservationError::Privileged("is present outside state mode"))
+                return Err(ObservationError::StateVector("is present outside state mode"))
             }
         }
         if obs.goal_kind.is_none() {

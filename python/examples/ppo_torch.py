@@ -28,8 +28,8 @@ import spp_bench
 from spp_bench.sweep import Point, Trial
 
 GYM_IDS = {
-    "spp": "spp_bench/SPP-v1",
-    "sawyer-peg": "spp_bench/SawyerPeg-v2",
+    "spp": "spp_bench/SPP-v2",
+    "sawyer-peg": "spp_bench/SawyerPeg-v3",
     "objectnav": "spp_bench/ObjectNav-v1",
     "line": "spp_bench/Line-v1",
 }
@@ -39,7 +39,7 @@ def flatten(obs: dict[str, np.ndarray]) -> torch.Tensor:
     """proprio, goal, the state-mode object poses and the one-hot goal kind side by side (the
     vector the Rust PPO reads in state mode)."""
     kind = np.eye(3, dtype=np.float32)[obs["goal_kind"]]
-    parts = [obs["proprio"], obs["goal"], obs["privileged"], kind]
+    parts = [obs["proprio"], obs["goal"], obs["state"], kind]
     return torch.as_tensor(np.concatenate(parts, axis=1))
 
 
@@ -115,7 +115,7 @@ def train(trial: Trial) -> None:
     hp = hyper_parameters(trial.agent_options)
     torch.manual_seed(trial.seed)
     torch.set_num_threads(1)
-    envs = trial.make_envs(autoreset_mode="same-step", privileged=True)
+    envs = trial.make_envs(autoreset_mode="same-step")
     k = envs.num_envs
     space = envs.single_action_space
     nvec = [int(space.n)] if hasattr(space, "n") else [int(n) for n in space.nvec]

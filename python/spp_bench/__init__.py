@@ -5,10 +5,10 @@
     import gymnasium as gym
     import spp_bench
 
-    envs = gym.make_vec("spp_bench/SPP-v1", num_envs=16, regime="ours-std")
+    envs = gym.make_vec("spp_bench/SPP-v2", num_envs=16, regime="ours-std")
     env = gym.make("spp_bench/Line-v1", regime="episodic")
 
-The ids are ``spp_bench/SPP-v1``, ``spp_bench/SawyerPeg-v2``, ``spp_bench/ObjectNav-v1`` and
+The ids are ``spp_bench/SPP-v2``, ``spp_bench/SawyerPeg-v3``, ``spp_bench/ObjectNav-v1`` and
 ``spp_bench/Line-v1`` (the version is the Rust task's). Everything that decides the numbers
 (phases, regimes, reset counting, evaluation seeding, result files) runs in the Rust
 harness, the same code as the ``spp-bench`` command line.

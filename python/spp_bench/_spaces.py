@@ -61,8 +61,8 @@ def task_info(spec_json: str, bounds: dict[str, tuple[np.ndarray, np.ndarray]]) 
     fields["proprio"] = _box(bounds["proprio"])
     fields["goal"] = _box(bounds["goal"])
     fields["goal_kind"] = spaces.Discrete(len(GOAL_KINDS))
-    if "privileged" in bounds:
-        fields["privileged"] = _box(bounds["privileged"])
+    if "state" in bounds:
+        fields["state"] = _box(bounds["state"])
     task_id = f"{spec['id']['name']}-v{spec['id']['version']}"
     return TaskInfo(
         id=task_id,

@@ -20,7 +20,6 @@ def evaluate(
     options: dict[str, Any] | None = None,
     greedy: bool = False,
     threads: int | None = None,
-    privileged: bool = False,
     agent_name: str = "python-policy",
 ) -> dict[str, Any]:
     """Evaluates ``policy`` on ``split`` of ``task`` exactly as ``spp-bench run`` does.
@@ -34,6 +33,7 @@ def evaluate(
     ``np.random.default_rng(seed)`` to be reproducible) and ``episode_start`` a bool per
     episode. ``policy`` may also be a Rust agent name (``"random"``, ``"oracle"``).
 
+    In state mode the policy's ``obs`` carries the task's ``state`` vector, as in training.
     ``threads`` (default one per core) never changes a number.
 
     Evaluation takes no run seed on purpose: every evaluation of a split uses the same tasks,
@@ -44,7 +44,7 @@ def evaluate(
         ``success_ci95`` (Wilson), ``mean_return``, ``mean_length``, ``metrics`` (SPL...),
         ``episode_success`` (``"0110..."`` in task order).
     """
-    probe = VectorEnv(task, 1, obs_mode=obs_mode, options=options, privileged=privileged)
+    probe = VectorEnv(task, 1, obs_mode=obs_mode, options=options)
     call = adapt(policy, probe.single_action_space)
     probe.close()
     record = _native.evaluate(
@@ -56,7 +56,6 @@ def evaluate(
         _options(options),
         bool(greedy),
         int(default_threads() if threads is None else threads),
-        bool(privileged),
         agent_name,
     )
     return json.loads(record)

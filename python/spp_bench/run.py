@@ -41,7 +41,7 @@ class Run:
 
     Example::
 
-        envs = gym.make_vec("spp_bench/SPP-v1", num_envs=16, regime="ours-std")
+        envs = gym.make_vec("spp_bench/SPP-v2", num_envs=16, regime="ours-std")
         run = spp_bench.Run("runs", envs, agent_name="my-ppo", splits=["train", "pos-ood"],
                             eval_every=50_000, train_steps=500_000)
         obs, info = run.reset(seed=1)
@@ -63,7 +63,7 @@ class Run:
         agent_params: JSON-serialisable hyper-parameters, recorded in ``run.json``.
         privileged_agent: say ``True`` when the agent reads the oracle channel
             ``VectorEnv.privileged_states()``; results are then marked privileged. (The
-            state-mode ``obs["privileged"]`` object poses are part of the ``state`` track, as
+            state-mode ``obs["state"]`` vector is part of the ``state`` track, as
             for the Rust PPO, and need no mark.)
     """
 

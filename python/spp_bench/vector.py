@@ -81,12 +81,15 @@ class VectorEnv(gym.vector.VectorEnv):
             default ``None``: one per core (``os.cpu_count()``), as ``spp-bench run`` does.
             Camera envs render on every thread (a renderer per core).
         autoreset_mode: ``NEXT_STEP`` (default; RLlib, CleanRL) or ``SAME_STEP`` (SB3).
-        privileged: add ``obs["privileged"]`` (object poses; state mode only), the vector the
-            Rust PPO reads in state mode (part of the ``state`` track, not an oracle channel).
 
     Observations (``obs``, a dict): one ``uint8 (num_envs, H, W, 3)`` array per camera (rgb
     mode), ``proprio`` and ``goal`` ``float32 (num_envs, D)``, ``goal_kind`` ``int64
-    (num_envs,)`` (0 task, 1 random, 2 backward), and ``privileged`` when asked for.
+    (num_envs,)`` (0 task, 1 random, 2 backward), and in state mode ``state`` ``float32
+    (num_envs, D)``: the task's state vector, the low-dimensional stand-in for the cameras
+    (SPP: hand to object and object to goal in the robot's frame; Sawyer-Peg: 4 stacked frames
+    of tool centre, finger opening, peg and goal; README "Observations"). The Rust PPO reads
+    it too; it is part of the ``state`` track, not an oracle channel (that is
+    ``privileged_states()``).
 
     ``info`` keys (each with a boolean ``_key`` mask): ``success``, ``failed_action``,
     ``phase_end`` (envs that stepped); ``reset`` (a phase end was resolved: did a reset
@@ -107,7 +110,6 @@ class VectorEnv(gym.vector.VectorEnv):
         options: dict[str, Any] | None = None,
         threads: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
-        privileged: bool = False,
         render_mode: str | None = None,
     ) -> None:
         if render_mode is not None:
@@ -120,7 +122,7 @@ class VectorEnv(gym.vector.VectorEnv):
         tasks.update({t["id"]: t for t in list(tasks.values())})
         if task not in tasks:
             # The native layer words the did-you-mean error.
-            _native.NativeVecEnv(task, regime, obs_mode, {}, 1, 0, 1, "next-step", False)
+            _native.NativeVecEnv(task, regime, obs_mode, {}, 1, 0, 1, "next-step")
         train = [s["name"] for s in tasks[task]["splits"] if s["role"] == "train"]
         if split is not None and split not in train:
             raise ValueError(
@@ -129,7 +131,7 @@ class VectorEnv(gym.vector.VectorEnv):
             )
         if num_envs is None:
             probe = _native.NativeVecEnv(
-                task, regime, obs_mode, _options(options), 1, 0, 1, "next-step", False
+                task, regime, obs_mode, _options(options), 1, 0, 1, "next-step"
             )
             num_envs = int(json.loads(probe.spec_json())["defaults"]["num_envs"])
         if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer):
@@ -151,15 +153,13 @@ class VectorEnv(gym.vector.VectorEnv):
             self._seed_value,
             int(threads),
             "next-step" if mode == AutoresetMode.NEXT_STEP else "same-step",
-            bool(privileged),
         )
-        info = task_info(self._native.spec_json(), self._bounds(bool(privileged)))
+        info = task_info(self._native.spec_json(), dict(self._native.bounds()))
         self.task_info: TaskInfo = info
         """The task's ID, spec and single-env spaces."""
         self.task = task
         self.regime = regime
         self.obs_mode = obs_mode
-        self.privileged = bool(privileged)
         self.num_envs = int(num_envs)
         self.single_observation_space = info.observation_space
         self.single_action_space = info.action_space
@@ -170,12 +170,6 @@ class VectorEnv(gym.vector.VectorEnv):
         self._started = False
         self._closed = False
         self._last_obs: dict[str, np.ndarray] | None = None
-
-    def _bounds(self, privileged: bool) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-        bounds = dict(self._native.bounds())
-        if not privileged:
-            bounds.pop("privileged", None)
-        return bounds
 
     def _check_open(self) -> None:
         if self._closed:

@@ -11,7 +11,7 @@ use crate::{errors, registry, run_folder};
 /// Evaluates `policy` (a callable or a Rust agent name) on `split` of `task`; returns the
 /// `eval.jsonl` record as JSON (checkpoint 0, no training steps or resets).
 #[pyfunction]
-#[pyo3(signature = (policy, task, split, episodes, obs_mode, options, greedy, threads, privileged, agent_name))]
+#[pyo3(signature = (policy, task, split, episodes, obs_mode, options, greedy, threads, agent_name))]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate(
     py: Python<'_>,
@@ -23,7 +23,6 @@ pub fn evaluate(
     options: BTreeMap<String, String>,
     greedy: bool,
     threads: usize,
-    privileged: bool,
     agent_name: &str,
 ) -> PyResult<String> {
     let factory = registry::factory(task)?;
@@ -38,12 +37,9 @@ pub fn evaluate(
     if threads == 0 || threads > 256 {
         return Err(errors::value(format!("threads = {threads}; accepted: 1..=256")));
     }
-    if privileged && spec.observation_space.privileged.is_none() {
-        return Err(errors::value("privileged state exists only in state mode"));
-    }
     let mut pools = run_folder::eval_pools(factory, &[split.to_string()], obs_mode, &options)?;
     let pool = pools.remove(0);
-    let mut agent = EvalAgent::resolve(&policy, agent_name, factory, &spec, privileged)?;
+    let mut agent = EvalAgent::resolve(&policy, agent_name, factory, &spec, true)?;
     let eval_spec = EvalSpec {
         task: factory.id(),
         split: split.to_string(),

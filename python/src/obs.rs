@@ -21,13 +21,13 @@ pub struct ObsLayout {
     cameras: Vec<(String, usize, usize)>,
     proprio: usize,
     goal: usize,
-    privileged: Option<usize>,
+    state: Option<usize>,
 }
 
 impl ObsLayout {
-    /// The layout of `spec`'s observations; `privileged` adds the privileged vector (state
+    /// The layout of `spec`'s observations; `with_state` adds the task's state vector (state
     /// mode only).
-    pub fn new(spec: &TaskSpec, privileged: bool) -> Self {
+    pub fn new(spec: &TaskSpec, with_state: bool) -> Self {
         let space = &spec.observation_space;
         Self {
             cameras: space
@@ -37,15 +37,15 @@ impl ObsLayout {
                 .collect(),
             proprio: space.proprio.dim(),
             goal: space.goal.dim(),
-            privileged: if privileged { space.privileged.as_ref().map(|p| p.dim()) } else { None },
+            state: if with_state { space.state.as_ref().map(|p| p.dim()) } else { None },
         }
     }
 }
 
 impl ObsLayout {
-    /// Whether the privileged vector is part of the dict.
-    pub fn has_privileged(&self) -> bool {
-        self.privileged.is_some()
+    /// Whether the state vector is part of the dict.
+    pub fn has_state(&self) -> bool {
+        self.state.is_some()
     }
 }
 
@@ -56,7 +56,7 @@ pub struct PackedObs {
     proprio: Vec<f32>,
     goal: Vec<f32>,
     goal_kind: Vec<i64>,
-    privileged: Option<Vec<f32>>,
+    state: Option<Vec<f32>>,
 }
 
 fn put(dst: &mut Vec<f32>, src: &[f32], dim: usize) {
@@ -77,7 +77,7 @@ impl PackedObs {
         let mut proprio = Vec::with_capacity(n * layout.proprio);
         let mut goal = Vec::with_capacity(n * layout.goal);
         let mut goal_kind = Vec::with_capacity(n);
-        let mut privileged = layout.privileged.map(|d| Vec::with_capacity(n * d));
+        let mut state = layout.state.map(|d| Vec::with_capacity(n * d));
         for obs in observations {
             for (buf, (name, h, w)) in images.iter_mut().zip(&layout.cameras) {
                 let bytes = h * w * 3;
@@ -90,11 +90,11 @@ impl PackedObs {
             put(&mut proprio, &obs.proprio, layout.proprio);
             put(&mut goal, &obs.goal, layout.goal);
             goal_kind.push(goal_kind_code(obs.goal_kind));
-            if let (Some(buf), Some(d)) = (privileged.as_mut(), layout.privileged) {
-                put(buf, obs.privileged.as_deref().unwrap_or(&[]), d);
+            if let (Some(buf), Some(d)) = (state.as_mut(), layout.state) {
+                put(buf, obs.state.as_deref().unwrap_or(&[]), d);
             }
         }
-        Self { n, images, proprio, goal, goal_kind, privileged }
+        Self { n, images, proprio, goal, goal_kind, state }
     }
 
     /// The observation dict with a leading batch axis (`batched`) or of one observation.
@@ -118,8 +118,8 @@ impl PackedObs {
         } else {
             dict.set_item("goal_kind", kinds.get_item(0)?)?;
         }
-        if let (Some(buf), Some(d)) = (self.privileged, layout.privileged) {
-            dict.set_item("privileged", buf.into_pyarray(py).reshape(shape(&[d]))?)?;
+        if let (Some(buf), Some(d)) = (self.state, layout.state) {
+            dict.set_item("state", buf.into_pyarray(py).reshape(shape(&[d]))?)?;
         }
         Ok(dict)
     }

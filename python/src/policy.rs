@@ -23,12 +23,12 @@ pub struct PyPolicy {
 }
 
 impl PyPolicy {
-    /// Wraps `callable` for `spec`'s observations (`privileged`: include privileged state).
-    pub fn new(name: String, callable: Py<PyAny>, spec: &TaskSpec, privileged: bool) -> Self {
+    /// Wraps `callable` for `spec`'s observations (`with_state`: include the state vector).
+    pub fn new(name: String, callable: Py<PyAny>, spec: &TaskSpec, with_state: bool) -> Self {
         Self {
             name,
             callable,
-            layout: ObsLayout::new(spec, privileged),
+            layout: ObsLayout::new(spec, with_state),
             space: spec.action_space.clone(),
             error: None,
         }
@@ -75,7 +75,7 @@ impl EvalAgent {
         name: &str,
         factory: &dyn TaskFactory,
         spec: &TaskSpec,
-        privileged: bool,
+        with_state: bool,
     ) -> PyResult<Self> {
         if let Ok(agent) = policy.extract::<String>() {
             let agent = registry::registry()?
@@ -93,7 +93,7 @@ impl EvalAgent {
             name.to_string(),
             policy.clone().unbind(),
             spec,
-            privileged,
+            with_state,
         )))
     }
 

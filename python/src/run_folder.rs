@@ -197,13 +197,13 @@ pub fn after_step(
         return Ok(Vec::new());
     }
     let totals = core.totals();
-    let privileged = state.layout.has_privileged();
+    let with_state = state.layout.has_state();
     let mut agent = EvalAgent::resolve(
         &policy,
         &run.record.agent.name,
         state.factory,
         &state.spec,
-        privileged,
+        with_state,
     )?;
     let task = state.factory.id();
     let (episodes, greedy) = (run.record.settings.eval_episodes, run.record.settings.greedy);

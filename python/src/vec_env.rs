@@ -94,7 +94,7 @@ fn final_observations<'py>(
 impl NativeVecEnv {
     /// Builds (without resetting) `num_envs` envs of `task` under `regime`.
     #[new]
-    #[pyo3(signature = (task, regime, obs_mode, options, num_envs, seed, threads, autoreset, privileged))]
+    #[pyo3(signature = (task, regime, obs_mode, options, num_envs, seed, threads, autoreset))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         task: &str,
@@ -105,7 +105,6 @@ impl NativeVecEnv {
         seed: u64,
         threads: usize,
         autoreset: &str,
-        privileged: bool,
     ) -> PyResult<Self> {
         let factory = registry::factory(task)?;
         let obs_mode = registry::obs_mode(obs_mode)?;
@@ -126,12 +125,8 @@ impl NativeVecEnv {
         };
         let spec = registry::spec(factory, obs_mode, &options)?;
         spp_baselines::build_regime(regime, &spec).map_err(|e| errors::value(e.to_string()))?;
-        if privileged && spec.observation_space.privileged.is_none() {
-            return Err(errors::value(format!(
-                "privileged state exists only in state mode; this env is `{obs_mode}`"
-            )));
-        }
-        let layout = ObsLayout::new(&spec, privileged);
+        // The task's state vector is part of every state-mode observation.
+        let layout = ObsLayout::new(&spec, true);
         let settings = EnvSettings {
             regime: regime.to_string(),
             obs_mode,
@@ -168,8 +163,8 @@ impl NativeVecEnv {
         let space = &state.spec.observation_space;
         let dict = PyDict::new(py);
         let mut fields = vec![("proprio", &space.proprio), ("goal", &space.goal)];
-        if let Some(p) = &space.privileged {
-            fields.push(("privileged", p));
+        if let Some(p) = &space.state {
+            fields.push(("state", p));
         }
         for (name, b) in fields {
             let pair = (b.low.clone().into_pyarray(py), b.high.clone().into_pyarray(py));

@@ -40,7 +40,7 @@ def test_camera_observations_are_identical_across_threads() -> None:
 
 
 def test_another_seed_gives_another_start() -> None:
-    envs = spp_bench.VectorEnv("spp", 2, privileged=True)
+    envs = spp_bench.VectorEnv("spp", 2)
     first, _ = envs.reset(seed=1)
     second, _ = envs.reset(seed=2)
-    assert not np.array_equal(first["privileged"], second["privileged"])
+    assert not np.array_equal(first["state"], second["state"])

@@ -13,8 +13,8 @@ import spp_bench
 def test_import_registers_every_task_with_its_rust_version() -> None:
     ids = spp_bench.env_ids()
     assert set(ids) == {
-        "spp_bench/SPP-v1",
-        "spp_bench/SawyerPeg-v2",
+        "spp_bench/SPP-v2",
+        "spp_bench/SawyerPeg-v3",
         "spp_bench/ObjectNav-v1",
         "spp_bench/Line-v1",
     }
@@ -24,7 +24,7 @@ def test_import_registers_every_task_with_its_rust_version() -> None:
 
 @pytest.mark.parametrize(
     "gym_id",
-    ["spp_bench/Line-v1", "spp_bench/SPP-v1", "spp_bench/SawyerPeg-v2", "spp_bench/ObjectNav-v1"],
+    ["spp_bench/Line-v1", "spp_bench/SPP-v2", "spp_bench/SawyerPeg-v3", "spp_bench/ObjectNav-v1"],
 )
 def test_check_env_passes_in_state_mode(gym_id: str) -> None:
     env = gym.make(gym_id, regime="ours-std")
@@ -33,7 +33,7 @@ def test_check_env_passes_in_state_mode(gym_id: str) -> None:
 
 
 def test_check_env_passes_with_cameras() -> None:
-    env = gym.make("spp_bench/SawyerPeg-v2", obs_mode="rgb")
+    env = gym.make("spp_bench/SawyerPeg-v3", obs_mode="rgb")
     check_env(env.unwrapped, skip_render_check=True)
     obs, _ = env.reset(seed=3)
     for cam in ("third_person", "wrist"):
@@ -43,7 +43,7 @@ def test_check_env_passes_with_cameras() -> None:
 
 
 def test_make_vec_builds_k_envs_in_rust_with_batched_spaces() -> None:
-    envs = gym.make_vec("spp_bench/SPP-v1", num_envs=16, split="train", regime="ours-std")
+    envs = gym.make_vec("spp_bench/SPP-v2", num_envs=16, split="train", regime="ours-std")
     assert isinstance(envs, spp_bench.VectorEnv) and envs.num_envs == 16
     assert envs.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP
     obs, info = envs.reset(seed=1)
@@ -51,7 +51,8 @@ def test_make_vec_builds_k_envs_in_rust_with_batched_spaces() -> None:
     assert (info["reset_cause"] == "initial").all() and info["prompt"][0].startswith("P")
     assert envs.counters["resets_by_cause"]["initial"] == 16
     obs, rewards, terminated, truncated, info = envs.step(envs.action_space.sample())
-    assert obs["proprio"].shape == (16, 5) and rewards.dtype == np.float64
+    assert obs["proprio"].shape == (16, 4) and rewards.dtype == np.float64
+    assert obs["state"].shape == (16, 6)
     assert terminated.shape == truncated.shape == (16,)
     assert info["_success"].all() and info["goal_kind"][0] == "task"
     envs.close()
@@ -63,11 +64,21 @@ def test_default_num_envs_is_the_task_protocol_k() -> None:
     envs.close()
 
 
-def test_privileged_state_only_when_asked_and_only_in_state_mode() -> None:
-    plain = spp_bench.VectorEnv("line", 2)
-    assert "privileged" not in plain.single_observation_space.spaces
-    with_state = spp_bench.VectorEnv("line", 2, privileged=True)
-    obs, _ = with_state.reset(seed=0)
-    assert obs["privileged"].shape[0] == 2
-    with pytest.raises(ValueError, match="state mode"):
-        spp_bench.VectorEnv("sawyer-peg", 1, obs_mode="rgb", privileged=True)
+def test_the_state_vector_is_in_every_state_mode_observation_and_never_in_rgb() -> None:
+    envs = spp_bench.VectorEnv("sawyer-peg", 2)
+    assert envs.single_observation_space["state"].shape == (40,)
+    obs, _ = envs.reset(seed=0)
+    assert obs["state"].shape == (2, 40) and obs in envs.observation_space
+    # Four stacked frames of (tool centre, finger opening, peg, goal), newest first; after a
+    # reset all four are the first frame.
+    frames = obs["state"].reshape(2, 4, 10)
+    assert np.array_equal(frames[:, 0], frames[:, 3])
+    assert np.allclose(frames[:, 0, :3], obs["proprio"][:, :3])
+    obs, *_ = envs.step(np.full((2, 4), 6, dtype=np.int64))  # up, right, forward, open
+    frames = obs["state"].reshape(2, 4, 10)
+    assert not np.array_equal(frames[:, 0], frames[:, 1])
+    assert np.array_equal(frames[:, 1], frames[:, 3])
+    envs.close()
+    rgb = spp_bench.VectorEnv("sawyer-peg", 1, obs_mode="rgb")
+    assert "state" not in rgb.single_observation_space.spaces
+    rgb.close()

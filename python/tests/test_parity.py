@@ -96,7 +96,7 @@ def test_spp_bench_submit_and_report_accept_a_python_run(
 
 
 def test_an_agent_reading_the_oracle_channel_is_marked_privileged(tmp_path: Path) -> None:
-    envs = spp_bench.VectorEnv("line", 2, autoreset_mode="same-step", privileged=True)
+    envs = spp_bench.VectorEnv("line", 2, autoreset_mode="same-step")
     run = spp_bench.Run(
         tmp_path, envs, "peeker", ["far"], 100, 100, run_id="p", episodes=2, privileged_agent=True
     )

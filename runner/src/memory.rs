@@ -39,7 +39,7 @@ pub fn estimate(
         space.cameras.iter().map(|c| u64::from(c.width) * u64::from(c.height) * 4).sum();
     let state_len = space.proprio.low.len()
         + space.goal.low.len()
-        + space.privileged.as_ref().map_or(0, |p| p.low.len());
+        + space.state.as_ref().map_or(0, |p| p.low.len());
     let features = 4 * (state_len as u64 + 64);
     // The current and final observation of every training env, one per evaluation slot.
     let slots = 2 * num_envs as u64 + eval_batch as u64;

@@ -16,7 +16,7 @@ use serde_json::json;
 
 use super::{RecordError, RecordedStep, Recorder};
 
-const STEP_SCHEMA: &str = r#"{"type":"object","properties":{"episode":{"type":"integer"},"split":{"type":"string"},"index":{"type":"integer"},"step":{"type":"integer"},"action":{},"reward":{"type":"number"},"success":{"type":"boolean"},"proprio":{"type":"array"},"goal":{"type":"array"},"goal_kind":{"type":"string"},"prompt":{"type":"string"},"privileged":{"type":"array"}}}"#;
+const STEP_SCHEMA: &str = r#"{"type":"object","properties":{"episode":{"type":"integer"},"split":{"type":"string"},"index":{"type":"integer"},"step":{"type":"integer"},"action":{},"reward":{"type":"number"},"success":{"type":"boolean"},"proprio":{"type":"array"},"goal":{"type":"array"},"goal_kind":{"type":"string"},"prompt":{"type":"string"},"state":{"type":"array"}}}"#;
 const EPISODE_SCHEMA: &str = r#"{"type":"object","properties":{"episode":{"type":"integer"},"event":{"type":"string"},"split":{"type":"string"},"index":{"type":"integer"},"seed":{"type":"integer"},"success":{"type":"boolean"},"return":{"type":"number"},"length":{"type":"integer"}}}"#;
 const POSES_SCHEMA: &str = r#"{"type":"object","properties":{"episode":{"type":"integer"},"step":{"type":"integer"},"primitives":{"type":"array","items":{"type":"object","properties":{"name":{"type":"string"},"shape":{"type":"object"},"position":{"type":"array"},"rotation":{"type":"array"},"color":{"type":"array"}}}}}}"#;
 const IMAGE_SCHEMA: &str = r#"{"type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"frame_id":{"type":"string"},"format":{"type":"string"},"data":{"type":"string","contentEncoding":"base64"}}}"#;
@@ -147,7 +147,7 @@ impl Recorder for McapRecorder {
             "goal": o.goal,
             "goal_kind": o.goal_kind.map(|k| k.as_str()),
             "prompt": &*o.prompt,
-            "privileged": o.privileged,
+            "state": o.state,
         });
         let t = self.time(s.step);
         self.write(self.step_channel, "/step", t, msg.to_string().as_bytes())?;

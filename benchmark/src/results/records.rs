@@ -21,7 +21,12 @@ pub const RESULTS_SCHEMA_VERSION: u32 = 1;
 /// - 2: distance measures check once per 600 new states and reset at the first low check
 ///   (n_tol 1); RM-ObjectNav counts consecutive low phases; SPP's entropy grid covers the
 ///   random-goal box; PPO under `fb-rl-gt` trains two policies.
-pub const SEMANTICS_VERSION: u32 = 2;
+/// - 3: state-mode vectors the paper's agent could recognise (`spp-v2`: egocentric hand to
+///   object and object to goal, no base position in proprio; `sawyer-peg-v3`: the reference's
+///   low-dim keys, 4 frames stacked); SPP's Pos-OoD draws the container from the countertop
+///   space training draws objects from, rotation unchanged; PPO's input normaliser divides by
+///   at least 0.05 (a feature constant in training no longer saturates at evaluation).
+pub const SEMANTICS_VERSION: u32 = 3;
 
 fn semantics_v1() -> u32 {
     1

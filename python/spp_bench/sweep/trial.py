@@ -128,8 +128,7 @@ class Trial:
 
     def make_envs(self, **kwargs: Any) -> VectorEnv:
         """The training vector env of this point (task, regime, seed, K, obs mode, task
-        options, threads); ``kwargs`` add VectorEnv settings such as ``autoreset_mode`` or
-        ``privileged``."""
+        options, threads); ``kwargs`` add VectorEnv settings such as ``autoreset_mode``."""
         p = self.point
         return VectorEnv(
             p.task,

@@ -78,7 +78,7 @@ impl LineWorld {
                 cameras,
                 proprio: BoxSpace::uniform(1, 0.0, 1.0),
                 goal: BoxSpace::uniform(1, 0.0, 1.0),
-                privileged: (obs_mode == ObsMode::State).then(|| BoxSpace::uniform(2, 0.0, SCALE)),
+                state: (obs_mode == ObsMode::State).then(|| BoxSpace::uniform(2, 0.0, SCALE)),
             },
             phase_len: 50,
             measure_keys: vec![MeasureKey { name: "agent".into(), dim: 1 }],
@@ -203,12 +203,12 @@ impl Task for LineWorld {
         match self.spec.obs_mode {
             ObsMode::State => {
                 out.images.clear();
-                let p = out.privileged.get_or_insert_with(Vec::new);
+                let p = out.state.get_or_insert_with(Vec::new);
                 p.clear();
                 p.extend_from_slice(&[s.position as f32, s.goal_cell as f32]);
             }
             ObsMode::Rgb => {
-                out.privileged = None;
+                out.state = None;
                 let img = out.images.entry("strip".into()).or_default();
                 draw_strip(img, s.position, s.goal_cell);
             }

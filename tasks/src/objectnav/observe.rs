@@ -83,10 +83,10 @@ impl ObjectNavTask {
         match self.spec.obs_mode {
             ObsMode::State => {
                 out.images.clear();
-                out.privileged = Some(self.privileged_observation());
+                out.state = Some(self.privileged_observation());
             }
             ObsMode::Rgb => {
-                out.privileged = None;
+                out.state = None;
                 self.render_view(out);
             }
         }

@@ -64,7 +64,7 @@ pub fn objectnav_spec(obs_mode: ObsMode) -> TaskSpec {
             cameras,
             proprio: BoxSpace { low: vec![tilt(TILT_RANGE.0)], high: vec![tilt(TILT_RANGE.1)] },
             goal: BoxSpace { low: vec![0.0; CATEGORY_COUNT], high: vec![1.0; CATEGORY_COUNT] },
-            privileged: (obs_mode == ObsMode::State).then_some(privileged),
+            state: (obs_mode == ObsMode::State).then_some(privileged),
         },
         phase_len: 300,
         measure_keys: vec![MeasureKey { name: "agent".into(), dim: 2 }],

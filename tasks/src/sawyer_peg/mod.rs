@@ -7,7 +7,8 @@
 //! through IK that keeps the gripper pointing down. The grasp forms when both fingers touch
 //! the peg as they close (the peg then follows the hand; moves that would push it into the
 //! table or the box are refused). Observations: two 84x84 views (rgb mode), tool centre,
-//! finger opening and the goal; state mode adds the peg head. Splits: in-domain, novel-box,
+//! finger opening and the goal; state mode adds the reference's low-dim vector (tool centre,
+//! finger opening, peg head, goal; 4 frames stacked). Splits: in-domain, novel-box,
 //! novel-hole (`splits/sawyer-peg/*.toml`).
 //!
 //! Long reset-free runs keep the peg valid: a loose peg found inside the table or the box is
@@ -20,6 +21,7 @@ mod arm;
 mod config;
 mod factory;
 mod fingers;
+mod frames;
 mod goals;
 pub mod layout;
 mod motion;
@@ -37,6 +39,7 @@ pub use adversary::{SawyerPegAdversary, ATTACK_STEPS};
 pub use arm::Arm;
 pub use config::SawyerPegConfig;
 pub use factory::SawyerPegFactory;
+pub use frames::{FRAME_LEN, STACK, STATE_LEN};
 pub use goals::{inside_or_behind_box, SUCCESS_TOLERANCE};
 pub use motion::{
     bin_value, nearest_bin, opening_for, ACTION_NAMES, BINS, PENETRATION_LIMIT, REPAIR_LIMIT,

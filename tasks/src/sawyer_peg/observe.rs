@@ -1,5 +1,6 @@
 //! Sawyer-Peg observations: two 84x84 views (rgb mode), the 4-d proprioception (tool centre,
-//! finger opening), the 3-d goal, the prompt and (state mode) the peg head position.
+//! finger opening), the 3-d goal, the prompt and (state mode) the stacked low-dim frames of
+//! the reference (`frames.rs`).
 
 use std::sync::Arc;
 
@@ -91,12 +92,12 @@ impl SawyerPegTask {
         match self.spec.obs_mode {
             ObsMode::State => {
                 out.images.clear();
-                let p = out.privileged.get_or_insert_with(Vec::new);
-                p.clear();
-                p.extend_from_slice(&self.peg_head().to_array());
+                let mut p = out.state.take().unwrap_or_default();
+                self.write_state_vector(&mut p);
+                out.state = Some(p);
             }
             ObsMode::Rgb => {
-                out.privileged = None;
+                out.state = None;
                 self.render_views(out);
             }
         }

@@ -6,12 +6,13 @@ use spp_benchmark::{
     ObservationSpace, Space, TaskDefaults, TaskId, TaskSpec,
 };
 
+use super::frames::{FRAME_LEN, STACK};
 use super::layout::{ENTROPY_MAX, ENTROPY_MIN, FINGER_OPEN, FLOOR_Z, HAND_MAX, HAND_MIN};
 use super::motion::{ACTION_NAMES, BINS};
 
 /// The task ID; bump the version whenever a change could change a published number.
 pub fn sawyer_peg_id() -> TaskId {
-    TaskId::new("sawyer-peg", 2)
+    TaskId::new("sawyer-peg", 3)
 }
 
 /// The two cameras (name, side in pixels, vertical field of view in degrees): 84 x 84 each,
@@ -49,6 +50,26 @@ fn measures() -> MeasureThresholds {
     }
 }
 
+/// Bounds of the state vector: per frame the hand box, the finger opening (0 to 1), the world box for
+/// the peg head (it may fall to the floor) and the goal box, four frames.
+fn stacked_frames(world: &BoxSpace) -> BoxSpace {
+    let goal = goal_bounds();
+    let mut frame = BoxSpace { low: HAND_MIN.to_vec(), high: HAND_MAX.to_vec() };
+    frame.low.push(0.0);
+    frame.high.push(1.0);
+    frame.low.extend_from_slice(&world.low);
+    frame.high.extend_from_slice(&world.high);
+    frame.low.extend_from_slice(&goal.low);
+    frame.high.extend_from_slice(&goal.high);
+    debug_assert_eq!(frame.low.len(), FRAME_LEN);
+    BoxSpace { low: frame.low.repeat(STACK), high: frame.high.repeat(STACK) }
+}
+
+/// Bounds of the goal vector.
+fn goal_bounds() -> BoxSpace {
+    BoxSpace { low: vec![-1.0, 0.0, -0.2], high: vec![1.0, 1.3, 0.5] }
+}
+
 /// The spec of a Sawyer-Peg instance in `obs_mode`.
 pub fn sawyer_peg_spec(obs_mode: ObsMode) -> TaskSpec {
     let cameras = match obs_mode {
@@ -70,8 +91,8 @@ pub fn sawyer_peg_spec(obs_mode: ObsMode) -> TaskSpec {
         observation_space: ObservationSpace {
             cameras,
             proprio,
-            goal: BoxSpace { low: vec![-1.0, 0.0, -0.2], high: vec![1.0, 1.3, 0.5] },
-            privileged: (obs_mode == ObsMode::State).then_some(world),
+            goal: goal_bounds(),
+            state: (obs_mode == ObsMode::State).then(|| stacked_frames(&world)),
         },
         phase_len: 300,
         measure_keys: vec![

@@ -70,6 +70,7 @@ impl Task for SawyerPegTask {
             return Err(TaskError::Other(format!("camera: {e}")));
         }
         let Action::MultiDiscrete(bins) = action else { unreachable!("validated") };
+        self.remember_frame();
         let effect = self.apply([0, 1, 2, 3].map(|i| bin_value(bins[i])));
         let tcp_peg = self.tcp().distance(self.peg_centre());
         let peg_goal = self.peg_head().distance(self.goal_position());

@@ -389,7 +389,7 @@ fn both_views_render_the_peg_and_the_box() {
         assert!(img.rgb.iter().any(|&v| v != img.rgb[0]), "{name} is not blank");
     }
     assert_ne!(o.images["third_person"], o.images["wrist"]);
-    assert!(o.privileged.is_none(), "rgb mode exposes no peg position");
+    assert!(o.state.is_none(), "rgb mode exposes no peg position");
     // Hover over the peg: the wrist camera sees it; the third-person camera sees peg and box.
     for _ in 0..40 {
         let d = t.peg_centre() - t.tcp();
@@ -440,4 +440,46 @@ fn closed_fingers_push_the_loose_peg_along_the_table() {
     let moved = t.peg_centre() - start;
     assert!(moved.x > 0.05, "pushed along x: {moved}");
     assert!(t.peg_penetration() <= PENETRATION_LIMIT && !t.holding());
+}
+
+#[test]
+fn the_state_vector_stacks_the_reference_frames_newest_first_and_a_reset_clears_them() {
+    use super::frames::{FRAME_LEN, STACK};
+    let mut t = env(in_domain(), 5);
+    let frames = |t: &mut SawyerPegTask| {
+        let mut o = Observation::default();
+        t.observe(&mut o);
+        let v = o.state.expect("state mode has the stacked frames");
+        assert_eq!(v.len(), FRAME_LEN * STACK);
+        v.chunks(FRAME_LEN).map(<[f32]>::to_vec).collect::<Vec<_>>()
+    };
+    let first = frames(&mut t);
+    // tcp_center, tcp_dist (1 open), obj_pos (the peg head), target.
+    let want: Vec<f32> = [
+        t.tcp().to_array().to_vec(),
+        vec![(t.opening() / FINGER_OPEN) as f32],
+        t.peg_head().to_array().to_vec(),
+        t.goal_position().to_array().to_vec(),
+    ]
+    .concat();
+    assert_eq!(first[0], want);
+    assert!(first.iter().all(|f| *f == first[0]), "after a reset the first frame fills the stack");
+    let mut seen = vec![first[0].clone()];
+    for _ in 0..5 {
+        t.step(&act([3, 0, 2], 1.0)).unwrap();
+        let now = frames(&mut t);
+        seen.insert(0, now[0].clone());
+        let expect: Vec<Vec<f32>> =
+            (0..STACK).map(|i| seen[i.min(seen.len() - 1)].clone()).collect();
+        assert_eq!(now, expect, "current frame first, then the frames before it");
+    }
+    assert_ne!(seen[0], seen[1], "the hand moved");
+    // A snapshot keeps the stack; a reset clears it.
+    let snap = t.snapshot().unwrap();
+    let before = frames(&mut t);
+    t.reset(6).unwrap();
+    let fresh = frames(&mut t);
+    assert!(fresh.iter().all(|f| *f == fresh[0]));
+    t.restore(&snap).unwrap();
+    assert_eq!(frames(&mut t), before);
 }

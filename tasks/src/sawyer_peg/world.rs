@@ -48,6 +48,9 @@ pub(super) struct State {
     /// Consecutive steps the peg has been invalid (inside the box or the table) despite
     /// in-place repairs.
     pub invalid_steps: u32,
+    /// The frames of the state vector seen before the last steps since the reset, newest
+    /// first (at most `STACK - 1`; see `frames.rs`).
+    pub frames: Vec<[f32; super::frames::FRAME_LEN]>,
 }
 
 /// The Sawyer-Peg task of one env.
@@ -91,6 +94,7 @@ impl SawyerPegTask {
             prev_tcp_peg: 0.0,
             prev_peg_goal: 0.0,
             invalid_steps: 0,
+            frames: Vec::new(),
         };
         let poses = arm.poses(&arm.start);
         let mut task = Self {
@@ -125,6 +129,7 @@ impl SawyerPegTask {
         self.state.q = self.arm.start;
         self.state.grasp = None;
         self.state.invalid_steps = 0;
+        self.state.frames.clear();
         self.poses = self.arm.poses(&self.arm.start);
         let goal = self.task_goal();
         self.install_goal(goal);

@@ -10,10 +10,13 @@ use crate::sim::assets::{Catalogue, Role};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Placement {
-    /// Training: the container at the table centre, the object in the training band.
+    /// Training: the container fixed at the countertop space's centre, the object drawn from
+    /// the space.
     Train,
-    /// Pos-OoD: both anywhere on the reachable part of the table.
-    Anywhere,
+    /// Pos-OoD: the container drawn from the same countertop space as the object (rotation
+    /// unchanged), so no position lies outside what training showed (the reference's
+    /// `fixed_container = False`).
+    Countertop,
 }
 
 /// The object budgets of the paper.

@@ -31,22 +31,24 @@ impl Region {
     }
 }
 
-/// Where the training split places the object (centre, on the table top): a band the arm
-/// reaches without stretching, left and right of the container.
-pub const TRAIN_OBJECT_AREA: Region =
-    Region { min: [-0.45, -0.50, TABLE_TOP], max: [0.45, -0.30, TABLE_TOP] };
-/// The training container's fixed position: the centre of the table's reachable band.
+/// The hand-reachable countertop space (the reference's `hand_reachable_space_on_countertop`):
+/// the table's length shrunk by 0.3 m at each end, the arm's reach in depth (the arm reaches
+/// y = -0.60 at full extension; the far 0.2 m of the table is out of reach), on the table top.
+/// The one region of every placement, as in the reference: training draws the object from it
+/// (the container fixed at its centre), random targets stand above it, and Pos-OoD draws the
+/// container from it too, its rotation unchanged.
+pub const COUNTERTOP_SPACE: Region =
+    Region { min: [-0.4, -0.56, TABLE_TOP], max: [0.4, -0.28, TABLE_TOP] };
+/// The training container's fixed position: the centre of the countertop space's depth, at
+/// the table's centre line.
 pub const TRAIN_CONTAINER_AT: [f32; 2] = [0.0, -0.40];
-/// Pos-OoD places object and container anywhere on the table the hand can reach
-/// (the arm reaches y = -0.60 at full extension; the far 0.2 m of the table is out of reach).
-pub const REACHABLE_TABLE_AREA: Region =
-    Region { min: [-0.62, -0.56, TABLE_TOP], max: [0.62, -0.27, TABLE_TOP] };
 
-/// The random-target box: the hand-reachable volume above the table, shrunk by 0.3 m (at each
-/// end of the table's length, and from the top of the 0.6 m of lift above the table). Its
-/// depth (y) is the arm's reach, already narrower than the table.
-pub const RANDOM_TARGET_BOX: Region =
-    Region { min: [-0.4, -0.56, TABLE_TOP + 0.05], max: [0.4, -0.28, TABLE_TOP + 0.35] };
+/// The random-target box: the countertop space from 0.05 m to 0.35 m above the table (the
+/// 0.6 m of lift above the table, shrunk by 0.3 m from the top as the reference's).
+pub const RANDOM_TARGET_BOX: Region = Region {
+    min: [COUNTERTOP_SPACE.min[0], COUNTERTOP_SPACE.min[1], TABLE_TOP + 0.05],
+    max: [COUNTERTOP_SPACE.max[0], COUNTERTOP_SPACE.max[1], TABLE_TOP + 0.35],
+};
 
 /// The canonical start position (x, y) of the object on the table: the backward goal of FB-RL
 /// (the reference uses one point).

@@ -1,9 +1,10 @@
-//! SPP observations: the wrist image (rgb mode), the goal vector, proprioception, the prompt
-//! and (state mode) the object and container poses.
+//! SPP observations: the wrist image (rgb mode), the goal vector, proprioception (the arm, no
+//! base position), the prompt and (state mode) the egocentric state vector: what the wrist
+//! camera shows, as relative vectors in the robot's frame (no absolute pose of anything).
 
 use std::sync::Arc;
 
-use glam::{Quat, Vec3};
+use glam::Vec3;
 use spp_benchmark::{ObsMode, Observation};
 
 use super::spec::WRIST_CAMERA;
@@ -18,9 +19,9 @@ pub fn polar(base_x: f32, p: Vec3) -> [f32; 3] {
     [dx.hypot(dy), dy.atan2(dx), p.z]
 }
 
-fn pose7(t: Vec3, r: Quat) -> [f32; 7] {
-    [t.x, t.y, t.z, r.x, r.y, r.z, r.w]
-}
+/// Length of the state-mode vector: hand to object (3) and object to goal (3), in the robot's
+/// frame.
+pub const STATE_LEN: usize = 6;
 
 impl SppTask {
     /// The goal vector: the 4-d polar (hand, goal) vector of the paper, each point extended by
@@ -31,6 +32,17 @@ impl SppTask {
         let [a, b, c] = polar(bx, self.hand());
         let [d, e, f] = polar(bx, self.goal_position());
         [a, b, c, d, e, f]
+    }
+
+    /// The state-mode vector: hand to object and object to goal (the container's rim centre
+    /// for the task goal, the point otherwise), metres in the robot's base frame. The base
+    /// never turns, so its axes are the world's; only differences of positions enter, so a
+    /// container or object moved elsewhere on the table (Pos-OoD) shows no value training
+    /// could not show.
+    pub fn state_vector(&self) -> [f32; STATE_LEN] {
+        let (hand, object, goal) = (self.hand(), self.object(), self.goal_position());
+        let (a, b) = (object - hand, goal - object);
+        [a.x, a.y, a.z, b.x, b.y, b.z]
     }
 
     /// The prompt: the goal's (`Put {obj} into {container}.`, `Put {obj} into (r, theta).`),
@@ -86,7 +98,9 @@ impl SppTask {
     pub(super) fn write_observation(&mut self, out: &mut Observation) {
         let q = self.state.q;
         out.proprio.clear();
-        out.proprio.extend(q.iter().map(|v| *v as f32));
+        // Lift, arm extension and wrist yaw: the arm's position; the base's x is a world
+        // position (the paper's agent has no GPS), so it is not observed.
+        out.proprio.extend(q[1..].iter().map(|v| *v as f32));
         out.proprio.push(if self.holding() { 1.0 } else { 0.0 });
         out.goal.clear();
         out.goal.extend_from_slice(&self.goal_vector());
@@ -98,15 +112,12 @@ impl SppTask {
         match self.spec.obs_mode {
             ObsMode::State => {
                 out.images.clear();
-                let o = self.room.physics.pose(self.room.object);
-                let c = self.container_pose();
-                let p = out.privileged.get_or_insert_with(Vec::new);
+                let p = out.state.get_or_insert_with(Vec::new);
                 p.clear();
-                p.extend_from_slice(&pose7(o.translation, o.rotation));
-                p.extend_from_slice(&pose7(c.translation, c.rotation));
+                p.extend_from_slice(&self.state_vector());
             }
             ObsMode::Rgb => {
-                out.privileged = None;
+                out.state = None;
                 self.render_wrist(out);
             }
         }

@@ -10,10 +10,11 @@ use spp_benchmark::{
 
 use super::layout::ENTROPY_GRID;
 use super::motion::ACTION_NAMES;
+use super::observe::STATE_LEN;
 
 /// The task ID; bump the version whenever a change could change a published number.
 pub fn spp_id() -> TaskId {
-    TaskId::new("spp", 1)
+    TaskId::new("spp", 2)
 }
 
 /// Wrist camera name, size and vertical field of view (the paper: 224 x 224, FOV 75).
@@ -60,16 +61,8 @@ pub fn spp_spec(obs_mode: ObsMode) -> TaskSpec {
         ObsMode::Rgb => vec![CameraSpec { name: camera.into(), width: side, height: side }],
         ObsMode::State => Vec::new(),
     };
-    let pose_bounds = |lo: f32, hi: f32| {
-        let mut b = BoxSpace::uniform(7, lo, hi);
-        b.low[3..].fill(-1.0);
-        b.high[3..].fill(1.0);
-        b
-    };
-    let privileged = (obs_mode == ObsMode::State).then(|| {
-        let (a, b) = (pose_bounds(-3.0, 3.0), pose_bounds(-3.0, 3.0));
-        BoxSpace { low: [a.low, b.low].concat(), high: [a.high, b.high].concat() }
-    });
+    // Hand to object and object to goal: differences of positions in the 3.6 x 2.8 m room.
+    let state = (obs_mode == ObsMode::State).then(|| BoxSpace::uniform(STATE_LEN, -4.0, 4.0));
     TaskSpec {
         id: spp_id(),
         obs_mode,
@@ -77,15 +70,13 @@ pub fn spp_spec(obs_mode: ObsMode) -> TaskSpec {
         action_names: ACTION_NAMES.iter().map(|s| s.to_string()).collect(),
         observation_space: ObservationSpace {
             cameras,
-            proprio: BoxSpace {
-                low: vec![-2.0, 0.0, 0.0, -1.75, 0.0],
-                high: vec![2.0, 1.1, 0.52, 4.0, 1.0],
-            },
+            // Lift, arm extension, wrist yaw, holding.
+            proprio: BoxSpace { low: vec![0.0, 0.0, -1.75, 0.0], high: vec![1.1, 0.52, 4.0, 1.0] },
             goal: BoxSpace {
                 low: vec![0.0, -PI, -1.0, 0.0, -PI, -1.0],
                 high: vec![6.0, PI, 3.0, 6.0, PI, 3.0],
             },
-            privileged,
+            state,
         },
         phase_len: 300,
         measure_keys: vec![

@@ -10,7 +10,7 @@ use spp_benchmark::{
     TaskRequest,
 };
 
-use super::layout::{MIN_SEPARATION, RANDOM_TARGET_BOX};
+use super::layout::{COUNTERTOP_SPACE, MIN_SEPARATION, RANDOM_TARGET_BOX, TABLE_TOP};
 use super::tests::{factory, task};
 use super::*;
 use crate::sim::assets::Catalogue;
@@ -90,6 +90,54 @@ fn looks_positions_and_furniture_follow_the_split() {
     assert!(containers.len() >= 8, "Pos-OoD moves the container: {containers:?}");
     let l = vis.recipe.looks;
     assert!((0.5..=2.0).contains(&l.light_intensity));
+}
+
+#[test]
+fn pos_ood_moves_the_container_within_the_space_training_draws_objects_from() {
+    // The reference's Pos-OoD (`fixed_container = False`): the container is drawn from the
+    // very countertop space training draws objects and random targets from, its rotation
+    // unchanged; nothing at Pos-OoD stands where training never put anything.
+    let inside = |p: Vec3| COUNTERTOP_SPACE.contains([p.x, p.y, TABLE_TOP]);
+    let (mut train, mut pos) = (task("train", 4), task("pos-ood", 4));
+    let mut xs = Vec::new();
+    for seed in 0..200 {
+        train.reset(seed).unwrap();
+        assert!(inside(train.object()), "train object at {:?}", train.object());
+        pos.reset(seed).unwrap();
+        let c = pos.container_pose();
+        assert!(inside(c.translation), "pos-ood container at {:?}", c.translation);
+        assert!(inside(pos.object()), "pos-ood object at {:?}", pos.object());
+        let train_rotation = train.container_pose().rotation;
+        assert!(c.rotation.angle_between(train_rotation) < 1e-4, "container turned");
+        xs.push(c.translation.x);
+    }
+    let spread = xs.iter().fold(f32::NEG_INFINITY, |a, &b| a.max(b))
+        - xs.iter().fold(f32::INFINITY, |a, &b| a.min(b));
+    assert!(spread > 0.5, "Pos-OoD containers span only {spread} m of the space");
+    assert_eq!(RANDOM_TARGET_BOX.min[..2], COUNTERTOP_SPACE.min[..2]);
+    assert_eq!(RANDOM_TARGET_BOX.max[..2], COUNTERTOP_SPACE.max[..2]);
+}
+
+#[test]
+fn state_mode_shows_relative_vectors_and_no_base_position() {
+    let mut t = task("pos-ood", 1);
+    t.reset(3).unwrap();
+    let mut before = Observation::default();
+    t.observe(&mut before);
+    let state = before.state.clone().expect("state mode has a state vector");
+    let (hand, object, goal) = (t.hand(), t.object(), t.goal_position());
+    let want = [object - hand, goal - object].map(|v| v.to_array()).concat();
+    assert_eq!(state, want, "hand to object, object to goal");
+    assert_eq!(before.proprio.len(), 4, "lift, arm, wrist yaw, holding");
+    // Driving the base moves the hand but changes no proprioceptive value: the base's world
+    // position is not observed.
+    let o = t.step(&Action::Discrete(0)).unwrap();
+    assert!(!o.failed_action);
+    let mut after = Observation::default();
+    t.observe(&mut after);
+    assert_eq!(after.proprio, before.proprio);
+    let moved = after.state.unwrap()[0] - state[0];
+    assert!((moved + 0.05).abs() < 1e-4, "hand to object changed by {moved} in x");
 }
 
 #[test]

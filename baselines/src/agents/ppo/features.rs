@@ -8,7 +8,7 @@ use spp_benchmark::{GoalKind, Observation, ObservationSpace};
 pub fn feature_len(space: &ObservationSpace) -> usize {
     space.proprio.dim()
         + space.goal.dim()
-        + space.privileged.as_ref().map_or(0, |p| p.dim())
+        + space.state.as_ref().map_or(0, |p| p.dim())
         + GoalKind::ALL.len()
 }
 
@@ -21,7 +21,7 @@ pub fn goal_span(space: &ObservationSpace) -> (usize, usize) {
 pub fn push_features(obs: &Observation, out: &mut Vec<f32>) {
     out.extend_from_slice(&obs.proprio);
     out.extend_from_slice(&obs.goal);
-    if let Some(p) = &obs.privileged {
+    if let Some(p) = &obs.state {
         out.extend_from_slice(p);
     }
     for k in GoalKind::ALL {
@@ -29,8 +29,15 @@ pub fn push_features(obs: &Observation, out: &mut Vec<f32>) {
     }
 }
 
+/// The smallest spread a feature is divided by. A feature that is constant in training (the
+/// goal of episodic Sawyer-Peg, a fixed container) has a variance near 0: divided by
+/// `sqrt(var + 1e-8)` alone, a 1 cm shift at evaluation saturated it at the clip (+/- 10).
+/// With this floor the same shift moves it by 0.2. (The reference does not normalise inputs;
+/// it feeds them to a linear layer and a LayerNorm.)
+pub const MIN_SPREAD: f64 = 0.05;
+
 /// Running mean and variance per feature (Welford, merged per batch), applied as
-/// `(x - mean) / sqrt(var + 1e-8)` clipped to +/- 10; frozen in evaluation.
+/// `(x - mean) / max(sqrt(var + 1e-8), MIN_SPREAD)` clipped to +/- 10; frozen in evaluation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunningNorm {
     mean: Vec<f64>,
@@ -90,8 +97,32 @@ impl RunningNorm {
         let dim = self.mean.len();
         for (i, x) in rows.iter_mut().enumerate() {
             let d = i % dim;
-            let z = (f64::from(*x) - self.mean[d]) / (self.var[d] + 1e-8).sqrt();
+            let spread = (self.var[d] + 1e-8).sqrt().max(MIN_SPREAD);
+            let z = (f64::from(*x) - self.mean[d]) / spread;
             *x = z.clamp(-10.0, 10.0) as f32;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_feature_constant_in_training_moves_by_less_than_one_for_a_centimetre() {
+        let mut norm = RunningNorm::new(2);
+        // Feature 0 is constant (a goal fixed at 0.6 m), feature 1 spreads over a metre.
+        let rows: Vec<f32> = (0..1000).flat_map(|i| [0.6, (i % 100) as f32 / 100.0]).collect();
+        norm.update(&rows);
+        let mut at = [0.6, 0.5];
+        let mut shifted = [0.61, 0.51];
+        norm.apply(&mut at);
+        norm.apply(&mut shifted);
+        let moved = (shifted[0] - at[0]).abs();
+        assert!(moved < 1.0, "1 cm moved the constant feature's input by {moved}");
+        assert!(moved > 0.05, "the constant feature no longer reacts at all: {moved}");
+        // A feature with a real spread is normalised by it, as before.
+        let spread = (shifted[1] - at[1]).abs();
+        assert!((spread - 0.01 / 0.2887).abs() < 2e-3, "{spread}");
     }
 }
