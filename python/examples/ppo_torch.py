@@ -36,7 +36,7 @@ GYM_IDS = {
 
 
 def flatten(obs: dict[str, np.ndarray]) -> torch.Tensor:
-    """proprio, goal, the state-mode object poses and the one-hot goal kind side by side (the
+    """proprio, goal, the task's state vector and the one-hot goal kind side by side (the
     vector the Rust PPO reads in state mode)."""
     kind = np.eye(3, dtype=np.float32)[obs["goal_kind"]]
     parts = [obs["proprio"], obs["goal"], obs["state"], kind]

@@ -5,8 +5,9 @@
 //! actions move the base along x, the lift, the telescoping arm and the wrist yaw in 5 cm / 2
 //! degree steps, grasp (magic grasp within 6 cm of the gripper) and release (the object falls
 //! and is simulated until it rests). Observations: the 224x224 wrist image (rgb mode), the goal
-//! vector (polar hand and goal positions with their heights), proprioception and the prompt;
-//! state mode swaps the image for the object and container poses. Splits: train, pos-ood,
+//! vector (polar hand and goal positions with their heights), proprioception (the arm, no base
+//! position) and the prompt; state mode swaps the image for egocentric relative vectors (hand
+//! to object, object to goal) in the robot's frame. Splits: train, pos-ood,
 //! vis-ood, obj-ood, all-ood (`splits/spp/*.toml`); object budgets 1, 2, 4 (`--option budget=N`).
 //!
 //! Choices where the paper is silent are documented on the items they concern (layout, goal

@@ -1,5 +1,5 @@
-//! The vector features of an observation (proprio, goal vector, privileged state where the
-//! mode gives it, the goal kind one-hot) and their running normalisation.
+//! The vector features of an observation (proprio, goal vector, the task's state vector where
+//! the mode gives it, the goal kind one-hot) and their running normalisation.
 
 use serde::{Deserialize, Serialize};
 use spp_benchmark::{GoalKind, Observation, ObservationSpace};

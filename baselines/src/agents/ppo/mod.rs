@@ -5,7 +5,7 @@
 //! bootstrapping at truncations and goal switches from the final observation.
 //!
 //! Not the paper's network: its frozen CLIP encoder is not available offline. An MLP reads the
-//! vector observations (proprio, goal vector, privileged poses in `state` mode, goal kind); in
+//! vector observations (proprio, goal vector, the task's state vector in `state` mode, goal kind); in
 //! `rgb` mode a small CNN, one for every camera view, trained from scratch with random-shift
 //! augmentation, adds its features; the prompt enters as the mean of learned word embeddings
 //! (hashed words, `prompt_dim` wide; 0 turns it off).
