@@ -257,7 +257,7 @@ fn runs_of_older_semantics_are_labelled_refused_by_submit_and_not_resumed() {
     let dir = make("old", "400");
     let path = dir.join("run.json");
     let mut record: serde_json::Value = serde_json::from_slice(&fs::read(&path).unwrap()).unwrap();
-    assert_eq!(record["semantics_version"], 2);
+    assert_eq!(record["semantics_version"], u64::from(spp_benchmark::results::SEMANTICS_VERSION));
     // A run.json from before the field existed reads as semantics version 1.
     record.as_object_mut().unwrap().remove("semantics_version");
     fs::write(&path, serde_json::to_vec_pretty(&record).unwrap()).unwrap();

@@ -10,8 +10,9 @@ use spp_benchmark::results::MemoryOutput;
 use spp_benchmark::{ActInput, Action, Agent, AgentError};
 use spp_tasks::spp::{Privileged, SppFactory};
 
-/// Lines the hand up behind the object (seen from +x), lowers it to the object's height and
-/// drives the base along +x until the object is off the table; uses privileged state.
+/// Lines the hand up behind the object (seen from the nearer table end), lowers it to the
+/// object's height and drives the base toward that end until the object is off the table;
+/// uses privileged state.
 struct Pusher;
 
 impl Agent for Pusher {
@@ -27,20 +28,23 @@ impl Agent for Pusher {
                 let p = Privileged::parse(v).expect("SPP privileged state");
                 // At wrist yaw 0 the hand is at (base + 0.01, -0.08 - arm, 0.14 + lift).
                 let hand = [p.q[0] as f32 + 0.01, -0.08 - p.q[2] as f32, 0.14 + p.q[1] as f32];
+                // Push toward the nearer end of the table (the container stands at the centre):
+                // `ahead` drives the base that way, `back` the other.
+                let (ahead, back, dir) = if p.object.x >= 0.0 { (0, 1, 1.0) } else { (1, 0, -1.0) };
                 let a = if p.object.z < 0.6 {
-                    0 // the object fell: keep driving (the wall stops the base)
+                    ahead // the object fell: keep driving (the wall stops the base)
                 } else if (hand[1] - p.object.y).abs() > 0.03 && hand[2] > p.object.z + 0.1 {
                     if hand[1] > p.object.y {
                         4
                     } else {
                         5
                     }
-                } else if hand[0] > p.object.x - 0.14 && hand[2] > p.object.z + 0.1 {
-                    1
+                } else if dir * (hand[0] - p.object.x) > -0.14 && hand[2] > p.object.z + 0.1 {
+                    back
                 } else if hand[2] > p.object.z + 0.03 {
                     3
                 } else {
-                    0
+                    ahead
                 };
                 Action::Discrete(a)
             })
