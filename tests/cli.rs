@@ -34,7 +34,7 @@ fn unknown_names_fail_with_did_you_mean_and_the_accepted_names() {
     let cases: [(&[&str], &str); 4] = [
         (
             &["run", "--split", "fra", "--out", out],
-            "unknown split `fra` (did you mean `far`?); accepted: all-ood, far, in-domain, novel-box, novel-hole, obj-ood, pos-ood, train, val, vis-ood",
+            "unknown split `fra` (did you mean `far`?); accepted: all-ood, far, in-domain, novel-box, novel-hole, obj-ood, pos-ood, pos-ood-wide, train, val, vis-ood",
         ),
         (
             &["run", "--split", "far", "--task", "lien", "--out", out],

@@ -331,11 +331,25 @@ pub fn read_run(root: &Path, crate_version: &str) -> Result<RunRecord, ResultsEr
     Ok(run)
 }
 
-/// Reads every line of a JSONL file; a bad line is an error with its number.
+/// The gzipped copy of `path` (`train.jsonl.gz`), as committed run records keep their phase log.
+pub fn gzipped(path: &Path) -> PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".gz");
+    PathBuf::from(name)
+}
+
+/// Reads every line of a JSONL file, or of its gzipped copy (`<path>.gz`) when the file itself
+/// is absent; a bad line is an error with its number.
 pub fn read_jsonl<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ResultsError> {
-    let file = File::open(path).map_err(io_err(path))?;
+    let gz = gzipped(path);
+    let reader: Box<dyn BufRead> = if !path.exists() && gz.exists() {
+        let file = File::open(&gz).map_err(io_err(&gz))?;
+        Box::new(BufReader::new(flate2::read::GzDecoder::new(file)))
+    } else {
+        Box::new(BufReader::new(File::open(path).map_err(io_err(path))?))
+    };
     let mut out = Vec::new();
-    for (i, line) in BufReader::new(file).lines().enumerate() {
+    for (i, line) in reader.lines().enumerate() {
         let line = line.map_err(io_err(path))?;
         if line.trim().is_empty() {
             continue;
@@ -373,6 +387,25 @@ mod tests {
         drop(d);
         let err = RunDir::resume(dir.path(), 100, 0).err().unwrap();
         assert!(err.to_string().contains("corrupt"), "{err}");
+    }
+
+    #[test]
+    fn a_gzipped_log_is_read_when_the_plain_one_is_absent() {
+        use std::io::Write as _;
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(names::TRAIN);
+        let mut gz = flate2::write::GzEncoder::new(
+            File::create(gzipped(&path)).unwrap(),
+            flate2::Compression::best(),
+        );
+        gz.write_all(b"{\"a\":1}\n{\"a\":2}\n").unwrap();
+        gz.finish().unwrap();
+        let rows: Vec<serde_json::Value> = read_jsonl(&path).unwrap();
+        assert_eq!(rows, vec![serde_json::json!({"a": 1}), serde_json::json!({"a": 2})]);
+        // The plain file wins when both exist.
+        fs::write(&path, "{\"a\":3}\n").unwrap();
+        let rows: Vec<serde_json::Value> = read_jsonl(&path).unwrap();
+        assert_eq!(rows, vec![serde_json::json!({"a": 3})]);
     }
 
     #[test]

@@ -17,6 +17,9 @@ pub enum Placement {
     /// unchanged), so no position lies outside what training showed (the reference's
     /// `fixed_container = False`).
     Countertop,
+    /// `pos-ood-wide` (semantics v2's Pos-OoD, an extra split): object and container anywhere
+    /// on the reachable table, the container at a random yaw.
+    Wide,
 }
 
 /// The object budgets of the paper.

@@ -14,16 +14,17 @@ use super::world::SppTask;
 use crate::sim::assets::Catalogue;
 use crate::sim::render::render_pool;
 
-const SPLIT_FILES: [(&str, &str); 5] = [
+const SPLIT_FILES: [(&str, &str); 6] = [
     ("splits/spp/train.toml", include_str!("../../../splits/spp/train.toml")),
     ("splits/spp/pos-ood.toml", include_str!("../../../splits/spp/pos-ood.toml")),
+    ("splits/spp/pos-ood-wide.toml", include_str!("../../../splits/spp/pos-ood-wide.toml")),
     ("splits/spp/vis-ood.toml", include_str!("../../../splits/spp/vis-ood.toml")),
     ("splits/spp/obj-ood.toml", include_str!("../../../splits/spp/obj-ood.toml")),
     ("splits/spp/all-ood.toml", include_str!("../../../splits/spp/all-ood.toml")),
 ];
 
 /// A split file whose config does not fit the catalogue.
-/// Builds SPP envs for the five splits.
+/// Builds SPP envs for the paper's five splits and `pos-ood-wide`.
 pub struct SppFactory {
     splits: Vec<SplitDef>,
     catalogue: Arc<Catalogue>,

@@ -39,6 +39,10 @@ impl Region {
 /// container from it too, its rotation unchanged.
 pub const COUNTERTOP_SPACE: Region =
     Region { min: [-0.4, -0.56, TABLE_TOP], max: [0.4, -0.28, TABLE_TOP] };
+/// The reachable part of the table (the arm reaches y = -0.60; the far 0.2 m is out of reach):
+/// where `pos-ood-wide` places object and container, fully on the table.
+pub const REACHABLE_TABLE_AREA: Region =
+    Region { min: [-0.62, -0.56, TABLE_TOP], max: [0.62, -0.27, TABLE_TOP] };
 /// The training container's fixed position: the centre of the countertop space's depth, at
 /// the table's centre line.
 pub const TRAIN_CONTAINER_AT: [f32; 2] = [0.0, -0.40];

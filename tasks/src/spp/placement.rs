@@ -7,8 +7,8 @@ use thiserror::Error;
 
 use super::config::{Placement, SppConfig};
 use super::layout::{
-    Region, COUNTERTOP_SPACE, MIN_SEPARATION, PLACEMENT_TRIES, TABLE_MAX, TABLE_MIN,
-    TRAIN_CONTAINER_AT, WALLS,
+    Region, COUNTERTOP_SPACE, MIN_SEPARATION, PLACEMENT_TRIES, REACHABLE_TABLE_AREA, TABLE_MAX,
+    TABLE_MIN, TRAIN_CONTAINER_AT, WALLS,
 };
 use super::looks::Looks;
 use super::scene::{Placed, Recipe};
@@ -60,23 +60,30 @@ pub fn draw_recipe(
     let radius = |name: &str| catalogue.get(name).map_or(0.15, |p| p.footprint_radius());
     let (ro, rc) = (radius(&object_name), radius(&container_name));
     let fail = |what: &str| PlacementError { seed, what: what.into(), tries: PLACEMENT_TRIES };
+    let area = match config.placement {
+        Placement::Train | Placement::Countertop => &COUNTERTOP_SPACE,
+        Placement::Wide => &REACHABLE_TABLE_AREA,
+    };
     let container_at = match config.placement {
         Placement::Train => TRAIN_CONTAINER_AT,
-        Placement::Countertop => (0..PLACEMENT_TRIES)
-            .map(|_| uniform(rng, &COUNTERTOP_SPACE))
+        Placement::Countertop | Placement::Wide => (0..PLACEMENT_TRIES)
+            .map(|_| uniform(rng, area))
             .find(|&at| on_table(at, rc))
             .ok_or_else(|| fail(&container_name))?,
     };
     let object_at = (0..PLACEMENT_TRIES)
-        .map(|_| uniform(rng, &COUNTERTOP_SPACE))
+        .map(|_| uniform(rng, area))
         .find(|&at| {
             let d = (at[0] - container_at[0]).hypot(at[1] - container_at[1]);
             d >= MIN_SEPARATION && d >= ro + rc + 0.02 && on_table(at, ro)
         })
         .ok_or_else(|| fail(&object_name))?;
     let object_yaw = rng.random_range(0.0..std::f32::consts::TAU);
-    // The container keeps its rotation in every split (the reference sets none).
-    let container_yaw = 0.0;
+    // The container keeps its rotation (the reference sets none), but in `pos-ood-wide`.
+    let container_yaw = match config.placement {
+        Placement::Train | Placement::Countertop => 0.0,
+        Placement::Wide => rng.random_range(0.0..std::f32::consts::TAU),
+    };
     let looks = if config.random_looks { Looks::random(rng) } else { Looks::training() };
     let distractors = place_distractors(&config.distractors, rng);
     Ok(Recipe {

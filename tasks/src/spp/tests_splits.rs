@@ -114,6 +114,15 @@ fn pos_ood_moves_the_container_within_the_space_training_draws_objects_from() {
     let spread = xs.iter().fold(f32::NEG_INFINITY, |a, &b| a.max(b))
         - xs.iter().fold(f32::INFINITY, |a, &b| a.min(b));
     assert!(spread > 0.5, "Pos-OoD containers span only {spread} m of the space");
+    // `pos-ood-wide` keeps semantics v2's Pos-OoD: most of its tasks leave the space.
+    let mut wide = task("pos-ood-wide", 4);
+    let outside = (0..200)
+        .filter(|&seed| {
+            wide.reset(seed).unwrap();
+            !inside(wide.container_pose().translation) || !inside(wide.object())
+        })
+        .count();
+    assert!(outside > 100, "only {outside} of 200 wide tasks leave the countertop space");
     assert_eq!(RANDOM_TARGET_BOX.min[..2], COUNTERTOP_SPACE.min[..2]);
     assert_eq!(RANDOM_TARGET_BOX.max[..2], COUNTERTOP_SPACE.max[..2]);
 }
