@@ -58,3 +58,5 @@ pub use world::SawyerPegTask;
 mod tests;
 #[cfg(test)]
 mod tests_forces;
+#[cfg(test)]
+mod tests_frames;
