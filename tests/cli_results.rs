@@ -281,3 +281,92 @@ fn runs_of_older_semantics_are_labelled_refused_by_submit_and_not_resumed() {
     let resume = bench(&["run", "--resume", dir_s, "--quiet"]);
     assert!(stderr(&resume).contains("semantics version 1"), "{}", stderr(&resume));
 }
+
+#[test]
+fn site_builds_from_records_and_refuses_what_report_and_leaderboard_refuse() {
+    let tmp = tempfile::tempdir().unwrap();
+    let runs = tmp.path().join("runs");
+    let entries = tmp.path().join("entries");
+    let run = runs.join("oracle-1");
+    let o = bench(&[
+        "run",
+        "--split",
+        "far",
+        "--agent",
+        "oracle",
+        "--train-steps",
+        "400",
+        "--eval-every",
+        "200",
+        "--seed",
+        "1",
+        "--out",
+        runs.to_str().unwrap(),
+        "--run-id",
+        "oracle-1",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = entries.to_str().unwrap();
+    let ok = bench(&["submit", run.to_str().unwrap(), "--name", "oracle", "--entries", e]);
+    assert!(ok.status.success(), "{}", stderr(&ok));
+    let site = tmp.path().join("site");
+    let build = || {
+        bench(&[
+            "site",
+            site.to_str().unwrap(),
+            "--entries",
+            e,
+            "--runs",
+            runs.to_str().unwrap(),
+            "--media",
+            "none",
+        ])
+    };
+    let o = build();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("pages"), "{}", stdout(&o));
+    let entry: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(entries.join("oracle.json")).unwrap()).unwrap();
+    let score = entry["splits"]["far"]["score"].as_f64().unwrap();
+    let index = fs::read_to_string(site.join("index.html")).unwrap();
+    assert!(index.contains(&format!("{score:.3}")) && index.contains("entries/oracle.html"));
+    let page = fs::read_to_string(site.join("runs/oracle-1.html")).unwrap();
+    assert!(page.contains("<svg") && page.contains("../raw/oracle-1/eval.jsonl"));
+    assert!(site.join("tasks/spp.html").exists() && site.join("raw/oracle-1/run.json").exists());
+    // A malformed entry: the leaderboard's error, and the previous site stays as it was.
+    fs::write(entries.join("broken.json"), "{ not json").unwrap();
+    let board = bench(&["leaderboard", "--entries", e]);
+    let bad = build();
+    assert!(!bad.status.success() && !board.status.success());
+    let why = stderr(&board);
+    assert!(
+        why.contains("broken.json") && stderr(&bad).contains(why.trim()),
+        "{why} / {}",
+        stderr(&bad)
+    );
+    assert_eq!(fs::read_to_string(site.join("index.html")).unwrap(), index);
+    fs::remove_file(entries.join("broken.json")).unwrap();
+    // A corrupt run record: the report's error.
+    fs::write(run.join("eval.jsonl"), "{ broken\n").unwrap();
+    let report =
+        bench(&["report", run.to_str().unwrap(), "--out", tmp.path().join("r").to_str().unwrap()]);
+    let bad = build();
+    assert!(
+        stderr(&report).contains("eval.jsonl:1") && stderr(&bad).contains("eval.jsonl:1"),
+        "{}",
+        stderr(&bad)
+    );
+    let unknown = bench(&["site", site.to_str().unwrap(), "--media", "nosuch"]);
+    assert!(
+        stderr(&unknown).contains("nosuch") && stderr(&unknown).contains("spp"),
+        "{}",
+        stderr(&unknown)
+    );
+    let left: Vec<String> = fs::read_dir(tmp.path())
+        .unwrap()
+        .map(|d| d.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(left.is_empty(), "temporary folders left: {left:?}");
+}

@@ -4,10 +4,12 @@
 //! reads run folders (`run.json` + `eval.jsonl`) and groups them by (task, split, regime,
 //! agent), the unit every table and plot is drawn over.
 
+pub mod entries_dir;
 pub mod entry;
 pub mod plots;
 pub mod report;
 pub mod report_files;
+pub mod site;
 pub mod stats;
 
 use std::collections::BTreeMap;

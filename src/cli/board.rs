@@ -5,8 +5,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use spp_benchmark::results::{read_json, write_atomic, write_json_atomic};
-use spp_leaderboard::entry::{board, entry_of, Entry};
+use spp_benchmark::results::{write_atomic, write_json_atomic};
+use spp_leaderboard::entries_dir::read_entries;
+use spp_leaderboard::entry::{board, entry_of};
 use spp_leaderboard::{load_run, LoadedRun};
 
 use super::run::CRATE_VERSION;
@@ -106,18 +107,7 @@ fn check_distinct(dirs: &[PathBuf]) -> Result<()> {
 
 /// Renders the board from the entries.
 pub fn leaderboard(args: LeaderboardArgs) -> Result<()> {
-    let mut entries: Vec<Entry> = Vec::new();
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&args.entries)
-        .with_context(|| format!("cannot read {}", args.entries.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
-    paths.sort();
-    for p in paths {
-        let e: Entry = read_json(&p)?;
-        e.check().map_err(|why| anyhow::anyhow!("{}: {why}", p.display()))?;
-        entries.push(e);
-    }
+    let entries = read_entries(&args.entries)?;
     let md = board(&entries);
     match args.out {
         Some(path) => {

@@ -8,6 +8,8 @@ mod list;
 mod measure;
 mod report;
 mod run;
+mod site;
+mod site_media;
 
 use std::path::PathBuf;
 
@@ -34,6 +36,8 @@ enum Command {
     Submit(board::SubmitArgs),
     /// Render the leaderboard from its entries.
     Leaderboard(board::LeaderboardArgs),
+    /// The leaderboard, run reports and task pages as a static web site.
+    Site(site::SiteArgs),
     /// Measure speed (harness, simulation, measures).
     Bench(bench::BenchArgs),
     /// Print each measure's values in normal play and in irreversible states, to choose thresholds.
@@ -142,6 +146,7 @@ pub fn main() -> Result<()> {
         Command::Report(args) => report::report(args),
         Command::Submit(args) => board::submit(args),
         Command::Leaderboard(args) => board::leaderboard(args),
+        Command::Site(args) => site::site(args),
         Command::Bench(args) => bench::bench(args),
         Command::Calibrate(args) => calibrate::calibrate(args),
         Command::Measure(args) => measure::measure(args),

@@ -1,0 +1,246 @@
+//! Success curves as inline SVG: a line per configuration with its uncertainty band, a dot per
+//! checkpoint and per seed whose hover text (an SVG `<title>`) gives the exact numbers. The
+//! legend is HTML beside the figure, so it never hides a curve.
+
+use super::html::{esc, int};
+
+/// Line colours (matplotlib's tab10, as the PNG plots), cycled.
+pub const PALETTE: [&str; 10] = [
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf",
+];
+
+const WIDTH: f64 = 640.0;
+const HEIGHT: f64 = 340.0;
+const LEFT: f64 = 56.0;
+const RIGHT: f64 = 18.0;
+const TOP: f64 = 14.0;
+const BOTTOM: f64 = 46.0;
+
+/// One point of a line: x, the value and its band, and the hover text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// Resets or env steps.
+    pub x: f64,
+    /// Success.
+    pub y: f64,
+    /// Lower edge of the band.
+    pub low: f64,
+    /// Upper edge of the band.
+    pub high: f64,
+    /// What hovering the point shows.
+    pub tip: String,
+}
+
+/// One line: a configuration's estimate per checkpoint, and each seed's own points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Line {
+    /// Legend label.
+    pub label: String,
+    /// The estimate per checkpoint, in x order.
+    pub points: Vec<Point>,
+    /// Each seed's checkpoints (`low`/`high` are the seed's own interval).
+    pub seeds: Vec<Point>,
+}
+
+/// Which x axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum XAxis {
+    /// Resets spent, log scale.
+    Resets,
+    /// Env steps, linear.
+    Steps,
+}
+
+/// A figure: the x axis and its lines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chart {
+    /// Accessible title of the figure.
+    pub title: String,
+    /// The x axis.
+    pub axis: XAxis,
+    /// The lines.
+    pub lines: Vec<Line>,
+}
+
+/// The x range and tick positions: decades for resets (integer labels), round steps for
+/// steps (`500k`, `1M`).
+fn ticks(axis: XAxis, xs: &[f64]) -> (f64, f64, Vec<(f64, String)>) {
+    let max = xs.iter().copied().fold(0.0f64, f64::max);
+    match axis {
+        XAxis::Resets => {
+            let min = xs.iter().copied().filter(|&x| x > 0.0).fold(f64::INFINITY, f64::min);
+            let lo = if min.is_finite() { min.log10().floor() } else { 0.0 };
+            let hi = max.max(1.0).log10().ceil().max(lo + 1.0);
+            let ticks =
+                (lo as i32..=hi as i32).map(|p| (10f64.powi(p), int(10u64.pow(p.max(0) as u32))));
+            (10f64.powf(lo), 10f64.powf(hi), ticks.collect())
+        }
+        XAxis::Steps => {
+            let top = max.max(1.0);
+            let raw = top / 5.0;
+            let mag = 10f64.powf(raw.log10().floor());
+            let step = [1.0, 2.0, 2.5, 5.0, 10.0].iter().map(|m| m * mag).find(|&s| s >= raw);
+            let step = step.unwrap_or(10.0 * mag);
+            let n = (top / step).ceil() as u64;
+            let ticks = (0..=n).map(|i| (i as f64 * step, short(i as f64 * step))).collect();
+            (0.0, n as f64 * step, ticks)
+        }
+    }
+}
+
+/// `1.5M`, `500k`, `40`.
+fn short(v: f64) -> String {
+    let trim = |x: f64| {
+        let s = format!("{x:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
+    if v >= 1e6 {
+        format!("{}M", trim(v / 1e6))
+    } else if v >= 1e3 {
+        format!("{}k", trim(v / 1e3))
+    } else {
+        trim(v)
+    }
+}
+
+/// The figure as an SVG element with an HTML legend after it, wrapped in a `<figure>`.
+pub fn render(chart: &Chart) -> String {
+    let xs: Vec<f64> =
+        chart.lines.iter().flat_map(|l| l.points.iter().chain(&l.seeds).map(|p| p.x)).collect();
+    let (x0, x1, xticks) = ticks(chart.axis, &xs);
+    let log = chart.axis == XAxis::Resets;
+    let fx = |x: f64| {
+        let t = if log {
+            (x.max(x0).log10() - x0.log10()) / (x1.log10() - x0.log10())
+        } else {
+            (x - x0) / (x1 - x0)
+        };
+        LEFT + t * (WIDTH - LEFT - RIGHT)
+    };
+    let fy = |y: f64| TOP + (1.0 - y.clamp(0.0, 1.0)) * (HEIGHT - TOP - BOTTOM);
+    let mut s = format!(
+        "<figure class=\"chart\"><svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {WIDTH} \
+         {HEIGHT}\" role=\"img\" aria-label=\"{}\">\n",
+        esc(&chart.title)
+    );
+    for i in 0..=4 {
+        let y = f64::from(i) / 4.0;
+        s.push_str(&format!(
+            "<line class=\"grid\" x1=\"{LEFT}\" x2=\"{right:.1}\" y1=\"{py:.1}\" y2=\"{py:.1}\"/>\
+             <text class=\"tick\" x=\"{tx:.1}\" y=\"{ty:.1}\" text-anchor=\"end\">{y:.2}</text>\n",
+            right = WIDTH - RIGHT,
+            py = fy(y),
+            tx = LEFT - 6.0,
+            ty = fy(y) + 4.0,
+        ));
+    }
+    for (x, label) in &xticks {
+        s.push_str(&format!(
+            "<line class=\"grid\" x1=\"{0:.1}\" x2=\"{0:.1}\" y1=\"{TOP}\" y2=\"{1:.1}\"/>\
+             <text class=\"tick\" x=\"{0:.1}\" y=\"{2:.1}\" text-anchor=\"middle\">{3}</text>\n",
+            fx(*x),
+            HEIGHT - BOTTOM,
+            HEIGHT - BOTTOM + 16.0,
+            esc(label)
+        ));
+    }
+    let x_name = if log { "resets spent (log scale)" } else { "env steps" };
+    s.push_str(&format!(
+        "<text class=\"axis\" x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{x_name}</text>\
+         <text class=\"axis\" transform=\"translate(14 {:.1}) rotate(-90)\" \
+         text-anchor=\"middle\">success</text>\n",
+        (LEFT + WIDTH - RIGHT) / 2.0,
+        HEIGHT - 8.0,
+        (TOP + HEIGHT - BOTTOM) / 2.0
+    ));
+    for (i, line) in chart.lines.iter().enumerate() {
+        let colour = PALETTE[i % PALETTE.len()];
+        s.push_str(&format!("<g class=\"series\" data-label=\"{}\">\n", esc(&line.label)));
+        if line.points.len() > 1 {
+            let upper = line.points.iter().map(|p| format!("{:.1},{:.1}", fx(p.x), fy(p.high)));
+            let lower =
+                line.points.iter().rev().map(|p| format!("{:.1},{:.1}", fx(p.x), fy(p.low)));
+            let band: Vec<String> = upper.chain(lower).collect();
+            s.push_str(&format!(
+                "<polygon class=\"band\" fill=\"{colour}\" points=\"{}\"/>\n",
+                band.join(" ")
+            ));
+            let path: Vec<String> =
+                line.points.iter().map(|p| format!("{:.1},{:.1}", fx(p.x), fy(p.y))).collect();
+            s.push_str(&format!(
+                "<polyline class=\"line\" stroke=\"{colour}\" points=\"{}\"/>\n",
+                path.join(" ")
+            ));
+        }
+        for p in &line.seeds {
+            s.push_str(&format!(
+                "<circle class=\"seed\" cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" stroke=\"{colour}\">\
+                 <title>{}</title></circle>\n",
+                fx(p.x),
+                fy(p.y),
+                esc(&p.tip)
+            ));
+        }
+        for p in &line.points {
+            s.push_str(&format!(
+                "<circle class=\"point\" cx=\"{:.1}\" cy=\"{:.1}\" r=\"4\" fill=\"{colour}\">\
+                 <title>{}</title></circle>\n",
+                fx(p.x),
+                fy(p.y),
+                esc(&p.tip)
+            ));
+        }
+        s.push_str("</g>\n");
+    }
+    s.push_str("</svg>\n<figcaption><ul class=\"legend\">");
+    for (i, line) in chart.lines.iter().enumerate() {
+        s.push_str(&format!(
+            "<li><span class=\"swatch\" style=\"background:{}\"></span>{}</li>",
+            PALETTE[i % PALETTE.len()],
+            esc(&line.label)
+        ));
+    }
+    s.push_str("</ul></figcaption></figure>\n");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(x: f64, y: f64) -> Point {
+        Point { x, y, low: y - 0.1, high: y + 0.1, tip: format!("{x} resets: {y}") }
+    }
+
+    #[test]
+    fn reset_ticks_are_whole_decades_and_step_ticks_round_numbers() {
+        let (lo, hi, t) = ticks(XAxis::Resets, &[16.0, 2345.0]);
+        assert_eq!((lo, hi), (10.0, 10_000.0));
+        let labels: Vec<&str> = t.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(labels, ["10", "100", "1,000", "10,000"]);
+        let (_, hi, t) = ticks(XAxis::Steps, &[0.0, 5_000_000.0]);
+        assert_eq!(hi, 5_000_000.0);
+        assert_eq!(t[1].1, "1M");
+        assert_eq!(short(2_500_000.0), "2.5M");
+        assert_eq!(short(500_000.0), "500k");
+    }
+
+    #[test]
+    fn every_point_and_seed_carries_its_numbers_on_hover() {
+        let chart = Chart {
+            title: "spp-v2 train".into(),
+            axis: XAxis::Resets,
+            lines: vec![Line {
+                label: "ours-std · ppo".into(),
+                points: vec![point(16.0, 0.2), point(600.0, 0.9)],
+                seeds: vec![point(16.0, 0.25)],
+            }],
+        };
+        let svg = render(&chart);
+        assert_eq!(svg.matches("<circle").count(), 3);
+        assert!(svg.contains("<title>600 resets: 0.9</title>"));
+        assert!(svg.contains("<polyline"));
+        assert!(svg.contains("ours-std · ppo</li>"));
+    }
+}

@@ -1,0 +1,272 @@
+//! The results as a static web site (`spp-bench site`): the leaderboard with sortable,
+//! filterable tables, a page per entry and per run with hoverable curves, and a page per task
+//! with the agent's view of each split. Plain HTML, CSS and a few lines of JavaScript, no
+//! server and no network at view time.
+//!
+//! The site is written into a temporary folder beside `OUT`, its links checked, and only then
+//! moved into place: a failed build leaves the previous site (or nothing), never half a site.
+
+mod assets;
+mod board_page;
+mod chart;
+mod curves;
+mod entry_page;
+mod html;
+mod links;
+mod run_page;
+mod task_page;
+
+use std::path::{Path, PathBuf};
+
+use spp_benchmark::results::ResultsError;
+use thiserror::Error;
+
+use crate::entry::Entry;
+use crate::LoadedRun;
+
+/// An integer with thousands separators (`500,000`), as the pages write counts.
+pub use html::int as thousands;
+pub use links::broken_links;
+
+/// Why the site could not be built.
+#[derive(Debug, Error)]
+pub enum SiteError {
+    /// A file could not be written or moved.
+    #[error("{path}: {source}")]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// The error.
+        source: std::io::Error,
+    },
+    /// A run folder could not be read.
+    #[error("{0}")]
+    Results(#[from] ResultsError),
+    /// Two runs or entries would get the same page.
+    #[error("{0}")]
+    Duplicate(String),
+    /// The generated pages link to files the site does not hold (a generator bug).
+    #[error("the generated site has broken links: {}", .0.join("; "))]
+    BrokenLinks(Vec<String>),
+}
+
+/// A picture the site shows (a camera view or an animated strip), made by the caller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Media {
+    /// File name under `media/` (`spp-v2/train-wrist.png`).
+    pub file: String,
+    /// Alternative text.
+    pub alt: String,
+    /// The file's bytes (PNG or GIF).
+    pub bytes: Vec<u8>,
+}
+
+/// One split of a task page.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SplitInfo {
+    /// Split name.
+    pub name: String,
+    /// `train` or `eval`.
+    pub role: String,
+    /// Evaluation episodes of the split.
+    pub episodes: u32,
+    /// One-line description.
+    pub description: String,
+    /// The prompt of evaluation task 0, if the task has prompts.
+    pub prompt: Option<String>,
+    /// The agent's camera views at the start of evaluation task 0.
+    pub views: Vec<Media>,
+    /// The scripted oracle solving evaluation task 0, animated.
+    pub strip: Option<Media>,
+    /// What the strip shows (`oracle succeeded in 87 steps`).
+    pub strip_caption: String,
+}
+
+/// A task page: what the task is, its protocol and its splits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskInfo {
+    /// Task ID with version (`spp-v2`).
+    pub id: String,
+    /// Task name (`spp`).
+    pub name: String,
+    /// Description.
+    pub description: String,
+    /// Protocol facts, in order (`training envs K` = `16`, ...).
+    pub protocol: Vec<(String, String)>,
+    /// The splits.
+    pub splits: Vec<SplitInfo>,
+}
+
+/// A run folder and its records.
+#[derive(Clone, Debug)]
+pub struct SiteRun {
+    /// Where the folder is (shown, and its records copied from).
+    pub dir: PathBuf,
+    /// Its records.
+    pub loaded: LoadedRun,
+}
+
+/// Everything the site shows.
+#[derive(Clone, Debug, Default)]
+pub struct SiteInput {
+    /// Leaderboard entries (checked).
+    pub entries: Vec<Entry>,
+    /// Run folders.
+    pub runs: Vec<SiteRun>,
+    /// Task pages.
+    pub tasks: Vec<TaskInfo>,
+    /// The generator's spp-bench version.
+    pub crate_version: String,
+}
+
+/// What [`write_site`] wrote: every file with its size in bytes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WrittenSite {
+    /// Files relative to the site root, sorted, with sizes.
+    pub files: Vec<(PathBuf, u64)>,
+}
+
+/// A page of the site: its path relative to the root and its HTML.
+pub(crate) struct Page {
+    pub path: String,
+    pub html: String,
+}
+
+/// The page of each run (`runs/<slug>.html`), unique per run.
+pub(crate) fn run_slugs(runs: &[SiteRun]) -> Vec<String> {
+    let mut slugs: Vec<String> = Vec::with_capacity(runs.len());
+    for r in runs {
+        let base = html::slug(&r.loaded.run.run_id);
+        let mut slug = base.clone();
+        let mut n = 2;
+        while slugs.contains(&slug) {
+            slug = format!("{base}-{n}");
+            n += 1;
+        }
+        slugs.push(slug);
+    }
+    slugs
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SiteError + '_ {
+    move |source| SiteError::Io { path: path.to_path_buf(), source }
+}
+
+fn write_file(root: &Path, rel: &str, bytes: &[u8]) -> Result<(), SiteError> {
+    let path = root.join(rel);
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).map_err(io(parent))?;
+    }
+    std::fs::write(&path, bytes).map_err(io(&path))
+}
+
+/// Every page of the site, in a fixed order.
+fn pages(input: &SiteInput) -> Result<Vec<Page>, SiteError> {
+    let slugs = run_slugs(&input.runs);
+    let mut names: Vec<&str> = Vec::new();
+    for e in &input.entries {
+        if names.contains(&e.name.as_str()) {
+            return Err(SiteError::Duplicate(format!("entry name `{}` appears twice", e.name)));
+        }
+        names.push(&e.name);
+    }
+    let mut out = vec![board_page::page(input), run_page::index(input, &slugs)];
+    out.extend(task_page::pages(input));
+    for e in &input.entries {
+        out.push(entry_page::page(e, input, &slugs));
+    }
+    for (r, slug) in input.runs.iter().zip(&slugs) {
+        out.push(run_page::page(r, slug, input));
+    }
+    Ok(out)
+}
+
+/// Writes the site for `input` into `out` (replacing a previous site there) and returns its
+/// files. Records of the runs (`run.json`, `eval.jsonl`) are copied under `raw/`.
+pub fn write_site(input: &SiteInput, out: &Path) -> Result<WrittenSite, SiteError> {
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&parent).map_err(io(&parent))?;
+    let name = out.file_name().map_or("site".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+    if tmp.exists() {
+        std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
+    }
+    let built = build_into(input, &tmp);
+    if let Err(e) = built {
+        let _ = std::fs::remove_dir_all(&tmp);
+        return Err(e);
+    }
+    let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+    if out.exists() {
+        std::fs::rename(out, &old).map_err(io(out))?;
+    }
+    std::fs::rename(&tmp, out).map_err(io(out))?;
+    if old.exists() {
+        std::fs::remove_dir_all(&old).map_err(io(&old))?;
+    }
+    let mut files = Vec::new();
+    list_files(out, out, &mut files)?;
+    files.sort();
+    Ok(WrittenSite { files })
+}
+
+fn build_into(input: &SiteInput, root: &Path) -> Result<(), SiteError> {
+    for page in pages(input)? {
+        write_file(root, &page.path, page.html.as_bytes())?;
+    }
+    write_file(root, "assets/site.css", assets::CSS.as_bytes())?;
+    write_file(root, "assets/site.js", assets::JS.as_bytes())?;
+    for task in &input.tasks {
+        for split in &task.splits {
+            for m in split.views.iter().chain(&split.strip) {
+                write_file(root, &format!("media/{}", m.file), &m.bytes)?;
+            }
+        }
+    }
+    let slugs = run_slugs(&input.runs);
+    for (r, slug) in input.runs.iter().zip(&slugs) {
+        for file in [spp_benchmark::results::names::RUN, spp_benchmark::results::names::EVAL] {
+            let from = r.dir.join(file);
+            let bytes = if from.exists() {
+                std::fs::read(&from).map_err(io(&from))?
+            } else {
+                // A committed record whose log is gzipped: the site serves the plain text.
+                read_gz(&r.dir.join(format!("{file}.gz")))?
+            };
+            write_file(root, &format!("raw/{slug}/{file}"), &bytes)?;
+        }
+    }
+    let broken = broken_links(root).map_err(io(root))?;
+    if !broken.is_empty() {
+        return Err(SiteError::BrokenLinks(broken));
+    }
+    Ok(())
+}
+
+fn read_gz(path: &Path) -> Result<Vec<u8>, SiteError> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(io(path))?;
+    let mut out = Vec::new();
+    flate2::read::GzDecoder::new(file).read_to_end(&mut out).map_err(io(path))?;
+    Ok(out)
+}
+
+fn list_files(root: &Path, dir: &Path, out: &mut Vec<(PathBuf, u64)>) -> Result<(), SiteError> {
+    for e in std::fs::read_dir(dir).map_err(io(dir))? {
+        let e = e.map_err(io(dir))?;
+        let path = e.path();
+        if path.is_dir() {
+            list_files(root, &path, out)?;
+        } else {
+            let size = e.metadata().map_err(io(&path))?.len();
+            out.push((path.strip_prefix(root).unwrap_or(&path).to_path_buf(), size));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,137 @@
+// The site's browser test: Debian's Chromium (headless), driven by playwright-core, opens a
+// site written by `spp-bench site` from disk and checks what a reader does with it: the
+// leaderboard sorts a column when its header is clicked and filters by regime, a run page draws
+// its curves and shows a point's numbers on hover, a task page's pictures load, and no page
+// prints a console error. A screenshot of each page is written and its size checked.
+//
+//   node check.mjs SITE_DIR SCREENSHOT_DIR
+import { chromium } from "playwright-core";
+import { mkdirSync, statSync } from "node:fs";
+import { join, resolve } from "node:path";
+import { pathToFileURL } from "node:url";
+
+const [siteDir, shotDir] = process.argv.slice(2).map((p) => resolve(p));
+if (!siteDir || !shotDir) {
+  console.error("usage: node check.mjs SITE_DIR SCREENSHOT_DIR");
+  process.exit(2);
+}
+mkdirSync(shotDir, { recursive: true });
+const executablePath = process.env.CHROMIUM || "/usr/bin/chromium";
+const browser = await chromium.launch({
+  executablePath,
+  args: [
+    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+  ],
+});
+const failures = [];
+const fail = (what) => failures.push(what);
+const consoleErrors = [];
+const report = { pages: {} };
+
+async function open(rel) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(`${rel}: ${m.text()}`); });
+  page.on("pageerror", (e) => consoleErrors.push(`${rel}: ${e.message}`));
+  page.on("requestfailed", (r) => consoleErrors.push(`${rel}: failed to load ${r.url()}`));
+  await page.goto(pathToFileURL(join(siteDir, rel)).href, { waitUntil: "load" });
+  return page;
+}
+
+async function shot(page, name) {
+  const file = join(shotDir, `${name}.png`);
+  await page.screenshot({ path: file, fullPage: true });
+  const size = statSync(file).size;
+  report.pages[name] = { screenshot: file, bytes: size };
+  if (size < 10_000) fail(`${name}: screenshot is only ${size} bytes`);
+}
+
+// Values of column `col` of the first table with at least three rows, as the DOM holds them.
+async function column(page, col) {
+  return page.$$eval("table.sortable", (tables, c) => {
+    const t = tables.find((x) => x.tBodies[0].rows.length >= 3);
+    return Array.from(t.tBodies[0].rows).map((r) => parseFloat(r.cells[c].dataset.v));
+  }, col);
+}
+
+// The leaderboard: click "final resets" (column 6) twice, check the order each time.
+{
+  const page = await open("index.html");
+  const tables = await page.$$eval("table.sortable", (t) => t.length);
+  if (tables === 0) fail("index.html: no leaderboard table");
+  const header = page.locator("table.sortable", { has: page.locator("tbody tr:nth-child(3)") })
+    .first().locator("thead th").nth(6);
+  await header.click();
+  const up = await column(page, 6);
+  if (up.some((v, i) => i > 0 && v < up[i - 1])) fail(`ascending sort gave ${up}`);
+  if ((await header.getAttribute("aria-sort")) !== "ascending") fail("aria-sort not ascending");
+  await header.click();
+  const down = await column(page, 6);
+  if (down.some((v, i) => i > 0 && v > down[i - 1])) fail(`descending sort gave ${down}`);
+  report.sorted = { ascending: up, descending: down };
+  // The regime filter: only rows of the chosen regime stay visible.
+  const regimes = await page.$$eval("select[data-filter=regime] option", (o) => o.map((x) => x.value).filter(Boolean));
+  if (regimes.length > 0) {
+    await page.selectOption("select[data-filter=regime]", regimes[0]);
+    const shown = await page.$$eval("section.board:not([hidden]) tbody tr:not([hidden])", (rows) => rows.map((r) => r.dataset.regime));
+    if (shown.length === 0 || shown.some((r) => r !== regimes[0])) fail(`filter ${regimes[0]} shows ${shown}`);
+    report.filtered = { regime: regimes[0], rows: shown.length };
+    await page.selectOption("select[data-filter=regime]", "");
+  }
+  await shot(page, "leaderboard");
+  await page.close();
+}
+
+// A run page draws its curves and shows a point's numbers on hover.
+{
+  const runs = await open("runs.html");
+  // The first run with evaluations (the last column holds its final success per split).
+  const href = await runs.$$eval("table.sortable tbody tr", (rows) => {
+    const row = rows.find((r) => r.cells[r.cells.length - 1].textContent.trim() !== "");
+    return row && row.querySelector("a").getAttribute("href");
+  });
+  if (!href) throw new Error("runs.html lists no run with evaluations");
+  await shot(runs, "runs");
+  await runs.close();
+  const page = await open(href);
+  const svg = await page.$$eval("figure.chart svg", (s) => s.length);
+  const dots = await page.$$eval("figure.chart circle", (c) => c.length);
+  const lines = await page.$$eval("figure.chart polyline", (c) => c.length);
+  if (svg === 0 || dots === 0) fail(`${href}: ${svg} charts with ${dots} points`);
+  await page.locator("figure.chart circle.point").last().hover();
+  const tip = await page.$eval("div.tip", (t) => (t.hidden ? "" : t.textContent));
+  if (!/success \d\.\d{3}/.test(tip)) fail(`${href}: hover text is "${tip}"`);
+  report.run = { page: href, charts: svg, points: dots, lines, hover: tip };
+  await shot(page, "run");
+  await page.close();
+}
+
+// An entry page, and a task page whose pictures load.
+{
+  const board = await open("index.html");
+  const entry = await board.$eval("section.board tbody tr a", (a) => a.getAttribute("href"));
+  await board.close();
+  const page = await open(entry);
+  await shot(page, "entry");
+  await page.close();
+  const tasks = await open("tasks.html");
+  const task = await tasks.$eval("table.sortable tbody tr a", (a) => a.getAttribute("href"));
+  await tasks.close();
+  const tp = await open(task);
+  const images = await tp.$$eval("img", (imgs) => imgs.map((i) => [i.getAttribute("src"), i.naturalWidth]));
+  const broken = images.filter(([, w]) => w === 0).map(([s]) => s);
+  if (broken.length > 0) fail(`${task}: pictures that did not load: ${broken}`);
+  report.task = { page: task, images: images.length };
+  await shot(tp, "task");
+  await tp.close();
+}
+
+await browser.close();
+for (const e of consoleErrors) fail(`console: ${e}`);
+report.failures = failures;
+console.log(JSON.stringify(report, null, 1));
+if (failures.length > 0) {
+  console.error(`site check FAILED:\n  ${failures.join("\n  ")}`);
+  process.exit(1);
+}
+console.error("site check passed");
