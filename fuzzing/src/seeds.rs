@@ -29,7 +29,16 @@ fn run_input(dir: &Path) -> std::io::Result<Vec<u8>> {
     out.push(0);
     out.extend(std::fs::read(dir.join("eval.jsonl"))?);
     out.push(0);
-    let train = std::fs::read_to_string(dir.join("train.jsonl"))?;
+    // Committed run records keep their phase log gzipped.
+    let plain = dir.join("train.jsonl");
+    let train = if plain.exists() {
+        std::fs::read_to_string(plain)?
+    } else {
+        let mut text = String::new();
+        let file = std::fs::File::open(dir.join("train.jsonl.gz"))?;
+        std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(file), &mut text)?;
+        text
+    };
     for line in train.lines().take(20) {
         out.extend(line.as_bytes());
         out.push(b'\n');
