@@ -114,16 +114,21 @@ async function column(page, col) {
   const page = await open(entry);
   await shot(page, "entry");
   await page.close();
+  // Every task page: its pictures load (the site under test has at least one task's).
   const tasks = await open("tasks.html");
-  const task = await tasks.$eval("table.sortable tbody tr a", (a) => a.getAttribute("href"));
+  const pages = await tasks.$$eval("table.sortable tbody tr a", (as) => as.map((a) => a.getAttribute("href")));
   await tasks.close();
-  const tp = await open(task);
-  const images = await tp.$$eval("img", (imgs) => imgs.map((i) => [i.getAttribute("src"), i.naturalWidth]));
-  const broken = images.filter(([, w]) => w === 0).map(([s]) => s);
-  if (broken.length > 0) fail(`${task}: pictures that did not load: ${broken}`);
-  report.task = { page: task, images: images.length };
-  await shot(tp, "task");
-  await tp.close();
+  report.task = { pages: pages.length, images: 0 };
+  for (const task of pages) {
+    const tp = await open(task);
+    const images = await tp.$$eval("img", (imgs) => imgs.map((i) => [i.getAttribute("src"), i.naturalWidth]));
+    const broken = images.filter(([, w]) => w === 0).map(([s]) => s);
+    if (broken.length > 0) fail(`${task}: pictures that did not load: ${broken}`);
+    report.task.images += images.length;
+    if (images.length > 0 && !report.pages.task) await shot(tp, "task");
+    await tp.close();
+  }
+  if (report.task.images === 0) fail("no task page shows a picture");
 }
 
 await browser.close();
