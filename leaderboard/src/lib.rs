@@ -4,6 +4,7 @@
 //! reads run folders (`run.json` + `eval.jsonl`) and groups them by (task, split, regime,
 //! agent), the unit every table and plot is drawn over.
 
+pub mod axis_ticks;
 pub mod entries_dir;
 pub mod entry;
 pub mod plots;

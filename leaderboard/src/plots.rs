@@ -80,6 +80,31 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
+/// Height of the legend band under a figure with `n` entries (two per row).
+fn legend_height(n: usize) -> u32 {
+    12 + 22 * n.div_ceil(2) as u32
+}
+
+/// The legend under the plot, two entries per row: it never covers a curve.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, RGBColor)],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let width = area.dim_in_pixel().0 as i32;
+    for (i, (label, color)) in entries.iter().enumerate() {
+        let x = 70 + (i as i32 % 2) * (width - 90) / 2;
+        let y = 6 + (i as i32 / 2) * 22;
+        area.draw(&PathElement::new(vec![(x, y + 8), (x + 24, y + 8)], color.stroke_width(3)))
+            .map_err(err)?;
+        area.draw(&Text::new(label.clone(), (x + 32, y), ("sans-serif", 14))).map_err(err)?;
+    }
+    Ok(())
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -91,25 +116,38 @@ where
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
-    let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-    let (mut lo, mut hi) =
-        xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-    if !lo.is_finite() {
-        (lo, hi) = (1.0, 10.0);
-    }
-    lo = lo.max(if axis == Axis::Resets { 1.0 } else { 0.0 });
-    if hi <= lo {
-        hi = lo * 10.0 + 1.0;
-    }
-    let mut chart = ChartBuilder::on(root);
+    let xs: Vec<f64> = series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).collect();
+    let (lo, hi, ticks) = match axis {
+        Axis::Resets => crate::axis_ticks::reset_ticks(&xs),
+        Axis::Steps => crate::axis_ticks::step_ticks(&xs),
+    };
+    let (plot, legend) = root.split_vertically(SIZE.1 - legend_height(series.len()));
+    let entries: Vec<(String, RGBColor)> = series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.label.clone(), PALETTE[i % PALETTE.len()]))
+        .collect();
+    draw_legend(&legend, &entries)?;
+    let mut chart = ChartBuilder::on(&plot);
     chart.caption(title, ("sans-serif", 22)).margin(14).x_label_area_size(44).y_label_area_size(56);
     let palette = PALETTE;
+    let label_of = |x: &f64| {
+        ticks.iter().find(|(t, _)| (t - x).abs() <= 1e-9 * t.abs().max(1.0)).map_or_else(
+            || match axis {
+                Axis::Resets => crate::axis_ticks::thousands(x.round() as u64),
+                Axis::Steps => crate::axis_ticks::short(*x),
+            },
+            |(_, l)| l.clone(),
+        )
+    };
+    let key_points: Vec<f64> = ticks.iter().map(|(t, _)| *t).collect();
     macro_rules! body {
         ($chart:expr) => {{
             let mut c = $chart;
             c.configure_mesh()
                 .x_desc(if axis == Axis::Resets { "resets (log scale)" } else { "env steps" })
                 .y_desc("success rate")
+                .x_label_formatter(&label_of)
                 .label_style(("sans-serif", 14))
                 .draw()
                 .map_err(err)?;
@@ -126,27 +164,16 @@ where
                     s.points.iter().map(|p| (p.0, p.1)),
                     color.stroke_width(2),
                 ))
-                .map_err(err)?
-                .label(s.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-                });
+                .map_err(err)?;
                 c.draw_series(s.points.iter().map(|p| Circle::new((p.0, p.1), 3, color.filled())))
                     .map_err(err)?;
             }
-            c.configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 14))
-                .position(SeriesLabelPosition::LowerRight)
-                .draw()
-                .map_err(err)?;
         }};
     }
     match axis {
-        Axis::Resets => {
-            body!(chart.build_cartesian_2d((lo..hi).log_scale(), 0.0..1.0).map_err(err)?)
-        }
+        Axis::Resets => body!(chart
+            .build_cartesian_2d((lo..hi).log_scale().with_key_points(key_points), 0.0..1.0)
+            .map_err(err)?),
         Axis::Steps => body!(chart.build_cartesian_2d(lo..hi, 0.0..1.0).map_err(err)?),
     }
     root.present().map_err(err)
@@ -226,7 +253,8 @@ where
     let (x_hi, y_hi) = pts.fold((1.0f64, 0.0f64), |(x, y), p| (x.max(p.0), y.max(p.1)));
     let x_hi = trace.resets.iter().fold(x_hi, |x, &r| x.max(r)) * 1.02;
     let y_hi = if y_hi > 0.0 { y_hi * 1.1 } else { 1.0 };
-    let mut chart = ChartBuilder::on(root)
+    let (plot, legend) = root.split_vertically(SIZE.1 - legend_height(trace.measures.len() + 1));
+    let mut chart = ChartBuilder::on(&plot)
         .caption(title, ("sans-serif", 20))
         .margin(14)
         .x_label_area_size(44)
@@ -237,6 +265,7 @@ where
         .configure_mesh()
         .x_desc("env steps (this env)")
         .y_desc("measure value")
+        .x_label_formatter(&|x| crate::axis_ticks::short(*x))
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
@@ -255,24 +284,16 @@ where
         RGBColor(44, 160, 44),
         RGBColor(214, 39, 40),
     ];
+    let mut entries = Vec::new();
     for (i, (name, points)) in trace.measures.iter().enumerate() {
         let color = palette[i % palette.len()];
         chart
             .draw_series(LineSeries::new(points.iter().copied(), color.stroke_width(2)))
-            .map_err(err)?
-            .label(name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-            });
+            .map_err(err)?;
+        entries.push((name.clone(), color));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err)?;
+    entries.push(("reset".to_string(), RGBColor(200, 30, 30)));
+    draw_legend(&legend, &entries)?;
     root.present().map_err(err)
 }
 

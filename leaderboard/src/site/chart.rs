@@ -2,7 +2,7 @@
 //! checkpoint and per seed whose hover text (an SVG `<title>`) gives the exact numbers. The
 //! legend is HTML beside the figure, so it never hides a curve.
 
-use super::html::{esc, int};
+use super::html::esc;
 
 /// Line colours (matplotlib's tab10, as the PNG plots), cycled.
 pub const PALETTE: [&str; 10] = [
@@ -63,44 +63,11 @@ pub struct Chart {
     pub lines: Vec<Line>,
 }
 
-/// The x range and tick positions: decades for resets (integer labels), round steps for
-/// steps (`500k`, `1M`).
+/// The x range and tick positions (`axis_ticks`, as the report's figures).
 fn ticks(axis: XAxis, xs: &[f64]) -> (f64, f64, Vec<(f64, String)>) {
-    let max = xs.iter().copied().fold(0.0f64, f64::max);
     match axis {
-        XAxis::Resets => {
-            let min = xs.iter().copied().filter(|&x| x > 0.0).fold(f64::INFINITY, f64::min);
-            let lo = if min.is_finite() { min.log10().floor() } else { 0.0 };
-            let hi = max.max(1.0).log10().ceil().max(lo + 1.0);
-            let ticks =
-                (lo as i32..=hi as i32).map(|p| (10f64.powi(p), int(10u64.pow(p.max(0) as u32))));
-            (10f64.powf(lo), 10f64.powf(hi), ticks.collect())
-        }
-        XAxis::Steps => {
-            let top = max.max(1.0);
-            let raw = top / 5.0;
-            let mag = 10f64.powf(raw.log10().floor());
-            let step = [1.0, 2.0, 2.5, 5.0, 10.0].iter().map(|m| m * mag).find(|&s| s >= raw);
-            let step = step.unwrap_or(10.0 * mag);
-            let n = (top / step).ceil() as u64;
-            let ticks = (0..=n).map(|i| (i as f64 * step, short(i as f64 * step))).collect();
-            (0.0, n as f64 * step, ticks)
-        }
-    }
-}
-
-/// `1.5M`, `500k`, `40`.
-fn short(v: f64) -> String {
-    let trim = |x: f64| {
-        let s = format!("{x:.2}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    };
-    if v >= 1e6 {
-        format!("{}M", trim(v / 1e6))
-    } else if v >= 1e3 {
-        format!("{}k", trim(v / 1e3))
-    } else {
-        trim(v)
+        XAxis::Resets => crate::axis_ticks::reset_ticks(xs),
+        XAxis::Steps => crate::axis_ticks::step_ticks(xs),
     }
 }
 
@@ -211,19 +178,6 @@ mod tests {
 
     fn point(x: f64, y: f64) -> Point {
         Point { x, y, low: y - 0.1, high: y + 0.1, tip: format!("{x} resets: {y}") }
-    }
-
-    #[test]
-    fn reset_ticks_are_whole_decades_and_step_ticks_round_numbers() {
-        let (lo, hi, t) = ticks(XAxis::Resets, &[16.0, 2345.0]);
-        assert_eq!((lo, hi), (10.0, 10_000.0));
-        let labels: Vec<&str> = t.iter().map(|(_, l)| l.as_str()).collect();
-        assert_eq!(labels, ["10", "100", "1,000", "10,000"]);
-        let (_, hi, t) = ticks(XAxis::Steps, &[0.0, 5_000_000.0]);
-        assert_eq!(hi, 5_000_000.0);
-        assert_eq!(t[1].1, "1M");
-        assert_eq!(short(2_500_000.0), "2.5M");
-        assert_eq!(short(500_000.0), "500k");
     }
 
     #[test]

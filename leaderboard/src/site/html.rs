@@ -91,18 +91,7 @@ pub fn facts(rows: &[(&str, String)]) -> String {
     s
 }
 
-/// An integer with thousands separators (`1,333`).
-pub fn int(n: u64) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
-}
+pub use crate::axis_ticks::thousands as int;
 
 /// A count given as a float (a mean over seeds): whole numbers with separators, else one
 /// decimal.

@@ -24,8 +24,7 @@ use thiserror::Error;
 use crate::entry::Entry;
 use crate::LoadedRun;
 
-/// An integer with thousands separators (`500,000`), as the pages write counts.
-pub use html::int as thousands;
+pub use crate::axis_ticks::thousands;
 pub use links::broken_links;
 
 /// Why the site could not be built.
