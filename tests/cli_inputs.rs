@@ -187,3 +187,32 @@ fn reports_mark_unfinished_runs_and_submit_refuses_mixed_protocols() {
     let e = stderr(&o);
     assert!(e.contains("its protocol differs") && e.contains("greedy true"), "{e}");
 }
+
+#[test]
+fn a_recorded_episode_the_split_does_not_have_is_refused_naming_its_range() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mcap = tmp.path().join("x.mcap");
+    let o = bench(&[
+        "run",
+        "--split",
+        "far",
+        "--episodes",
+        "5",
+        "--record-mcap",
+        mcap.to_str().unwrap(),
+        "--record-episodes",
+        "2,7",
+        "--out",
+        tmp.path().join("r").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("record episode 7: split `far` evaluates 5 episodes; accepted: 0..=4"),
+        "{e}"
+    );
+    assert!(!tmp.path().join("r").exists(), "nothing was run");
+    let left: Vec<_> = fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert!(left.is_empty(), "a refused run leaves no recording behind: {left:?}");
+}

@@ -130,6 +130,9 @@ pub fn execute(
     if let Start::New(new) = &start {
         settings = new_settings(new, factory, &spec, agent.learns())?;
     }
+    if let Some((episodes, _)) = &recording {
+        check_recorded_episodes(factory, &settings, episodes)?;
+    }
     let needs = memory::estimate(
         &spec,
         settings.num_envs,
@@ -225,6 +228,26 @@ pub fn execute(
     record.finished_at = Some(now());
     run_dir.write_run(&record)?;
     Ok(Finished { root, summary })
+}
+
+/// Refuses recorded episode indices that some evaluated split does not have (they would be
+/// silently never recorded), naming the split and its range.
+fn check_recorded_episodes(
+    factory: &dyn TaskFactory,
+    settings: &RunSettings,
+    episodes: &[u32],
+) -> Result<()> {
+    for name in &settings.eval_splits {
+        let split = factory.split(name)?;
+        let n = settings.eval_episodes.unwrap_or(split.episodes);
+        if let Some(e) = episodes.iter().find(|&&e| e >= n) {
+            return Err(RunnerError::Invalid(format!(
+                "record episode {e}: split `{name}` evaluates {n} episodes; accepted: 0..={}",
+                n.saturating_sub(1)
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// How a run starts: new, or from a stopped run's folder and record.

@@ -44,6 +44,14 @@ pub struct McapRecorder {
     keep_written: bool,
 }
 
+impl Drop for McapRecorder {
+    /// A recording that never finished (the run was refused or failed) leaves no temporary
+    /// file behind; after `finish` the file has been renamed and there is nothing to remove.
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.tmp);
+    }
+}
+
 impl McapRecorder {
     /// A recorder writing to `path`; `keep_written` keeps a copy of every message in memory.
     pub fn create(path: &Path, keep_written: bool) -> Result<Self, RecordError> {

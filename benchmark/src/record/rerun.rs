@@ -29,6 +29,14 @@ pub struct RerunRecorder {
     last_prompt: String,
 }
 
+impl Drop for RerunRecorder {
+    /// A recording that never finished (the run was refused or failed) leaves no temporary
+    /// file behind; after `finish` the file has been renamed and there is nothing to remove.
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.tmp);
+    }
+}
+
 impl RerunRecorder {
     /// A recorder writing to `path`.
     pub fn create(path: &Path) -> Result<Self, RecordError> {
