@@ -48,8 +48,8 @@ pub use scene::{PrimitiveShape, ScenePrimitive};
 pub use space::{Action, ActionError, BoxSpace, Space};
 pub use split::{SplitDef, SplitError, SplitRole};
 pub use task::{
-    MeasureKey, SimFault, StepOutcome, Task, TaskDefaults, TaskError, TaskId, TaskMode,
-    TaskSnapshot, TaskSpec,
+    LearnerDefaults, MeasureKey, SimFault, StepOutcome, Task, TaskDefaults, TaskError, TaskId,
+    TaskMode, TaskSnapshot, TaskSpec,
 };
 pub use task_factory::{
     check_option_names, parse_option, TaskFactory, TaskOptionSpec, TaskOptions, TaskRequest,

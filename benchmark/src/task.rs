@@ -68,6 +68,44 @@ pub struct TaskDefaults {
     pub lite_eval_every: u64,
     /// Steps of an evaluation episode.
     pub eval_episode_len: u32,
+    /// The paper's training hyper-parameters for the task, where reference learners start.
+    #[serde(default)]
+    pub learner: LearnerDefaults,
+}
+
+/// The paper's per-task training hyper-parameters (Appendix "Training Hyperparameters"): the
+/// task owns them, so a reference learner (PPO) never names a concrete task; a learner's own
+/// settings override them. The default is SPP's, which the paper's other settings build on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LearnerDefaults {
+    /// Learning rate at the start of training.
+    pub lr: f64,
+    /// Learning rate at the end (linear decay over the run).
+    pub lr_end: f64,
+    /// Steps per env per rollout.
+    pub rollout: usize,
+    /// Epochs per update.
+    pub epochs: usize,
+    /// Minibatches per epoch.
+    pub minibatches: usize,
+    /// Surrogate clip range.
+    pub clip: f32,
+    /// Width of a recurrent state (0: feed-forward).
+    pub recurrent: usize,
+}
+
+impl Default for LearnerDefaults {
+    fn default() -> Self {
+        Self {
+            lr: 3e-4,
+            lr_end: 2e-4,
+            rollout: 200,
+            epochs: 10,
+            minibatches: 4,
+            clip: 0.1,
+            recurrent: 0,
+        }
+    }
 }
 
 /// Everything fixed about a task instance: its ID, spaces, phase budget and defaults.

@@ -52,7 +52,7 @@ pub fn ppo_config(
     train_steps: u64,
     regime: &str,
 ) -> Result<PpoConfig> {
-    let mut config = PpoConfig::for_task(&spec.id.name);
+    let mut config = PpoConfig::for_task(&spec.defaults.learner);
     config.lr_decay_steps = train_steps.max(1);
     config.two_policy = regime.starts_with("fb-rl-gt");
     if let Some(text) = settings {

@@ -5,9 +5,9 @@ use std::sync::Arc;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 use spp_benchmark::{
-    Action, BoxSpace, CameraSpec, EntropyKey, Goal, GoalKind, Image, KeyThreshold, MeasureKey,
-    MeasureState, MeasureThresholds, ObsMode, Observation, ObservationSpace, Space, StepOutcome,
-    StreamRng, Task, TaskDefaults, TaskError, TaskId, TaskSnapshot, TaskSpec,
+    Action, BoxSpace, CameraSpec, EntropyKey, Goal, GoalKind, Image, KeyThreshold, LearnerDefaults,
+    MeasureKey, MeasureState, MeasureThresholds, ObsMode, Observation, ObservationSpace, Space,
+    StepOutcome, StreamRng, Task, TaskDefaults, TaskError, TaskId, TaskSnapshot, TaskSpec,
 };
 
 /// Number of cells; the last one is the task goal.
@@ -90,6 +90,7 @@ impl LineWorld {
                 lite_train_steps: 20_000,
                 lite_eval_every: 5_000,
                 eval_episode_len: 50,
+                learner: LearnerDefaults::default(),
             },
         };
         let goal =

@@ -2,8 +2,8 @@
 //! protocol defaults.
 
 use spp_benchmark::{
-    BoxSpace, CameraSpec, KeyThreshold, MeasureKey, MeasureThresholds, ObsMode, ObservationSpace,
-    Space, TaskDefaults, TaskId, TaskSpec,
+    BoxSpace, CameraSpec, KeyThreshold, LearnerDefaults, MeasureKey, MeasureThresholds, ObsMode,
+    ObservationSpace, Space, TaskDefaults, TaskId, TaskSpec,
 };
 
 use super::category::CATEGORY_COUNT;
@@ -76,6 +76,16 @@ pub fn objectnav_spec(obs_mode: ObsMode) -> TaskSpec {
             lite_train_steps: 10_000_000,
             lite_eval_every: 1_000_000,
             eval_episode_len: 500,
+            // RM-ObjectNav: lr 3e-4, rollout 128, 4 epochs, 1 minibatch, clip 0.1, a 128-wide GRU.
+            learner: LearnerDefaults {
+                lr: 3e-4,
+                lr_end: 3e-4,
+                rollout: 128,
+                epochs: 4,
+                minibatches: 1,
+                clip: 0.1,
+                recurrent: 128,
+            },
         },
     }
 }

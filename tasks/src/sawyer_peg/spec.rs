@@ -2,8 +2,8 @@
 //! protocol defaults.
 
 use spp_benchmark::{
-    BoxSpace, CameraSpec, EntropyKey, KeyThreshold, MeasureKey, MeasureThresholds, ObsMode,
-    ObservationSpace, Space, TaskDefaults, TaskId, TaskSpec,
+    BoxSpace, CameraSpec, EntropyKey, KeyThreshold, LearnerDefaults, MeasureKey, MeasureThresholds,
+    ObsMode, ObservationSpace, Space, TaskDefaults, TaskId, TaskSpec,
 };
 
 use super::frames::{FRAME_LEN, STACK};
@@ -19,8 +19,8 @@ pub fn sawyer_peg_id() -> TaskId {
 /// as the paper (after Hsu et al. 2022).
 pub const CAMERAS: [(&str, u32, f32); 2] = [("third_person", 84, 50.0), ("wrist", 84, 80.0)];
 
-/// `dtw-window` threshold of the merged `tcp` + `peg` key: `dtw`'s (0.05); see README
-/// "Sawyer-Peg" for the calibration run.
+/// `dtw-window` threshold of the merged `tcp` + `peg` key: `dtw`'s (0.05); see
+/// docs/tasks/sawyer-peg.md for the calibration run.
 pub const DTW_WINDOW: f64 = 0.05;
 
 /// The measures' keys and thresholds (DESIGN "Measures"): std keeps `tcp` and `peg` apart,
@@ -107,6 +107,16 @@ pub fn sawyer_peg_spec(obs_mode: ObsMode) -> TaskSpec {
             lite_train_steps: 300_000,
             lite_eval_every: 10_000,
             eval_episode_len: 300,
+            // Sawyer-Peg: lr 5e-4, rollout 1024, 20 epochs, 1 minibatch, clip 0.2.
+            learner: LearnerDefaults {
+                lr: 5e-4,
+                lr_end: 5e-4,
+                rollout: 1024,
+                epochs: 20,
+                minibatches: 1,
+                clip: 0.2,
+                recurrent: 0,
+            },
         },
     }
 }

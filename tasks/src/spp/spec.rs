@@ -4,8 +4,8 @@
 use std::f32::consts::PI;
 
 use spp_benchmark::{
-    BoxSpace, CameraSpec, EntropyKey, KeyThreshold, MeasureKey, MeasureThresholds, ObsMode,
-    ObservationSpace, Space, TaskDefaults, TaskId, TaskSpec,
+    BoxSpace, CameraSpec, EntropyKey, KeyThreshold, LearnerDefaults, MeasureKey, MeasureThresholds,
+    ObsMode, ObservationSpace, Space, TaskDefaults, TaskId, TaskSpec,
 };
 
 use super::layout::ENTROPY_GRID;
@@ -91,6 +91,7 @@ pub fn spp_spec(obs_mode: ObsMode) -> TaskSpec {
             lite_train_steps: 500_000,
             lite_eval_every: 12_500,
             eval_episode_len: 300,
+            learner: LearnerDefaults::default(),
         },
     }
 }

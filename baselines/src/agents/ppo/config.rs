@@ -1,7 +1,9 @@
 //! PPO hyperparameters: the paper's per-task defaults (Appendix "Training Hyperparameters"),
-//! overridable from a TOML file (`--agent-config`) or `--agent-option name=value`.
+//! which each task's protocol holds (`TaskDefaults::learner`), overridable from a TOML file
+//! (`--agent-config`) or `--agent-option name=value`.
 
 use serde::{Deserialize, Serialize};
+use spp_benchmark::LearnerDefaults;
 
 pub use super::net::Cnn;
 
@@ -60,7 +62,8 @@ impl Default for PpoConfig {
 }
 
 impl PpoConfig {
-    /// SPP: lr 3e-4 to 2e-4, rollout 200, 10 epochs, 4 minibatches, clip 0.1.
+    /// SPP: lr 3e-4 to 2e-4, rollout 200, 10 epochs, 4 minibatches, clip 0.1 (the task
+    /// protocol's [`LearnerDefaults::default`]).
     pub fn spp() -> Self {
         Self {
             gamma: 0.99,
@@ -86,38 +89,20 @@ impl PpoConfig {
         }
     }
 
-    /// Sawyer-Peg: lr 5e-4, rollout 1024, 20 epochs, 1 minibatch, clip 0.2.
-    pub fn sawyer_peg() -> Self {
+    /// The settings a task's protocol gives ([`LearnerDefaults`], the paper's per-task
+    /// hyper-parameters: learning rate, rollout, epochs, minibatches, clip, recurrence) over
+    /// SPP's for everything else.
+    pub fn for_task(defaults: &LearnerDefaults) -> Self {
+        let d = defaults;
         Self {
-            lr: 5e-4,
-            lr_end: 5e-4,
-            rollout: 1024,
-            epochs: 20,
-            minibatches: 1,
-            clip: 0.2,
+            lr: d.lr,
+            lr_end: d.lr_end,
+            rollout: d.rollout,
+            epochs: d.epochs,
+            minibatches: d.minibatches,
+            clip: d.clip,
+            recurrent: d.recurrent,
             ..Self::spp()
-        }
-    }
-
-    /// RM-ObjectNav: lr 3e-4, rollout 128, 4 epochs, 1 minibatch, clip 0.1, a 128-wide GRU.
-    pub fn objectnav() -> Self {
-        Self {
-            lr: 3e-4,
-            lr_end: 3e-4,
-            rollout: 128,
-            epochs: 4,
-            minibatches: 1,
-            recurrent: 128,
-            ..Self::spp()
-        }
-    }
-
-    /// The defaults of task `name` (SPP's for tasks the paper did not train).
-    pub fn for_task(name: &str) -> Self {
-        match name {
-            "sawyer-peg" => Self::sawyer_peg(),
-            "objectnav" | "rm-objectnav" => Self::objectnav(),
-            _ => Self::spp(),
         }
     }
 
@@ -195,5 +180,18 @@ impl PpoConfig {
     pub fn lr_at(&self, steps: u64) -> f64 {
         let f = (steps as f64 / self.lr_decay_steps.max(1) as f64).min(1.0);
         self.lr + (self.lr_end - self.lr) * f
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_task_protocol_gives_the_settings_and_its_default_is_spps() {
+        assert_eq!(PpoConfig::for_task(&LearnerDefaults::default()), PpoConfig::spp());
+        let gru = LearnerDefaults { rollout: 128, recurrent: 128, ..LearnerDefaults::default() };
+        let c = PpoConfig::for_task(&gru);
+        assert_eq!((c.rollout, c.recurrent, c.hidden), (128, 128, PpoConfig::spp().hidden));
     }
 }
