@@ -11,6 +11,7 @@ use spp_benchmark::harness::{TrainConfig, Trainer};
 use spp_benchmark::results::{MemoryOutput, PhaseRecord};
 use spp_benchmark::{MeasureThresholds, ObsMode};
 
+use spp_baselines::measures::{DistanceMeasure, Entropy, LowRule, StdDev};
 use spp_runner::Registry;
 
 /// Arguments of `spp-bench calibrate`.
@@ -57,33 +58,29 @@ fn summary(v: &mut [f64]) -> String {
     )
 }
 
-/// The task's threshold of each measure/group name (`std/tcp`, `ent/tcp+peg`, ...), and whether
-/// a value equal to it is low (l2, dtw: at most; std, ent: below).
-fn thresholds_by_name(m: &MeasureThresholds) -> BTreeMap<String, (f64, bool)> {
+/// The task's threshold of each measure/group name (`std/tcp`, `ent/tcp+peg`, ...), with the
+/// rule the measure itself applies (`LowRule`: std and ent strictly below, l2 and dtw at most).
+fn thresholds_by_name(m: &MeasureThresholds) -> BTreeMap<String, (f64, LowRule)> {
     let mut out = BTreeMap::new();
-    let mut add = |measure: &str, keys: &[String], threshold: f64, inclusive: bool| {
-        out.insert(format!("{measure}/{}", keys.join("+")), (threshold, inclusive));
+    let mut add = |measure: &str, keys: &[String], threshold: f64, rule: LowRule| {
+        out.insert(format!("{measure}/{}", keys.join("+")), (threshold, rule));
     };
     for g in &m.std {
-        add("std", &g.keys, g.threshold, false);
+        add("std", &g.keys, g.threshold, StdDev::LOW);
     }
     for g in &m.ent {
-        add("ent", &g.keys, g.threshold, false);
+        add("ent", &g.keys, g.threshold, Entropy::LOW);
     }
     for (measure, groups) in [("l2", &m.l2), ("dtw", &m.dtw), ("dtw-window", &m.dtw_window)] {
         for g in groups {
-            add(measure, &g.keys, g.threshold, true);
+            add(measure, &g.keys, g.threshold, DistanceMeasure::LOW);
         }
     }
     out
 }
 
-fn is_low(value: f64, (threshold, inclusive): (f64, bool)) -> bool {
-    if inclusive {
-        value <= threshold
-    } else {
-        value < threshold
-    }
+fn is_low(value: f64, (threshold, rule): (f64, LowRule)) -> bool {
+    rule.is_low(value, threshold)
 }
 
 /// `12.5 % of 64` (the share of checks that are low), or `-` without checks.
@@ -98,7 +95,7 @@ fn share(low: usize, of: usize) -> String {
 /// One agent's table: per measure/group the values in normal play and in ground-truth
 /// irreversible phases, the share of checks below the task's threshold in each, and per measure
 /// of several groups the share of checks where every group is low (what `ours-*` decides on).
-fn table(phases: &[PhaseRecord], thresholds: &BTreeMap<String, (f64, bool)>) -> Table {
+fn table(phases: &[PhaseRecord], thresholds: &BTreeMap<String, (f64, LowRule)>) -> Table {
     let mut values: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
     // Per measure: (checks, checks with every group low), normal and irreversible.
     let mut every: BTreeMap<String, ([usize; 2], [usize; 2], usize)> = BTreeMap::new();

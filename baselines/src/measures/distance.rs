@@ -14,7 +14,7 @@ use serde_json::json;
 use spp_benchmark::{KeyThreshold, MeasureState, RegimeError};
 
 use super::dtw::{dtw_coordinates, dtw_windows};
-use super::{Evaluation, Groups, NearIrreversibility};
+use super::{Evaluation, Groups, LowRule, NearIrreversibility};
 
 /// Which distance a [`DistanceMeasure`] uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,6 +57,9 @@ pub struct DistanceMeasure {
 }
 
 impl DistanceMeasure {
+    /// Low means at most the threshold (a distance measure).
+    pub const LOW: LowRule = LowRule::AtMost;
+
     /// A measure of `kind` over the task's groups.
     pub fn new(
         kind: PointDistance,
@@ -158,7 +161,7 @@ impl NearIrreversibility for DistanceMeasure {
         if self.history.iter().any(|h| h.len() < self.params.history) {
             return None;
         }
-        let evaluation = self.groups.evaluation(|g| self.value(&self.history[g]), false);
+        let evaluation = self.groups.evaluation(|g| self.value(&self.history[g]), Self::LOW);
         self.clear();
         Some(evaluation)
     }

@@ -4,7 +4,7 @@
 use serde_json::json;
 use spp_benchmark::{EntropyKey, KeyThreshold, MeasureState, RegimeError};
 
-use super::{Evaluation, Groups, NearIrreversibility};
+use super::{Evaluation, Groups, LowRule, NearIrreversibility};
 
 /// The `ent` measure.
 pub struct Entropy {
@@ -45,6 +45,9 @@ pub fn entropy_bits(cells: &[u64]) -> f64 {
 }
 
 impl Entropy {
+    /// Low means strictly below the threshold (a dispersion measure).
+    pub const LOW: LowRule = LowRule::StrictlyBelow;
+
     /// `ent` over the task's grids.
     pub fn new(grids: &[EntropyKey]) -> Result<Self, RegimeError> {
         let as_groups: Vec<KeyThreshold> = grids
@@ -85,7 +88,7 @@ impl NearIrreversibility for Entropy {
         if self.cells.iter().any(Vec::is_empty) {
             return None;
         }
-        let e = self.groups.evaluation(|g| entropy_bits(&self.cells[g]), true);
+        let e = self.groups.evaluation(|g| entropy_bits(&self.cells[g]), Self::LOW);
         self.clear();
         Some(e)
     }

@@ -4,6 +4,26 @@ use spp_benchmark::{KeyThreshold, MeasureState, RegimeError};
 
 use super::{Evaluation, GroupValue};
 
+/// When a measure's value counts as low against its threshold: the one statement of the rule,
+/// read by the measures and by `spp-bench calibrate`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LowRule {
+    /// Strictly below the threshold (the dispersion measures: std, ent).
+    StrictlyBelow,
+    /// At most the threshold (the distance measures: l2, dtw).
+    AtMost,
+}
+
+impl LowRule {
+    /// Whether `value` is low against `threshold`.
+    pub fn is_low(self, value: f64, threshold: f64) -> bool {
+        match self {
+            Self::StrictlyBelow => value < threshold,
+            Self::AtMost => value <= threshold,
+        }
+    }
+}
+
 /// The key groups a measure reads, with their thresholds.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Groups {
@@ -52,9 +72,8 @@ impl Groups {
         }
     }
 
-    /// Each group's value from `value(group)`, and whether all are low: strictly below their
-    /// thresholds (dispersion measures) or at most them (distance measures).
-    pub fn evaluation(&self, value: impl Fn(usize) -> f64, strictly_below: bool) -> Evaluation {
+    /// Each group's value from `value(group)`, and whether all are low by `rule`.
+    pub fn evaluation(&self, value: impl Fn(usize) -> f64, rule: LowRule) -> Evaluation {
         let values: Vec<GroupValue> = (0..self.len())
             .map(|g| GroupValue {
                 group: self.name(g),
@@ -62,13 +81,7 @@ impl Groups {
                 threshold: self.thresholds[g],
             })
             .collect();
-        let low = values.iter().all(|v| {
-            if strictly_below {
-                v.value < v.threshold
-            } else {
-                v.value <= v.threshold
-            }
-        });
+        let low = values.iter().all(|v| rule.is_low(v.value, v.threshold));
         Evaluation { values, low }
     }
 

@@ -14,7 +14,7 @@ pub mod std_dev;
 
 pub use distance::{DistanceMeasure, DistanceParams, PointDistance};
 pub use entropy::Entropy;
-pub use groups::Groups;
+pub use groups::{Groups, LowRule};
 pub use std_dev::StdDev;
 
 use serde::{Deserialize, Serialize};

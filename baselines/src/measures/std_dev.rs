@@ -4,7 +4,7 @@
 use serde_json::json;
 use spp_benchmark::{KeyThreshold, MeasureState, RegimeError};
 
-use super::{Evaluation, Groups, NearIrreversibility};
+use super::{Evaluation, Groups, LowRule, NearIrreversibility};
 
 /// The `std` measure.
 pub struct StdDev {
@@ -14,6 +14,9 @@ pub struct StdDev {
 }
 
 impl StdDev {
+    /// Low means strictly below the threshold (a dispersion measure).
+    pub const LOW: LowRule = LowRule::StrictlyBelow;
+
     /// `std` over the task's groups.
     pub fn new(groups: &[KeyThreshold]) -> Result<Self, RegimeError> {
         let groups = Groups::new(groups, "std")?;
@@ -55,7 +58,7 @@ impl NearIrreversibility for StdDev {
             self.clear();
             return None;
         }
-        let e = self.groups.evaluation(|g| mean_axis_std(&self.phase[g]), true);
+        let e = self.groups.evaluation(|g| mean_axis_std(&self.phase[g]), Self::LOW);
         self.clear();
         Some(e)
     }
