@@ -64,6 +64,11 @@ def evaluate(
 def tasks_json() -> str: ...
 def rust_agents() -> list[tuple[str, str]]: ...
 def build_info() -> tuple[str, str]: ...
+def goal_kinds() -> list[str]:
+    """Goal kind names in the order of their ``goal_kind`` codes."""
+
+def reset_causes() -> list[str]:
+    """Reset cause names in the order of their ``info["reset_cause"]`` codes."""
 
 class RunInterrupted(RuntimeError):
     """A run stopped at its test hook ``interrupt_at_step``; args: (message, steps, folder)."""

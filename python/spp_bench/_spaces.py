@@ -9,10 +9,12 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-#: Goal kinds in the order of their ``goal_kind`` codes.
-GOAL_KINDS: tuple[str, ...] = ("task", "random", "backward")
-#: Reset causes in the order of their codes in ``info["reset_cause"]``.
-RESET_CAUSES: tuple[str, ...] = ("initial", "regime", "agent", "ground-truth", "fault")
+from spp_bench import _native
+
+#: Goal kinds in the order of their ``goal_kind`` codes (the order Rust owns).
+GOAL_KINDS: tuple[str, ...] = tuple(_native.goal_kinds())
+#: Reset causes in the order of their codes in ``info["reset_cause"]`` (the order Rust owns).
+RESET_CAUSES: tuple[str, ...] = tuple(_native.reset_causes())
 
 
 @dataclass(frozen=True)

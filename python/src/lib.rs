@@ -54,6 +54,18 @@ fn build_info() -> (String, String) {
     (spp_runner::CRATE_VERSION.to_string(), spp_runner::GIT_COMMIT.to_string())
 }
 
+/// Goal kind names in the order of their `goal_kind` codes (Rust's `GoalKind::ALL`).
+#[pyfunction]
+fn goal_kinds() -> Vec<&'static str> {
+    spp_benchmark::GoalKind::ALL.iter().map(|k| k.as_str()).collect()
+}
+
+/// Reset cause names in the order of their `info["reset_cause"]` codes (`ResetCause::ALL`).
+#[pyfunction]
+fn reset_causes() -> Vec<&'static str> {
+    spp_benchmark::harness::ResetCause::ALL.iter().map(|c| c.as_str()).collect()
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vec_env::NativeVecEnv>()?;
@@ -61,6 +73,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tasks_json, m)?)?;
     m.add_function(wrap_pyfunction!(rust_agents, m)?)?;
     m.add_function(wrap_pyfunction!(build_info, m)?)?;
+    m.add_function(wrap_pyfunction!(goal_kinds, m)?)?;
+    m.add_function(wrap_pyfunction!(reset_causes, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_run, m)?)?;
     m.add_function(wrap_pyfunction!(train::check_run, m)?)?;
     m.add_function(wrap_pyfunction!(report::write_report, m)?)?;

@@ -6,13 +6,10 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use spp_benchmark::{GoalKind, Observation, TaskSpec};
 
-/// The code of a goal kind in the `goal_kind` observation (`Discrete(3)`).
+/// The code of a goal kind in the `goal_kind` observation (`Discrete(3)`): its position in
+/// `GoalKind::ALL` (Python reads the order from `goal_kinds()`).
 pub fn goal_kind_code(kind: Option<GoalKind>) -> i64 {
-    match kind {
-        Some(GoalKind::Task) | None => 0,
-        Some(GoalKind::Random) => 1,
-        Some(GoalKind::Backward) => 2,
-    }
+    kind.map_or(0, |k| k.index() as i64)
 }
 
 /// The fields of the observation dict and their sizes.

@@ -18,16 +18,10 @@ use crate::env_state::{Autoreset, EnvSettings, EnvState};
 use crate::obs::{ObsLayout, PackedObs};
 use crate::{actions, errors, registry, run_folder};
 
-/// The code of a reset cause in `info["reset_cause"]` (-1: no reset).
+/// The code of a reset cause in `info["reset_cause"]`: its position in `ResetCause::ALL`
+/// (Python reads the order from `reset_causes()`), -1 for no reset.
 fn cause_code(cause: Option<ResetCause>) -> i64 {
-    match cause {
-        None => -1,
-        Some(ResetCause::Initial) => 0,
-        Some(ResetCause::Regime) => 1,
-        Some(ResetCause::Agent) => 2,
-        Some(ResetCause::GroundTruth) => 3,
-        Some(ResetCause::Fault) => 4,
-    }
+    cause.map_or(-1, |c| c.index() as i64)
 }
 
 /// K envs of one task in lockstep (see the module docs).

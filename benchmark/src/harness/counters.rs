@@ -20,6 +20,33 @@ pub enum ResetCause {
     Fault,
 }
 
+impl ResetCause {
+    /// All causes, in a fixed order (their codes in the Python package's `info`).
+    pub const ALL: [ResetCause; 5] = [
+        ResetCause::Initial,
+        ResetCause::Regime,
+        ResetCause::Agent,
+        ResetCause::GroundTruth,
+        ResetCause::Fault,
+    ];
+
+    /// Stable name used in records (`ground-truth`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ResetCause::Initial => "initial",
+            ResetCause::Regime => "regime",
+            ResetCause::Agent => "agent",
+            ResetCause::GroundTruth => "ground-truth",
+            ResetCause::Fault => "fault",
+        }
+    }
+
+    /// Position in [`ResetCause::ALL`].
+    pub fn index(self) -> usize {
+        Self::ALL.iter().position(|&c| c == self).unwrap_or(0)
+    }
+}
+
 /// Resets by cause.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ResetCounts {
