@@ -1,5 +1,5 @@
 """Meta-World's peg-insert-side (MuJoCo) on this machine, for the side-by-side comparison in the
-README's "Speed" section: state steps/s, reset time, and steps/s with two 84x84 renders per step
+docs/speed.md: state steps/s, reset time, and steps/s with two 84x84 renders per step
 (Meta-World's corner and gripperPOV cameras).
 
     python3 -m venv /tmp/mw && /tmp/mw/bin/pip install metaworld==3.1.1 packaging

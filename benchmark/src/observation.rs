@@ -86,7 +86,7 @@ pub struct Observation {
     /// The natural-language instruction.
     pub prompt: Arc<str>,
     /// The task's state vector, only in `state` mode: the low-dimensional stand-in for the
-    /// cameras (README "Observations" lists each task's). Not the oracle channel
+    /// cameras (docs/python.md "Observations" lists each task's). Not the oracle channel
     /// ([`crate::Task::privileged_state`]).
     pub state: Option<Vec<f32>>,
 }

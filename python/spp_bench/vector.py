@@ -87,8 +87,8 @@ class VectorEnv(gym.vector.VectorEnv):
     (num_envs,)`` (0 task, 1 random, 2 backward), and in state mode ``state`` ``float32
     (num_envs, D)``: the task's state vector, the low-dimensional stand-in for the cameras
     (SPP: hand to object and object to goal in the robot's frame; Sawyer-Peg: 4 stacked frames
-    of tool centre, finger opening, peg and goal; README "Observations"). The Rust PPO reads
-    it too; it is part of the ``state`` track, not an oracle channel (that is
+    of tool centre, finger opening, peg and goal; docs/python.md "Observations"). The Rust PPO
+    reads it too; it is part of the ``state`` track, not an oracle channel (that is
     ``privileged_states()``).
 
     ``info`` keys (each with a boolean ``_key`` mask): ``success``, ``failed_action``,

@@ -1,6 +1,6 @@
-//! Writes the README's RM-ObjectNav pictures: for three validation houses a top-down view
-//! (ceiling removed), the robot's 224x224 view at an evaluation start, and its view at the
-//! oracle's End (facing the goal), into `docs/objectnav/`.
+//! Writes the RM-ObjectNav pictures of docs/tasks/objectnav.md: for three validation houses a
+//! top-down view (ceiling removed), the robot's 224x224 view at an evaluation start, and its
+//! view at the oracle's End (facing the goal), into `docs/objectnav/`.
 //!
 //! `cargo run --release -p spp-tasks --example objectnav_views`
 

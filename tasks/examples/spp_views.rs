@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         save_png(&obs.images["wrist"], &file)?;
         println!("{} ({}): {}", split.name, obs.prompt, file.display());
     }
-    // Third-person views of the training room and an All-OoD room, for the README.
+    // Third-person views of the training room and an All-OoD room, for docs/tasks/spp.md.
     let renderer = render_pool()?;
     let catalogue = std::sync::Arc::new(spp_tasks::sim::assets::Catalogue::builtin());
     for name in ["train", "all-ood"] {

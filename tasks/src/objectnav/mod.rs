@@ -7,8 +7,8 @@
 //! the camera tilt and the goal category (one-hot and a prompt). Training (reset-minimizing)
 //! uses a soft End: a wrong End costs 0.05 and the goal stays; the `episodic` regime and
 //! evaluation use the hard End. Houses are fixed by the seeds of `splits/objectnav/*.toml`
-//! (60 training, 15 validation); env i of training lives in training house i. README
-//! "RM-ObjectNav" lists every choice where the paper is silent.
+//! (60 training, 15 validation); env i of training lives in training house i.
+//! docs/tasks/objectnav.md lists every choice where the paper is silent.
 
 mod category;
 mod config;

@@ -13,7 +13,7 @@
 //!
 //! Long reset-free runs keep the peg valid: a loose peg found inside the table or the box is
 //! repaired in place (velocity zeroed, a counted repair); one that stays invalid becomes a
-//! fault, which the harness turns into a counted reset. README "Sawyer-Peg" lists every
+//! fault, which the harness turns into a counted reset. docs/tasks/sawyer-peg.md lists every
 //! choice where the paper is silent.
 
 mod adversary;

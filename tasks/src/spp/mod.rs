@@ -11,7 +11,7 @@
 //! vis-ood, obj-ood, all-ood (`splits/spp/*.toml`); object budgets 1, 2, 4 (`--option budget=N`).
 //!
 //! Choices where the paper is silent are documented on the items they concern (layout, goal
-//! vector, trigger box, blocked moves) and in the README section "SPP".
+//! vector, trigger box, blocked moves) and in docs/tasks/spp.md.
 
 pub mod bench_view;
 mod config;

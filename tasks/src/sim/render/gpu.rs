@@ -60,7 +60,7 @@ pub struct Gpu {
 /// llvmpipe's own variable: rasterizer threads per device.
 pub const LLVMPIPE_THREADS_ENV: &str = "LP_NUM_THREADS";
 /// The rasterizer threads each llvmpipe device gets when the user has not set
-/// `LP_NUM_THREADS` (measured in `spp-bench bench`: see the README's speed section).
+/// `LP_NUM_THREADS` (measured in `spp-bench bench`: see docs/speed.md).
 pub const DEFAULT_LLVMPIPE_THREADS: &str = "0";
 
 /// Sets `LP_NUM_THREADS` to [`DEFAULT_LLVMPIPE_THREADS`] once, before the first Vulkan instance

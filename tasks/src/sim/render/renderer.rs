@@ -2,7 +2,7 @@
 //!
 //! Views are packed into one atlas texture (colour + instance ID + depth) and drawn in one
 //! render pass, one region each (clip distances keep a view inside its own); one copy and one
-//! map bring every image back. On lavapipe a frame's cost is mostly fragment shading (README
+//! map bring every image back. On lavapipe a frame's cost is mostly fragment shading (docs/speed.md
 //! "Camera speed"): frames without instance IDs and matte materials get cheaper pipelines, and
 //! envs on several threads render on the pool's several renderers (`pool.rs`).
 
