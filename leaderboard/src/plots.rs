@@ -129,7 +129,12 @@ where
         .collect();
     draw_legend(&legend, &entries)?;
     let mut chart = ChartBuilder::on(&plot);
-    chart.caption(title, ("sans-serif", 22)).margin(14).x_label_area_size(44).y_label_area_size(56);
+    chart
+        .caption(title, ("sans-serif", 22))
+        .margin(14)
+        .margin_right(44)
+        .x_label_area_size(44)
+        .y_label_area_size(56);
     let palette = PALETTE;
     let label_of = |x: &f64| {
         ticks.iter().find(|(t, _)| (t - x).abs() <= 1e-9 * t.abs().max(1.0)).map_or_else(
@@ -257,6 +262,7 @@ where
     let mut chart = ChartBuilder::on(&plot)
         .caption(title, ("sans-serif", 20))
         .margin(14)
+        .margin_right(44)
         .x_label_area_size(44)
         .y_label_area_size(60)
         .build_cartesian_2d(0.0..x_hi, 0.0..y_hi)
