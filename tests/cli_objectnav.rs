@@ -1,43 +1,11 @@
-//! `spp-bench` on RM-ObjectNav end to end: the validation split with the default agent (the
-//! shortest-path oracle) and its Success and SPL, an rgb evaluation, soft-End training under
+//! `spp-bench` on RM-ObjectNav end to end (the oracle on every split, with its SPL:
+//! `cli_oracles.rs`): an rgb evaluation, soft-End training under
 //! `ours-std` (the measure's resets) and the episodic regime's hard End, and bad input.
 
 mod common;
 
-use std::fs;
-
 use common::{assert_each_fails, bench, stderr, stdout};
-use spp_benchmark::results::{read_jsonl, EvalRecord, PhaseRecord};
-
-#[test]
-fn validation_runs_the_oracle_by_default_with_high_success_and_spl() {
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().to_str().unwrap();
-    let o = bench(&[
-        "run",
-        "--task",
-        "objectnav",
-        "--split",
-        "val",
-        "--episodes",
-        "60",
-        "--out",
-        out,
-        "--run-id",
-        "r",
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("SPL"), "{}", stdout(&o));
-    let run: serde_json::Value =
-        serde_json::from_str(&fs::read_to_string(tmp.path().join("r/run.json")).unwrap()).unwrap();
-    assert_eq!(run["settings"]["agent"], "oracle");
-    assert_eq!(run["settings"]["num_envs"], 60, "the paper's 60 training processes");
-    let evals: Vec<EvalRecord> = read_jsonl(&tmp.path().join("r/eval.jsonl")).unwrap();
-    let (success, spl) = (evals[0].success_rate, evals[0].metrics["spl"]);
-    assert!(success >= 0.95 && spl > 0.8, "success {success}, SPL {spl}");
-    assert!(evals[0].mean_length <= 500.0);
-}
+use spp_benchmark::results::{read_jsonl, PhaseRecord};
 
 #[test]
 fn an_rgb_evaluation_renders_the_view_and_succeeds() {

@@ -1,5 +1,5 @@
-//! `spp-bench` on Sawyer-Peg end to end: the novel-box evaluation with the default agent (the
-//! scripted oracle), rgb rendering of both views, a short reset-free training run, the
+//! `spp-bench` on Sawyer-Peg end to end (the oracle on every split: `cli_oracles.rs`): rgb
+//! rendering of both views, a short reset-free training run, the
 //! profile benchmark, the physics adversary, and bad input.
 
 mod common;
@@ -7,31 +7,6 @@ mod common;
 use std::fs;
 
 use common::{assert_each_fails, bench, stderr, stdout};
-
-#[test]
-fn novel_box_runs_with_the_oracle_by_default_and_inserts_the_peg() {
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().to_str().unwrap();
-    let o = bench(&[
-        "run",
-        "--split",
-        "novel-box",
-        "--episodes",
-        "24",
-        "--out",
-        out,
-        "--run-id",
-        "r",
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("novel-box ┆ 1.000 ["), "{}", stdout(&o));
-    let run: serde_json::Value =
-        serde_json::from_str(&fs::read_to_string(tmp.path().join("r/run.json")).unwrap()).unwrap();
-    assert_eq!(run["settings"]["agent"], "oracle");
-    assert_eq!(run["provenance"]["task"]["name"], "sawyer-peg");
-    assert_eq!(run["settings"]["num_envs"], 8, "the paper's K");
-}
 
 #[test]
 fn an_rgb_evaluation_renders_both_views_and_succeeds() {
