@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -82,3 +87,23 @@ def test_the_state_vector_is_in_every_state_mode_observation_and_never_in_rgb() 
     rgb = spp_bench.VectorEnv("sawyer-peg", 1, obs_mode="rgb")
     assert "state" not in rgb.single_observation_space.spaces
     rgb.close()
+
+
+def test_a_camera_env_without_xdg_runtime_dir_prints_no_driver_error(tmp_path: Path) -> None:
+    """lavapipe wants ``XDG_RUNTIME_DIR``; where it is unset the renderer points it at a
+    private folder first, so the first rgb env prints nothing (the CLI's path is the same)."""
+    env = {k: v for k, v in os.environ.items() if k != "XDG_RUNTIME_DIR"}
+    env["TMPDIR"] = str(tmp_path)
+    code = (
+        "import gymnasium as gym, spp_bench\n"
+        "e = gym.make_vec('spp_bench/SawyerPeg-v3', num_envs=1, obs_mode='rgb', threads=1)\n"
+        "obs, _ = e.reset(seed=1)\n"
+        "assert obs['wrist'].shape == (1, 84, 84, 3)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr
+    assert "XDG_RUNTIME_DIR" not in done.stderr, done.stderr
+    made = [p for p in tmp_path.iterdir() if p.name.startswith("spp-bench-xdg-")]
+    assert len(made) == 1 and (made[0].stat().st_mode & 0o777) == 0o700

@@ -63,15 +63,39 @@ pub const LLVMPIPE_THREADS_ENV: &str = "LP_NUM_THREADS";
 /// `LP_NUM_THREADS` (measured in `spp-bench bench`: see docs/speed.md).
 pub const DEFAULT_LLVMPIPE_THREADS: &str = "0";
 
+/// The folder Mesa's loader wants in `XDG_RUNTIME_DIR`.
+pub const RUNTIME_DIR_ENV: &str = "XDG_RUNTIME_DIR";
+
 /// Sets `LP_NUM_THREADS` to [`DEFAULT_LLVMPIPE_THREADS`] once, before the first Vulkan instance
-/// of the process loads the driver, unless the user has set it. Hardware drivers ignore it.
-fn default_llvmpipe_threads() {
+/// of the process loads the driver, unless the user has set it (hardware drivers ignore it);
+/// and, where `XDG_RUNTIME_DIR` is unset or not a folder, points it at a private one
+/// ([`private_runtime_dir`]), so lavapipe does not print `error: XDG_RUNTIME_DIR is invalid or
+/// not set` from the CLI or a Python process.
+fn default_driver_environment() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         if std::env::var_os(LLVMPIPE_THREADS_ENV).is_none() {
             std::env::set_var(LLVMPIPE_THREADS_ENV, DEFAULT_LLVMPIPE_THREADS);
         }
+        let usable = std::env::var_os(RUNTIME_DIR_ENV)
+            .is_some_and(|d| !d.is_empty() && std::path::Path::new(&d).is_dir());
+        if !usable {
+            if let Some(dir) = private_runtime_dir() {
+                std::env::set_var(RUNTIME_DIR_ENV, dir);
+            }
+        }
     });
+}
+
+/// `<temp>/spp-bench-xdg-<uid>`, created with mode 0700 (as `scripts/test-all` makes
+/// `/tmp/spp-bench-xdg`), or `None` if it cannot be made (the driver then only warns).
+pub fn private_runtime_dir() -> Option<std::path::PathBuf> {
+    use std::os::unix::fs::{MetadataExt, PermissionsExt};
+    let uid = std::fs::metadata("/proc/self").map(|m| m.uid()).unwrap_or(0);
+    let dir = std::env::temp_dir().join(format!("spp-bench-xdg-{uid}"));
+    std::fs::create_dir_all(&dir).ok()?;
+    std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700)).ok()?;
+    Some(dir)
 }
 
 fn rank(t: wgpu::DeviceType) -> u8 {
@@ -88,7 +112,7 @@ impl Gpu {
     /// Opens the best adapter (or the one `SPP_BENCH_ADAPTER` names). Takes about 0.2 s on
     /// lavapipe: open one per process.
     pub fn open() -> Result<Self, RenderError> {
-        default_llvmpipe_threads();
+        default_driver_environment();
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
         desc.backends = wgpu::Backends::VULKAN;
         let instance = wgpu::Instance::new(desc);
