@@ -30,15 +30,9 @@ fn run_input(dir: &Path) -> std::io::Result<Vec<u8>> {
     out.extend(std::fs::read(dir.join("eval.jsonl"))?);
     out.push(0);
     // Committed run records keep their phase log gzipped.
-    let plain = dir.join("train.jsonl");
-    let train = if plain.exists() {
-        std::fs::read_to_string(plain)?
-    } else {
-        let mut text = String::new();
-        let file = std::fs::File::open(dir.join("train.jsonl.gz"))?;
-        std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(file), &mut text)?;
-        text
-    };
+    let train = spp_benchmark::results::read_record_bytes(&dir.join("train.jsonl"))
+        .map_err(|e| std::io::Error::other(e.to_string()))?;
+    let train = String::from_utf8_lossy(&train);
     for line in train.lines().take(20) {
         out.extend(line.as_bytes());
         out.push(b'\n');

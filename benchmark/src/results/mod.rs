@@ -8,6 +8,6 @@ pub mod run_dir;
 pub use atomic::write_atomic;
 pub use records::*;
 pub use run_dir::{
-    names, read_json, read_jsonl, read_run, write_json_atomic, MemoryOutput, ResultsError, RunDir,
-    RunOutput,
+    names, read_json, read_jsonl, read_record_bytes, read_run, write_json_atomic, MemoryOutput,
+    ResultsError, RunDir, RunOutput,
 };

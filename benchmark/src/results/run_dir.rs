@@ -338,6 +338,21 @@ pub fn gzipped(path: &Path) -> PathBuf {
     PathBuf::from(name)
 }
 
+/// The bytes of a record file, or of its gzipped copy (`<path>.gz`, unpacked) when the file
+/// itself is absent: how committed records are read as text (the site's raw copies, fuzz seeds).
+pub fn read_record_bytes(path: &Path) -> Result<Vec<u8>, ResultsError> {
+    use std::io::Read;
+    let gz = gzipped(path);
+    if !path.exists() && gz.exists() {
+        let file = File::open(&gz).map_err(io_err(&gz))?;
+        let mut out = Vec::new();
+        flate2::read::GzDecoder::new(file).read_to_end(&mut out).map_err(io_err(&gz))?;
+        Ok(out)
+    } else {
+        fs::read(path).map_err(io_err(path))
+    }
+}
+
 /// Reads every line of a JSONL file, or of its gzipped copy (`<path>.gz`) when the file itself
 /// is absent; a bad line is an error with its number.
 pub fn read_jsonl<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ResultsError> {

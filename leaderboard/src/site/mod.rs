@@ -228,13 +228,7 @@ fn build_into(input: &SiteInput, root: &Path) -> Result<(), SiteError> {
     let slugs = run_slugs(&input.runs);
     for (r, slug) in input.runs.iter().zip(&slugs) {
         for file in [spp_benchmark::results::names::RUN, spp_benchmark::results::names::EVAL] {
-            let from = r.dir.join(file);
-            let bytes = if from.exists() {
-                std::fs::read(&from).map_err(io(&from))?
-            } else {
-                // A committed record whose log is gzipped: the site serves the plain text.
-                read_gz(&r.dir.join(format!("{file}.gz")))?
-            };
+            let bytes = spp_benchmark::results::read_record_bytes(&r.dir.join(file))?;
             write_file(root, &format!("raw/{slug}/{file}"), &bytes)?;
         }
     }
@@ -243,14 +237,6 @@ fn build_into(input: &SiteInput, root: &Path) -> Result<(), SiteError> {
         return Err(SiteError::BrokenLinks(broken));
     }
     Ok(())
-}
-
-fn read_gz(path: &Path) -> Result<Vec<u8>, SiteError> {
-    use std::io::Read;
-    let file = std::fs::File::open(path).map_err(io(path))?;
-    let mut out = Vec::new();
-    flate2::read::GzDecoder::new(file).read_to_end(&mut out).map_err(io(path))?;
-    Ok(out)
 }
 
 fn list_files(root: &Path, dir: &Path, out: &mut Vec<(PathBuf, u64)>) -> Result<(), SiteError> {
