@@ -13,7 +13,7 @@ use common::{bench, stderr};
 fn normalised_run_json(path: &Path) -> serde_json::Value {
     let mut v: serde_json::Value = serde_json::from_slice(&fs::read(path).unwrap()).unwrap();
     let o = v.as_object_mut().unwrap();
-    for key in ["started_at", "finished_at", "command_lines", "commits"] {
+    for key in ["started_at", "finished_at", "command_lines", "commits", "cpus"] {
         o.remove(key);
     }
     o["provenance"].as_object_mut().unwrap().remove("git_commit");

@@ -139,7 +139,7 @@ fn keep_checkpoints_prunes_old_ones_and_the_run_records_it() {
 }
 
 #[test]
-fn a_resume_from_another_commit_is_refused_unless_allowed_and_both_commits_are_recorded() {
+fn a_resume_from_another_commit_is_refused_unless_allowed_and_both_commits_and_cpus_are_recorded() {
     let tmp = tempfile::tempdir().unwrap();
     let o = line_run(tmp.path(), "r", &["--interrupt-at-step", "300"]);
     assert!(!o.status.success());
@@ -147,6 +147,9 @@ fn a_resume_from_another_commit_is_refused_unless_allowed_and_both_commits_are_r
     let path = dir.join("run.json");
     let mut run: serde_json::Value = serde_json::from_slice(&fs::read(&path).unwrap()).unwrap();
     run["commits"] = serde_json::json!(["0123456789abcdef"]);
+    assert!(run["cpus"][0].as_str().is_some_and(|c| !c.is_empty()), "{}", run["cpus"]);
+    // A record made before CPUs were recorded.
+    run.as_object_mut().unwrap().remove("cpus");
     fs::write(&path, serde_json::to_vec_pretty(&run).unwrap()).unwrap();
     let before = fs::read(dir.join("train.jsonl")).unwrap();
     let resume = |extra: &[&str]| {
@@ -165,6 +168,10 @@ fn a_resume_from_another_commit_is_refused_unless_allowed_and_both_commits_are_r
     assert_eq!(commits.len(), 2);
     assert_eq!(commits[0], "0123456789abcdef");
     assert_ne!(commits[1], "0123456789abcdef");
+    let cpus = run["cpus"].as_array().unwrap();
+    assert_eq!(cpus.len(), 2, "{cpus:?}");
+    assert_eq!(cpus[0], "not recorded");
+    assert_eq!(cpus[1].as_str().unwrap(), spp_runner::cpu::cpu_description());
 }
 
 #[test]

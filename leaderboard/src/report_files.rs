@@ -125,6 +125,19 @@ fn run_list(dirs: &[PathBuf], runs: &[LoadedRun]) -> String {
             all.len()
         ));
     }
+    let cpus: std::collections::BTreeSet<&str> = runs
+        .iter()
+        .flat_map(|r| r.run.cpus.iter().map(String::as_str))
+        .filter(|c| *c != "not recorded")
+        .collect();
+    if cpus.len() > 1 {
+        s.push_str(&format!(
+            "**These runs were made on {} different CPUs** ({}): a run is bit-identical only on \
+             one CPU (docs/protocol.md, \"Determinism\").\n\n",
+            cpus.len(),
+            cpus.into_iter().collect::<Vec<_>>().join("; ")
+        ));
+    }
     for (d, r) in dirs.iter().zip(runs) {
         let short: Vec<String> =
             commits_of(r).iter().map(|c| c.chars().take(10).collect()).collect();

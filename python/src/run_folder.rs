@@ -168,6 +168,7 @@ pub fn attach(state: &mut EnvState, req: RunRequest) -> PyResult<String> {
         semantics_version: SEMANTICS_VERSION,
         driver: Some("python".into()),
         commits: vec![spp_runner::GIT_COMMIT.to_string()],
+        cpus: vec![spp_runner::cpu::cpu_description()],
         keep_checkpoints: None,
         settings,
     };

@@ -20,7 +20,7 @@ CASES = [
 
 def _comparable(run_json: Path) -> dict:
     record = json.loads(run_json.read_text())
-    for key in ("started_at", "finished_at", "command_lines", "commits", "driver"):
+    for key in ("started_at", "finished_at", "command_lines", "commits", "cpus", "driver"):
         record.pop(key, None)
     record["provenance"].pop("git_commit", None)
     return record

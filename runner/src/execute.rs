@@ -175,8 +175,12 @@ pub fn execute(
                 record.commits =
                     vec![record.provenance.git_commit.clone(); record.command_lines.len()];
             }
+            if record.cpus.is_empty() {
+                record.cpus = vec![crate::cpu::NOT_RECORDED.into(); record.command_lines.len()];
+            }
             record.command_lines.push(invocation.command_line);
             record.commits.push(GIT_COMMIT.to_string());
+            record.cpus.push(crate::cpu::cpu_description());
             record.threads = invocation.threads;
             if invocation.keep_checkpoints.is_some() {
                 record.keep_checkpoints = invocation.keep_checkpoints;
@@ -206,6 +210,7 @@ pub fn execute(
                 semantics_version: SEMANTICS_VERSION,
                 driver: None,
                 commits: vec![GIT_COMMIT.to_string()],
+                cpus: vec![crate::cpu::cpu_description()],
                 keep_checkpoints: invocation.keep_checkpoints,
                 settings,
             };

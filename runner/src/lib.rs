@@ -5,6 +5,7 @@
 //! run. The `spp-bench` CLI and the Python package both call it, so there is one registry.
 
 pub mod agent_config;
+pub mod cpu;
 pub mod execute;
 pub mod memory;
 pub mod new_run;

@@ -266,6 +266,12 @@ pub struct RunRecord {
     /// (empty in runs made before it was recorded: `provenance.git_commit` is the first).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub commits: Vec<String>,
+    /// The CPU of each invocation (model and SIMD features, `spp_runner::cpu`), in the order
+    /// of `command_lines`; runs are bit-identical on one machine, not always across CPUs
+    /// (docs/protocol.md). Empty in runs made before it was recorded; an entry `not recorded`
+    /// stands for such an invocation in a run resumed since.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cpus: Vec<String>,
     /// How many checkpoints the run keeps (the newest); absent: all.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub keep_checkpoints: Option<usize>,

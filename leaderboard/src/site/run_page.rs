@@ -110,6 +110,7 @@ fn provenance(r: &RunRecord) -> String {
         ("spp-bench", p.crate_version.clone()),
         ("commits", commits.join(", ")),
         ("platform", p.platform.clone()),
+        ("CPUs", if r.cpus.is_empty() { "not recorded".into() } else { r.cpus.join(", ") }),
         ("driver", r.driver.clone().unwrap_or_else(|| "spp-bench CLI".into())),
     ];
     let sim: Vec<(String, String)> =
