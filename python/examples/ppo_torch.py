@@ -1,13 +1,28 @@
-"""Single-file PPO in PyTorch on spp_bench (CleanRL's style), writing an spp-bench run folder.
+"""Single-file PPO in PyTorch on spp_bench (CleanRL's style), writing an spp-bench run folder,
+on the state vector or on the cameras.
 
     pip install './python[torch]'
     python python/examples/ppo_torch.py --regime ours-std --train-steps 500000 --out runs
+    python python/examples/ppo_torch.py --task sawyer-peg --obs-mode rgb --encoder impala
 
 Vector env in lockstep (K = the task's protocol value), GAE, clipped surrogate and value
 losses, normalised advantages, a linearly decaying learning rate. Envs run in ``SAME_STEP``
 mode so a truncated phase bootstraps from its final observation (``info["final_obs"]``).
 The run folder is the CLI's format: ``spp-bench report runs/<id>`` and ``spp-bench submit``
 read it.
+
+State mode: two tanh MLPs (actor, critic) over ``proprio``, ``goal``, the state vector and the
+one-hot goal kind, the Rust PPO's input. Rgb mode (``--obs-mode rgb``): every camera of the
+task through its own image encoder (``torch_nets.py``: ``--encoder nature|impala|clip-rn50``,
+``--image-size``, ``--encoder-weights`` for a frozen pretrained one), fused with ``proprio``,
+``goal``, the goal kind and the prompt's word embedding, one shared trunk for both heads (the
+reference's ``shared_state_encoder``). Frames go to torch without a copy
+(``torch.from_numpy``) and are normalised on the device; ``--device cuda`` adds bfloat16
+autocast (``--amp``) and ``--compile`` compiles the network.
+
+Hyper-parameters default to the task's protocol (its spec's ``defaults.learner``: the Rust
+PPO's), and in rgb mode to the reference's visual configs where they say otherwise
+(:data:`VISUAL`).
 
 ``train(trial)`` is also a sweep trainer: ``agent = "python:python/examples/ppo_torch.py:train"``
 in a grid (``examples/sweeps/spp_torch.toml``); hyper-parameters are ``agent_options``.
@@ -16,16 +31,24 @@ in a grid (``examples/sweeps/spp_torch.toml``); hyper-parameters are ``agent_opt
 from __future__ import annotations
 
 import argparse
+import contextlib
+import json
+import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
 from torch import nn
 from torch.distributions import Categorical
 
-import spp_bench
-from spp_bench.sweep import Point, Trial
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import torch_nets  # noqa: E402  (the sibling file, also when a sweep loads this one by path)
+
+import spp_bench  # noqa: E402
+from spp_bench.sweep import Point, Trial  # noqa: E402
 
 GYM_IDS = {
     "spp": "spp_bench/SPP-v2",
@@ -34,121 +57,283 @@ GYM_IDS = {
     "line": "spp_bench/Line-v1",
 }
 
+#: Settings that are the same for every task (the Rust PPO's), and the rgb network's.
+COMMON: dict[str, Any] = {
+    "hidden": 128,
+    "gamma": 0.99,
+    "gae_lambda": 0.95,
+    "ent_coef": 0.01,
+    "vf_coef": 0.5,
+    "max_grad_norm": 0.5,
+    "encoder": "nature",
+    "image_size": 84,
+    "encoder_weights": "",
+    "device": "auto",
+    "amp": "auto",
+    "compile": False,
+    "deterministic": False,
+}
+#: Settings the task's protocol gives (``spec["defaults"]["learner"]``), by their names there.
+PROTOCOL = {
+    "lr": "lr",
+    "lr_final": "lr_end",
+    "rollout": "rollout",
+    "epochs": "epochs",
+    "minibatches": "minibatches",
+    "clip": "clip",
+}
+#: The reference's visual configs where they differ from the task's protocol (zcczhang/rmrl:
+#: ``projects/sawyer_peg/experiments/cfg/visual.yaml``; SPP's ``rgb.yaml`` matches SPP's
+#: protocol: lr 3e-4 to 2e-4, rollout 200, 10 epochs, 4 minibatches, clip 0.1, value 0.5).
+VISUAL: dict[str, dict[str, Any]] = {"sawyer-peg": {"lr_final": 3.5e-4, "vf_coef": 0.3}}
+#: Every setting's name.
+SETTINGS = tuple(COMMON) + tuple(PROTOCOL)
 
-def flatten(obs: dict[str, np.ndarray]) -> torch.Tensor:
-    """proprio, goal, the task's state vector and the one-hot goal kind side by side (the
-    vector the Rust PPO reads in state mode)."""
-    kind = np.eye(3, dtype=np.float32)[obs["goal_kind"]]
-    parts = [obs["proprio"], obs["goal"], obs["state"], kind]
-    return torch.as_tensor(np.concatenate(parts, axis=1))
+
+def _parse(name: str, text: str, like: Any) -> Any:
+    if isinstance(like, bool):
+        if text.lower() in ("1", "true", "yes", "on"):
+            return True
+        if text.lower() in ("0", "false", "no", "off"):
+            return False
+        raise ValueError(f"PPO option {name}={text!r}; accepted: true, false")
+    try:
+        return type(like)(text)
+    except ValueError as e:
+        raise ValueError(f"PPO option {name}={text!r}: {e}") from e
+
+
+def hyper_parameters(
+    options: dict[str, str], task: str, spec: dict[str, Any], obs_mode: str
+) -> argparse.Namespace:
+    """The run's settings: :data:`COMMON`, the task's protocol (``spec``'s learner defaults),
+    :data:`VISUAL` in rgb mode, then ``options`` (strings, as a grid's ``agent_options``)."""
+    unknown = sorted(set(options) - set(SETTINGS))
+    if unknown:
+        raise ValueError(f"unknown PPO options {unknown}; accepted: {', '.join(SETTINGS)}")
+    learner = spec["defaults"]["learner"]
+    values = dict(COMMON)
+    values.update({ours: learner[theirs] for ours, theirs in PROTOCOL.items()})
+    if obs_mode == "rgb":
+        values.update(VISUAL.get(task, {}))
+    for key, text in options.items():
+        values[key] = _parse(key, text, values[key])
+    if values["encoder"] not in torch_nets.ENCODERS:
+        raise ValueError(
+            f"encoder {values['encoder']!r}; accepted: {', '.join(torch_nets.ENCODERS)}"
+        )
+    if values["encoder"] == "clip-rn50" and not values["encoder_weights"]:
+        raise ValueError("encoder clip-rn50 is a frozen pretrained trunk: give encoder_weights")
+    if not 16 <= values["image_size"] <= 512:
+        raise ValueError(f"image_size {values['image_size']}; accepted: 16..=512")
+    if values["device"] not in ("auto", "cpu", "cuda"):
+        raise ValueError(f"device {values['device']!r}; accepted: auto, cpu, cuda")
+    if values["amp"] not in ("auto", "on", "off"):
+        raise ValueError(f"amp {values['amp']!r}; accepted: auto, on, off")
+    return argparse.Namespace(**values)
+
+
+def pick_device(name: str) -> torch.device:
+    """``auto``: CUDA where there is a GPU, else the CPU."""
+    if name == "auto":
+        name = "cuda" if torch.cuda.is_available() else "cpu"
+    if name == "cuda" and not torch.cuda.is_available():
+        raise ValueError("device cuda: torch sees no CUDA GPU here; accepted: auto, cpu")
+    return torch.device(name)
+
+
+class Observations:
+    """A batch of observations on the device: camera frames (uint8 ``(N, 3, S, S)`` at the
+    encoder's side ``S``, ``torch_nets.resize_frames``), the vector part (``proprio``,
+    ``goal``, ``state``, one-hot goal kind) and the prompt's word buckets."""
+
+    def __init__(self, cameras: list[str], device: torch.device, side: int) -> None:
+        self.cameras, self.device, self.side = cameras, device, side
+
+    def vector(self, obs: dict[str, np.ndarray]) -> torch.Tensor:
+        kind = np.eye(3, dtype=np.float32)[obs["goal_kind"]]
+        parts = [obs["proprio"], obs["goal"], kind] + ([obs["state"]] if "state" in obs else [])
+        return torch.from_numpy(np.concatenate(parts, axis=1)).to(self.device)
+
+    def __call__(self, obs: dict[str, np.ndarray], prompts: list[str]) -> dict[str, torch.Tensor]:
+        out = {
+            c: torch_nets.resize_frames(
+                torch.from_numpy(obs[c]).to(self.device, non_blocking=True), self.side
+            )
+            for c in self.cameras
+        }
+        out["vector"] = self.vector(obs)
+        out["tokens"] = torch.from_numpy(torch_nets.prompt_tokens(prompts)).to(self.device)
+        return out
 
 
 class ActorCritic(nn.Module):
-    """Two tanh MLPs (hidden-hidden), one per head; a categorical head per action dimension."""
+    """State mode: two tanh MLPs (hidden-hidden), one per head. Rgb mode: the camera encoders
+    and the vector part fused (``torch_nets.ObsEncoder``), a shared ReLU trunk of 512, a
+    linear per head. A categorical head per action dimension."""
 
-    def __init__(self, obs_dim: int, nvec: list[int], hidden: int) -> None:
+    def __init__(
+        self, cameras: list[str], vector_dim: int, nvec: list[int], hp: argparse.Namespace
+    ) -> None:
         super().__init__()
         self.nvec = nvec
+        self.visual = bool(cameras)
+        if self.visual:
+            self.encoder = torch_nets.ObsEncoder(
+                cameras, vector_dim, hp.encoder, hp.image_size, use_prompt=True
+            )
+            self.trunk = nn.Sequential(nn.Linear(self.encoder.dim, 512), nn.ReLU())
+            self.actor = _linear(512, sum(nvec), 0.01)
+            self.critic = _linear(512, 1, 1.0)
+        else:
+            self.actor = _mlp(vector_dim, hp.hidden, sum(nvec), 0.01)
+            self.critic = _mlp(vector_dim, hp.hidden, 1, 1.0)
 
-        def mlp(out: int, std: float) -> nn.Sequential:
-            layers = [
-                nn.Linear(obs_dim, hidden),
-                nn.Tanh(),
-                nn.Linear(hidden, hidden),
-                nn.Tanh(),
-                nn.Linear(hidden, out),
-            ]
-            for layer in layers:
-                if isinstance(layer, nn.Linear):
-                    nn.init.orthogonal_(layer.weight, np.sqrt(2))
-                    nn.init.zeros_(layer.bias)
-            nn.init.orthogonal_(layers[-1].weight, std)
-            return nn.Sequential(*layers)
+    def forward(self, x: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        """Logits (all action dimensions side by side) and values."""
+        if self.visual:
+            h = self.trunk(self.encoder(x, x["vector"], x["tokens"]))
+            return self.actor(h), self.critic(h).squeeze(-1)
+        v = x["vector"]
+        return self.actor(v), self.critic(v).squeeze(-1)
 
-        self.critic = mlp(1, 1.0)
-        self.actor = mlp(sum(nvec), 0.01)
-
-    def value(self, x: torch.Tensor) -> torch.Tensor:
-        return self.critic(x).squeeze(-1)
-
-    def dists(self, x: torch.Tensor) -> list[Categorical]:
-        return [Categorical(logits=lg) for lg in torch.split(self.actor(x), self.nvec, dim=-1)]
-
-    def act(self, x: torch.Tensor, action: torch.Tensor | None = None):
-        ds = self.dists(x)
-        if action is None:
-            action = torch.stack([d.sample() for d in ds], dim=-1)
-        logp = sum(d.log_prob(action[:, i]) for i, d in enumerate(ds))
-        entropy = sum(d.entropy() for d in ds)
-        return action, logp, entropy, self.value(x)
+    def dists(self, logits: torch.Tensor) -> list[Categorical]:
+        return [Categorical(logits=lg) for lg in torch.split(logits.float(), self.nvec, dim=-1)]
 
 
-# The Rust PPO's SPP settings (baselines/src/agents/ppo/config.rs).
-DEFAULTS: dict[str, float | int] = {
-    "rollout": 200,  # steps per env per update
-    "hidden": 128,
-    "lr": 3e-4,
-    "lr_final": 2e-4,
-    "gamma": 0.99,
-    "gae_lambda": 0.95,
-    "epochs": 10,
-    "minibatches": 4,
-    "clip": 0.1,
-    "ent_coef": 0.01,
-    "vf_coef": 0.5,
-}
+def _linear(inputs: int, out: int, std: float) -> nn.Linear:
+    layer = nn.Linear(inputs, out)
+    nn.init.orthogonal_(layer.weight, std)
+    nn.init.zeros_(layer.bias)
+    return layer
 
 
-def hyper_parameters(options: dict[str, str]) -> argparse.Namespace:
-    """``DEFAULTS`` with ``options`` (strings, as a grid's ``agent_options``) over them."""
-    unknown = sorted(set(options) - set(DEFAULTS))
-    if unknown:
-        raise ValueError(f"unknown PPO options {unknown}; accepted: {', '.join(DEFAULTS)}")
-    return argparse.Namespace(
-        **{k: type(v)(options[k]) if k in options else v for k, v in DEFAULTS.items()}
+def _mlp(inputs: int, hidden: int, out: int, std: float) -> nn.Sequential:
+    return nn.Sequential(
+        _linear(inputs, hidden, np.sqrt(2)),
+        nn.Tanh(),
+        _linear(hidden, hidden, np.sqrt(2)),
+        nn.Tanh(),
+        _linear(hidden, out, std),
     )
 
 
-def train(trial: Trial) -> None:
+@dataclass
+class Rollout:
+    """One rollout's buffers, ``(T, K, ...)`` on the device: observations (as
+    :class:`Observations` gives them), actions, their log-probabilities, rewards (truncated
+    phases already bootstrapped), phase ends and values."""
+
+    obs: dict[str, torch.Tensor]
+    actions: torch.Tensor
+    logp: torch.Tensor
+    rewards: torch.Tensor
+    dones: torch.Tensor
+    values: torch.Tensor
+
+
+class Timer:
+    """Seconds per part of the loop (``env``: the Rust step, render included; ``act``: the
+    rollout's forward passes and sampling; ``forward`` and ``backward``: the PPO epochs'
+    forward passes with the losses, and their backward passes with the optimiser steps (GAE
+    counts as forward); ``eval``: checkpoint evaluations)."""
+
+    def __init__(self, device: torch.device) -> None:
+        self.device = device
+        self.seconds: dict[str, float] = dict.fromkeys(
+            ["env", "act", "forward", "backward", "eval"], 0.0
+        )
+
+    @contextlib.contextmanager
+    def part(self, name: str):  # type: ignore[no-untyped-def]
+        start = time.perf_counter()
+        yield
+        if self.device.type == "cuda":
+            torch.cuda.synchronize()
+        self.seconds[name] += time.perf_counter() - start
+
+
+def train(trial: Trial, timer: Timer | None = None) -> None:
     """Trains PPO on ``trial``'s grid point until its run is done (the sweep-trainer protocol
     of ``spp_bench.sweep.Trial``)."""
-    hp = hyper_parameters(trial.agent_options)
-    torch.manual_seed(trial.seed)
-    torch.set_num_threads(1)
     envs = trial.make_envs(autoreset_mode="same-step")
+    point = trial.point
+    hp = hyper_parameters(trial.agent_options, point.task, envs.task_info.spec, point.obs_mode)
+    device = pick_device(hp.device)
+    torch.manual_seed(trial.seed)
+    if device.type == "cpu":
+        torch.set_num_threads(max(1, point.threads or 1))
+    if hp.deterministic:
+        torch.use_deterministic_algorithms(True)
+    amp = device.type == "cuda" and hp.amp != "off"
+    autocast = (
+        (lambda: torch.autocast("cuda", dtype=torch.bfloat16)) if amp else contextlib.nullcontext
+    )
+    timer = timer or Timer(device)
     k = envs.num_envs
     space = envs.single_action_space
     nvec = [int(space.n)] if hasattr(space, "n") else [int(n) for n in space.nvec]
+    obs_space = envs.single_observation_space
+    cameras = [name for name, s in obs_space.spaces.items() if s.dtype == np.uint8]
+    to_device = Observations(cameras, device, hp.image_size)
+    vector_dim = 3 + sum(
+        obs_space[key].shape[0] for key in ("proprio", "goal", "state") if key in obs_space.spaces
+    )
+    # The network (and any weights file) before the run folder: a bad file leaves no run.
+    net = ActorCritic(cameras, vector_dim, nvec, hp).to(device)
+    if hp.encoder_weights:
+        if not cameras:
+            raise ValueError(
+                "encoder_weights: state mode has no image encoder (use --obs-mode rgb)"
+            )
+        for encoder in net.encoder.images.values():
+            torch_nets.load_frozen(encoder, hp.encoder_weights)
     run = trial.make_run(envs, "ppo-torch", agent_params=vars(hp))
-    obs, _ = run.reset(seed=trial.seed)
-    x = flatten(obs)
-    net = ActorCritic(x.shape[1], nvec, hp.hidden)
-    opt = torch.optim.Adam(net.parameters(), lr=hp.lr, eps=1e-5)
+    obs, info = run.reset(seed=trial.seed)
+    prompts = list(info["prompt"])
+    x = to_device(obs, prompts)
+    model = torch.compile(net) if hp.compile else net
+    params = [p for p in net.parameters() if p.requires_grad]
+    opt = torch.optim.Adam(params, lr=hp.lr, eps=1e-5)
 
     @torch.no_grad()
-    def policy(o: dict[str, np.ndarray], seeds: np.ndarray, first: np.ndarray) -> np.ndarray:
-        logits = [d.logits for d in net.dists(flatten(o))]
+    def policy(
+        o: dict[str, np.ndarray], seeds: np.ndarray, first: np.ndarray, texts: list[str]
+    ) -> np.ndarray:
+        with autocast():
+            logits, _ = model(to_device(o, list(texts)))
+        probs = [d.probs.cpu() for d in net.dists(logits)]
         out = []
         for i, s in enumerate(seeds):
             g = torch.Generator().manual_seed(int(s) % 2**63)
-            out.append([int(torch.multinomial(lg[i].softmax(-1), 1, generator=g)) for lg in logits])
+            out.append([int(torch.multinomial(p[i], 1, generator=g)) for p in probs])
         arr = np.asarray(out, dtype=np.int64)
         return arr[:, 0] if len(nvec) == 1 else arr
 
     T = hp.rollout
-    buf_x = torch.zeros((T, k, x.shape[1]))
-    buf_a = torch.zeros((T, k, len(nvec)), dtype=torch.long)
-    buf_logp, buf_r, buf_done, buf_v = (torch.zeros((T, k)) for _ in range(4))
+    roll = Rollout(
+        obs={key: torch.zeros((T, *v.shape), dtype=v.dtype, device=device) for key, v in x.items()},
+        actions=torch.zeros((T, k, len(nvec)), dtype=torch.long, device=device),
+        logp=torch.zeros((T, k), device=device),
+        rewards=torch.zeros((T, k), device=device),
+        dones=torch.zeros((T, k), device=device),
+        values=torch.zeros((T, k), device=device),
+    )
     while not run.done:
         frac = min(run.total_steps / run.train_steps, 1.0)
         for group in opt.param_groups:
             group["lr"] = hp.lr + frac * (hp.lr_final - hp.lr)
+        net.eval()
         for t in range(T):
-            with torch.no_grad():
-                action, logp, _, value = net.act(x)
-            act = action.numpy()
-            obs, reward, term, trunc, info = envs.step(act[:, 0] if len(nvec) == 1 else act)
-            r = torch.as_tensor(reward, dtype=torch.float32)
+            with timer.part("act"), torch.no_grad(), autocast():
+                logits, value = model(x)
+                ds = net.dists(logits)
+                action = torch.stack([d.sample() for d in ds], dim=-1)
+                logp = sum(d.log_prob(action[:, i]) for i, d in enumerate(ds))
+            act = action.cpu().numpy()
+            with timer.part("env"):
+                obs, reward, term, trunc, info = envs.step(act[:, 0] if len(nvec) == 1 else act)
+            r = torch.as_tensor(reward, dtype=torch.float32, device=device)
             if "_final_obs" in info and trunc.any():
                 # Bootstrap truncated phases from their last observation.
                 idx = np.flatnonzero(trunc & info["_final_obs"])
@@ -156,49 +341,107 @@ def train(trial: Trial) -> None:
                     key: np.stack([info["final_obs"][i][key] for i in idx])
                     for key in info["final_obs"][idx[0]]
                 }
-                with torch.no_grad():
-                    r[idx] += hp.gamma * net.value(flatten(finals))
-            buf_x[t], buf_a[t], buf_logp[t], buf_v[t], buf_r[t] = x, action, logp, value, r
-            buf_done[t] = torch.as_tensor(term | trunc, dtype=torch.float32)
-            x = flatten(obs)
-            run.after_step(policy)  # evaluates at checkpoints (reported to trial.report)
+                with torch.no_grad(), autocast():
+                    _, final_v = model(to_device(finals, [prompts[i] for i in idx]))
+                r[idx] += hp.gamma * final_v.float()
+            for key, v in x.items():
+                roll.obs[key][t] = v
+            roll.actions[t], roll.logp[t], roll.values[t], roll.rewards[t] = (
+                action,
+                logp,
+                value.float(),
+                r,
+            )
+            roll.dones[t] = torch.as_tensor(term | trunc, dtype=torch.float32, device=device)
+            if "_prompt" in info:
+                for i in np.flatnonzero(info["_prompt"]):
+                    prompts[i] = info["prompt"][i]
+            x = to_device(obs, prompts)
+            with timer.part("eval"):
+                run.after_step(policy)  # evaluates at checkpoints (reported to trial.report)
             if run.done:
                 break
-        with torch.no_grad():
-            next_v = net.value(x)
-            adv = torch.zeros_like(buf_r)
-            last = torch.zeros(k)
-            for t in reversed(range(T)):
-                nv = next_v if t == T - 1 else buf_v[t + 1]
-                nonterminal = 1.0 - buf_done[t]
-                delta = buf_r[t] + hp.gamma * nv * nonterminal - buf_v[t]
-                last = delta + hp.gamma * hp.gae_lambda * nonterminal * last
-                adv[t] = last
-            ret = adv + buf_v
-        bx, ba, blogp = buf_x.reshape(T * k, -1), buf_a.reshape(T * k, -1), buf_logp.reshape(-1)
-        badv, bret, bv = adv.reshape(-1), ret.reshape(-1), buf_v.reshape(-1)
-        n = T * k
-        mb = n // hp.minibatches
-        for _ in range(hp.epochs):
-            perm = torch.randperm(n)
-            for i in range(0, n, mb):
-                j = perm[i : i + mb]
-                _, logp, ent, v = net.act(bx[j], ba[j])
-                ratio = (logp - blogp[j]).exp()
-                ad = (badv[j] - badv[j].mean()) / (badv[j].std() + 1e-8)
-                pg = torch.max(-ad * ratio, -ad * ratio.clamp(1 - hp.clip, 1 + hp.clip)).mean()
-                v_clip = bv[j] + (v - bv[j]).clamp(-hp.clip, hp.clip)
-                vl = 0.5 * torch.max((v - bret[j]) ** 2, (v_clip - bret[j]) ** 2).mean()
-                loss = pg + hp.vf_coef * vl - hp.ent_coef * ent.mean()
+        net.train()
+        update(model, net, opt, params, hp, autocast, timer, x, roll)
+
+
+def update(
+    model: nn.Module,
+    net: ActorCritic,
+    opt: torch.optim.Optimizer,
+    params: list[nn.Parameter],
+    hp: argparse.Namespace,
+    autocast: Any,
+    timer: Timer,
+    x: dict[str, torch.Tensor],
+    roll: Rollout,
+) -> None:
+    """One PPO update on a full rollout: GAE, then ``epochs`` x ``minibatches`` steps."""
+    buf_r, buf_v, buf_done = roll.rewards, roll.values, roll.dones
+    T, k = buf_r.shape
+    with timer.part("forward"), torch.no_grad(), autocast():
+        next_v = model(x)[1].float()
+    with timer.part("forward"), torch.no_grad():
+        adv = torch.zeros_like(buf_r)
+        last = torch.zeros(k, device=buf_r.device)
+        for t in reversed(range(T)):
+            nv = next_v if t == T - 1 else buf_v[t + 1]
+            nonterminal = 1.0 - buf_done[t]
+            delta = buf_r[t] + hp.gamma * nv * nonterminal - buf_v[t]
+            last = delta + hp.gamma * hp.gae_lambda * nonterminal * last
+            adv[t] = last
+        ret = adv + buf_v
+    n = T * k
+    flat = {key: v.reshape(n, *v.shape[2:]) for key, v in roll.obs.items()}
+    ba, blogp = roll.actions.reshape(n, -1), roll.logp.reshape(-1)
+    badv, bret, bv = adv.reshape(-1), ret.reshape(-1), buf_v.reshape(-1)
+    mb = max(1, n // hp.minibatches)
+    for _ in range(hp.epochs):
+        perm = torch.randperm(n, device=buf_r.device)
+        for i in range(0, n, mb):
+            j = perm[i : i + mb]
+            with timer.part("forward"):
+                loss = ppo_loss(model, net, hp, autocast, flat, j, ba, blogp, badv, bret, bv)
+            with timer.part("backward"):
                 opt.zero_grad()
                 loss.backward()
-                nn.utils.clip_grad_norm_(net.parameters(), 0.5)
+                nn.utils.clip_grad_norm_(params, hp.max_grad_norm)
                 opt.step()
 
 
-def main() -> None:
+def ppo_loss(
+    model: nn.Module,
+    net: ActorCritic,
+    hp: argparse.Namespace,
+    autocast: Any,
+    flat: dict[str, torch.Tensor],
+    j: torch.Tensor,
+    ba: torch.Tensor,
+    blogp: torch.Tensor,
+    badv: torch.Tensor,
+    bret: torch.Tensor,
+    bv: torch.Tensor,
+) -> torch.Tensor:
+    """The clipped surrogate, clipped value loss and entropy bonus on minibatch ``j``."""
+    with autocast():
+        logits, v = model({key: val[j] for key, val in flat.items()})
+    v = v.float()
+    ds = net.dists(logits)
+    logp = sum(d.log_prob(ba[j, c]) for c, d in enumerate(ds))
+    ent = sum(d.entropy() for d in ds)
+    ratio = (logp - blogp[j]).exp()
+    ad = (badv[j] - badv[j].mean()) / (badv[j].std() + 1e-8)
+    pg = torch.max(-ad * ratio, -ad * ratio.clamp(1 - hp.clip, 1 + hp.clip)).mean()
+    v_clip = bv[j] + (v - bv[j]).clamp(-hp.clip, hp.clip)
+    vl = 0.5 * torch.max((v - bret[j]) ** 2, (v_clip - bret[j]) ** 2).mean()
+    return pg + hp.vf_coef * vl - hp.ent_coef * ent.mean()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line (settings left out take the task's protocol values)."""
     p = argparse.ArgumentParser(description="PPO (PyTorch) on an spp_bench task")
     p.add_argument("--task", default="spp", choices=sorted(GYM_IDS))
+    p.add_argument("--obs-mode", default="state", choices=["state", "rgb"])
     p.add_argument("--regime", default="ours-std")
     p.add_argument("--splits", default=None, help="comma-separated eval splits")
     p.add_argument("--train-steps", type=int, default=500_000)
@@ -206,47 +449,80 @@ def main() -> None:
     p.add_argument("--episodes", type=int, default=None)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--num-envs", type=int, default=None)
-    for name, value in DEFAULTS.items():
-        p.add_argument(f"--{name.replace('_', '-')}", type=type(value), default=value)
+    p.add_argument(
+        "--option",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="task option, e.g. budget=2",
+    )
+    for name in SETTINGS:
+        flag = f"--{name.replace('_', '-')}"
+        if isinstance(COMMON.get(name), bool):
+            p.add_argument(flag, action="store_const", const="true", default=None)
+        else:
+            p.add_argument(flag, default=None, help=f"(default: {COMMON.get(name, 'protocol')})")
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--out", default="runs")
     p.add_argument("--run-id", default=None)
-    a = p.parse_args()
+    p.add_argument("--timing", default=None, help="write the time split as JSON to this file")
+    return p
+
+
+def main() -> None:
+    a = build_parser().parse_args()
     if a.splits:
         splits = a.splits.split(",")
     else:  # the training split and the first evaluation split
         task = next(t for t in spp_bench.tasks() if t["name"] == a.task)
         splits = [s["name"] for s in task["splits"]][:2]
+    options = tuple(
+        (name, str(getattr(a, name))) for name in SETTINGS if getattr(a, name) is not None
+    )
+    mode = "" if a.obs_mode == "state" else f"-{a.obs_mode}"
     point = Point(
         task=a.task,
         splits=tuple(splits),
         agent="python:ppo_torch.py:train",
         regime=a.regime,
         seed=a.seed,
+        obs_mode=a.obs_mode,
         train_steps=a.train_steps,
         eval_every=a.eval_every,
         episodes=a.episodes,
         envs=a.num_envs,
         threads=a.threads,
-        agent_options=tuple((k, str(getattr(a, k))) for k in DEFAULTS),
-        run_id=a.run_id or f"{a.task}-ppo-torch-{a.regime}-s{a.seed}-{int(time.time())}",
+        options=tuple(tuple(o.split("=", 1)) for o in a.option),
+        agent_options=options,
+        run_id=a.run_id or f"{a.task}-ppo-torch-{a.regime}{mode}-s{a.seed}-{int(time.time())}",
     )
 
     def show(m: dict) -> None:
         success = "  ".join(f"{k[8:]} {v:.3f}" for k, v in m.items() if k.startswith("success/"))
-        print(f"[{m['env_steps']:>9,}] success {success}, resets {m['resets']}")
+        print(f"[{m['env_steps']:>9,}] success {success}, resets {m['resets']}", flush=True)
 
     trial = Trial(point=point, out=Path(a.out), report=show)
     start = time.time()
-    train(trial)
+    hp_device = pick_device(dict(options).get("device", "auto"))
+    timer = Timer(hp_device)
+    train(trial, timer)
     run = trial.run
     assert run is not None
     complete = run.close()
+    seconds = time.time() - start
     c = run.env.counters
     print(
-        f"done in {time.time() - start:.0f} s: {run.total_steps:,} steps, {c['resets']} resets "
-        f"({c['resets_by_cause']}), run folder {run.path} ({'complete' if complete else 'partial'})"
+        f"done in {seconds:.0f} s: {run.total_steps:,} steps ({run.total_steps / seconds:,.0f}/s), "
+        f"{c['resets']} resets ({c['resets_by_cause']}), run folder {run.path} "
+        f"({'complete' if complete else 'partial'})"
     )
+    parts = "  ".join(f"{k} {v:.1f} s" for k, v in timer.seconds.items())
+    print(f"time: {parts}")
+    if a.timing:
+        report = {"seconds": seconds, "steps": run.total_steps, "parts": timer.seconds}
+        if hp_device.type == "cuda":
+            report["max_memory_bytes"] = torch.cuda.max_memory_allocated()
+        Path(a.timing).write_text(json.dumps(report, indent=2) + "\n")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""Python policies as the Rust evaluation calls them: ``(obs, seeds, episode_start)``."""
+"""Python policies as the Rust evaluation calls them: ``(obs, seeds, episode_start, prompts)``."""
 
 from __future__ import annotations
 
@@ -11,8 +11,10 @@ from gymnasium import spaces
 
 from spp_bench import _actions
 
-#: A policy: ``policy(obs) -> actions`` or ``policy(obs, seeds, episode_start) -> actions``,
-#: or the name of a Rust agent (``"random"``, ``"oracle"``) or a PPO checkpoint folder.
+#: A policy: ``policy(obs) -> actions``, ``policy(obs, seeds, episode_start) -> actions`` or
+#: ``policy(obs, seeds, episode_start, prompts) -> actions`` (``prompts``: each episode's
+#: instruction, a list of str), or the name of a Rust agent (``"random"``, ``"oracle"``) or a
+#: PPO checkpoint folder.
 Policy = Callable[..., Any] | str
 
 
@@ -22,9 +24,9 @@ def _arity(fn: Callable[..., Any]) -> int:
     except (TypeError, ValueError):
         return 1
     if any(p.kind == p.VAR_POSITIONAL for p in params):
-        return 3
+        return 4
     positional = [p for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
-    return 3 if len(positional) >= 3 else 1
+    return 4 if len(positional) >= 4 else 3 if len(positional) >= 3 else 1
 
 
 def adapt(policy: Policy, action_space: spaces.Space[Any]) -> Policy:
@@ -35,13 +37,20 @@ def adapt(policy: Policy, action_space: spaces.Space[Any]) -> Policy:
     if not callable(policy):
         raise TypeError(
             "policy must be a callable policy(obs) -> actions (or policy(obs, seeds, "
-            "episode_start)), or a Rust agent name such as 'random' or 'oracle'"
+            "episode_start[, prompts])), or a Rust agent name such as 'random' or 'oracle'"
         )
-    three = _arity(policy) == 3
+    arity = _arity(policy)
 
-    def call(obs: dict[str, np.ndarray], seeds: np.ndarray, first: np.ndarray) -> np.ndarray:
+    def call(
+        obs: dict[str, np.ndarray], seeds: np.ndarray, first: np.ndarray, prompts: list[str]
+    ) -> np.ndarray:
         n = len(seeds)
-        actions = policy(obs, seeds, first) if three else policy(obs)
+        if arity == 4:
+            actions = policy(obs, seeds, first, prompts)
+        elif arity == 3:
+            actions = policy(obs, seeds, first)
+        else:
+            actions = policy(obs)
         return _actions.batch(actions, action_space, n)
 
     return call

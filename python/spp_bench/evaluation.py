@@ -31,7 +31,9 @@ def evaluate(
     ``VectorEnv.step``), or ``policy(obs, seeds, episode_start)`` where ``seeds`` is a
     ``uint64`` per episode from its seeded ``agent`` stream (sample from
     ``np.random.default_rng(seed)`` to be reproducible) and ``episode_start`` a bool per
-    episode. ``policy`` may also be a Rust agent name (``"random"``, ``"oracle"``).
+    episode, or ``policy(obs, seeds, episode_start, prompts)`` with ``prompts`` each
+    episode's instruction (a list of str, ``info["prompt"]`` in training). ``policy`` may
+    also be a Rust agent name (``"random"``, ``"oracle"``).
 
     In state mode the policy's ``obs`` carries the task's ``state`` vector, as in training.
     ``threads`` (default one per core) never changes a number.

@@ -8,11 +8,15 @@ use spp_benchmark::{ActInput, Action, Agent, AgentError, Space, TaskFactory, Tas
 use crate::obs::{ObsLayout, PackedObs};
 use crate::{actions, errors, registry};
 
-/// A Python callable `policy(obs, seeds, episode_start) -> actions` acting as an agent.
+/// A Python callable `policy(obs, seeds, episode_start, prompts) -> actions` acting as an
+/// agent (`spp_bench._policy.adapt` makes one of a user's one-, three- or four-argument
+/// policy).
 ///
 /// `obs` is the batched observation dict, `seeds` one uint64 per episode drawn from the
 /// episode's seeded `agent` stream (for reproducible sampling), `episode_start` a bool per
-/// episode. A Python exception inside the policy is kept and re-raised by the caller.
+/// episode, `prompts` each episode's current instruction (a list of str: text, so not in the
+/// observation dict, as `info["prompt"]` in training). A Python exception inside the policy
+/// is kept and re-raised by the caller.
 pub struct PyPolicy {
     name: String,
     callable: Py<PyAny>,
@@ -39,8 +43,13 @@ impl PyPolicy {
         let obs = packed.into_dict(py, &self.layout, true)?;
         let seeds: Vec<u64> = input.rngs.iter_mut().map(|r| r.next_u64()).collect();
         let first = input.phase_start.to_vec();
-        let out =
-            self.callable.bind(py).call1((obs, seeds.into_pyarray(py), first.into_pyarray(py)))?;
+        let prompts: Vec<&str> = input.observations.iter().map(|o| &*o.prompt).collect();
+        let out = self.callable.bind(py).call1((
+            obs,
+            seeds.into_pyarray(py),
+            first.into_pyarray(py),
+            prompts,
+        ))?;
         actions::read(&out, &self.space, input.observations.len())
     }
 }

@@ -39,3 +39,21 @@ def test_seeded_policies_are_reproducible() -> None:
     a = spp_bench.evaluate(sampled, "line", "far", episodes=12)
     b = spp_bench.evaluate(sampled, "line", "far", episodes=12)
     assert a == b
+
+
+def test_a_four_argument_policy_gets_each_episodes_prompt() -> None:
+    """Prompts are text, so not in ``obs``: a policy taking a fourth argument gets each
+    episode's instruction, as ``info["prompt"]`` gives it in training."""
+    seen: list[list[str]] = []
+
+    def reads_prompts(obs, seeds, episode_start, prompts):
+        assert isinstance(prompts, list) and len(prompts) == len(seeds)
+        seen.append(list(prompts))
+        return np.zeros(len(seeds), dtype=np.int64)
+
+    spp_bench.evaluate(reads_prompts, "spp", "train", episodes=2)
+    envs = spp_bench.VectorEnv("spp", 1)
+    _, info = envs.reset(seed=1)
+    assert seen and all(isinstance(p, str) and p for batch in seen for p in batch)
+    # SPP's prompts name the object and the container, e.g. "put the ... in the ...".
+    assert all(p.split()[0] == str(info["prompt"][0]).split()[0] for p in seen[0])

@@ -203,3 +203,49 @@ def test_a_python_trainer_trial_retried_after_a_crash_equals_an_uncrashed_one(
     assert _records(plain) == _records(crashed)
     run = json.loads((crashed / "run.json").read_text())
     assert run["driver"] == "python" and run["agent"]["name"] == "numpy-random"
+
+
+def test_the_torch_rgb_ppo_example_runs_as_a_sweep_trainer(tmp_path: Path, local_ray) -> None:
+    """python/examples/ppo_torch.py's ``train`` on camera observations, loaded by path."""
+    example = Path(__file__).resolve().parents[2] / "python" / "examples" / "ppo_torch.py"
+    grid = sweep.expand(
+        {
+            "task": "sawyer-peg",
+            "splits": ["in-domain"],
+            "agent": f"python:{example}:train",
+            "regime": "episodic",
+            "obs_mode": "rgb",
+            "seed": 1,
+            "envs": 2,
+            "train_steps": 16,
+            "eval_every": 16,
+            "episodes": 1,
+            "agent_options": {
+                "rollout": "8",
+                "epochs": "1",
+                "minibatches": "2",
+                "image_size": "48",
+                "encoder": "impala",
+            },
+        }
+    )
+    result = sweep.run_sweep(grid, tmp_path / "sweep", max_failures=0, printer=None)
+    assert result.ok, result.trials
+    run = json.loads((tmp_path / "sweep" / grid.points[0].run_id / "run.json").read_text())
+    assert run["status"] == "complete" and run["settings"]["obs_mode"] == "rgb"
+    assert run["agent"]["name"] == "ppo-torch" and run["agent"]["params"]["encoder"] == "impala"
+
+
+@pytest.mark.parametrize(
+    "path",
+    sorted((Path(__file__).resolve().parents[2] / "examples" / "sweeps").glob("*.toml")),
+    ids=lambda p: p.name,
+)
+def test_every_example_grid_expands_and_names_a_loadable_trainer(path: Path) -> None:
+    grid = sweep.load(path)
+    assert grid.points
+    for p in grid.points:
+        if p.python_agent:
+            from spp_bench.sweep.trial import load_trainer
+
+            assert callable(load_trainer(p.agent, path.parent))

@@ -1,0 +1,343 @@
+"""The networks of ``ppo_torch.py``: image encoders, the observation encoder that fuses the
+cameras with ``proprio``, ``goal``, ``goal_kind`` and the prompt, and the loader of frozen
+pretrained weights.
+
+Encoders (``--encoder``):
+
+- ``nature``: the Nature-DQN CNN (32 8x8/4, 64 4x4/2, 64 3x3/1, a 512 linear), the
+  reference's Sawyer-Peg visual encoder (``layer_channels [32, 64, 32]``, same kernels and
+  strides) up to its last width.
+- ``impala``: the IMPALA ResNet (three stacks of 16, 32, 32 channels, each a 3x3 conv, a 3x3/2
+  max pool and two residual blocks; a 256 linear).
+- ``clip-rn50``: CLIP's ResNet-50 image trunk (the ``ModifiedResNet`` of the ``clip``
+  package: a 3-conv stem, anti-aliased strided bottlenecks), frozen, read at its last feature
+  map (2048 x 7 x 7 at 224 px) and compressed by a trainable 1x1 conv stack (2048 -> 128 ->
+  32), as AllenAct's CLIP ResNet baselines: the paper's SPP encoder. It needs
+  ``--encoder-weights`` (the trunk is useless untrained).
+
+``--encoder-weights PATH`` loads a state dict (``torch.save(module.state_dict(), PATH)``)
+into the image encoder and freezes it; a dict whose keys or shapes do not match is refused
+naming the first difference (:func:`load_frozen`).
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from pathlib import Path
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+#: The image encoders ``--encoder`` accepts.
+ENCODERS = ("nature", "impala", "clip-rn50")
+#: Hash buckets of the prompt's words (the Rust PPO's ``prompt_vocab``).
+PROMPT_VOCAB = 256
+#: Width of the prompt's word embedding (the Rust PPO's ``prompt_dim``).
+PROMPT_DIM = 16
+#: Words of a prompt the embedding reads (the Rust PPO's ``PROMPT_TOKENS``).
+PROMPT_WORDS = 12
+
+
+class NatureCnn(nn.Module):
+    """The Nature-DQN encoder: three ReLU convs and a 512-wide ReLU linear."""
+
+    def __init__(self, side: int) -> None:
+        super().__init__()
+        self.convs = nn.Sequential(
+            nn.Conv2d(3, 32, 8, stride=4),
+            nn.ReLU(),
+            nn.Conv2d(32, 64, 4, stride=2),
+            nn.ReLU(),
+            nn.Conv2d(64, 64, 3, stride=1),
+            nn.ReLU(),
+            nn.Flatten(),
+        )
+        with torch.no_grad():
+            flat = self.convs(torch.zeros(1, 3, side, side)).shape[1]
+        self.out = nn.Sequential(nn.Linear(flat, 512), nn.ReLU())
+        self.dim = 512
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.out(self.convs(x))
+
+
+class _Residual(nn.Module):
+    def __init__(self, channels: int) -> None:
+        super().__init__()
+        self.conv0 = nn.Conv2d(channels, channels, 3, padding=1)
+        self.conv1 = nn.Conv2d(channels, channels, 3, padding=1)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return x + self.conv1(F.relu(self.conv0(F.relu(x))))
+
+
+class ImpalaCnn(nn.Module):
+    """The IMPALA ResNet encoder (Espeholt et al. 2018): stacks of 16, 32, 32 channels."""
+
+    def __init__(self, side: int, channels: tuple[int, ...] = (16, 32, 32)) -> None:
+        super().__init__()
+        layers: list[nn.Module] = []
+        previous = 3
+        for c in channels:
+            layers += [
+                nn.Conv2d(previous, c, 3, padding=1),
+                nn.MaxPool2d(3, stride=2, padding=1),
+                _Residual(c),
+                _Residual(c),
+            ]
+            previous = c
+        layers += [nn.ReLU(), nn.Flatten()]
+        self.convs = nn.Sequential(*layers)
+        with torch.no_grad():
+            flat = self.convs(torch.zeros(1, 3, side, side)).shape[1]
+        self.out = nn.Sequential(nn.Linear(flat, 256), nn.ReLU())
+        self.dim = 256
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.out(self.convs(x))
+
+
+class _Bottleneck(nn.Module):
+    """CLIP's bottleneck: stride-1 convs, an average pool after the 3x3 where it strides."""
+
+    expansion = 4
+
+    def __init__(self, inplanes: int, planes: int, stride: int = 1) -> None:
+        super().__init__()
+        self.conv1 = nn.Conv2d(inplanes, planes, 1, bias=False)
+        self.bn1 = nn.BatchNorm2d(planes)
+        self.conv2 = nn.Conv2d(planes, planes, 3, padding=1, bias=False)
+        self.bn2 = nn.BatchNorm2d(planes)
+        self.avgpool = nn.AvgPool2d(stride) if stride > 1 else nn.Identity()
+        self.conv3 = nn.Conv2d(planes, planes * self.expansion, 1, bias=False)
+        self.bn3 = nn.BatchNorm2d(planes * self.expansion)
+        self.downsample: nn.Module | None = None
+        if stride > 1 or inplanes != planes * self.expansion:
+            self.downsample = nn.Sequential(
+                OrderedDict(
+                    [
+                        ("-1", nn.AvgPool2d(stride)),
+                        ("0", nn.Conv2d(inplanes, planes * self.expansion, 1, bias=False)),
+                        ("1", nn.BatchNorm2d(planes * self.expansion)),
+                    ]
+                )
+            )
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        out = F.relu(self.bn1(self.conv1(x)))
+        out = self.avgpool(F.relu(self.bn2(self.conv2(out))))
+        out = self.bn3(self.conv3(out))
+        identity = x if self.downsample is None else self.downsample(x)
+        return F.relu(out + identity)
+
+
+class ClipResNetTrunk(nn.Module):
+    """CLIP's ``ModifiedResNet`` up to its last feature map (no attention pool), with the
+    parameter names of ``clip.load("RN50")[0].visual`` so its state dict loads as it is
+    (``attnpool.*`` keys are dropped by :func:`clip_trunk_state`). RN50: ``layers=(3, 4, 6,
+    3)``, ``width=64``."""
+
+    def __init__(self, layers: tuple[int, ...] = (3, 4, 6, 3), width: int = 64) -> None:
+        super().__init__()
+        self.conv1 = nn.Conv2d(3, width // 2, 3, stride=2, padding=1, bias=False)
+        self.bn1 = nn.BatchNorm2d(width // 2)
+        self.conv2 = nn.Conv2d(width // 2, width // 2, 3, padding=1, bias=False)
+        self.bn2 = nn.BatchNorm2d(width // 2)
+        self.conv3 = nn.Conv2d(width // 2, width, 3, padding=1, bias=False)
+        self.bn3 = nn.BatchNorm2d(width)
+        self.avgpool = nn.AvgPool2d(2)
+        inplanes = width
+        stages = []
+        for i, blocks in enumerate(layers):
+            planes = width * 2**i
+            stage = [_Bottleneck(inplanes, planes, stride=1 if i == 0 else 2)]
+            inplanes = planes * _Bottleneck.expansion
+            stage += [_Bottleneck(inplanes, planes) for _ in range(1, blocks)]
+            stages.append(nn.Sequential(*stage))
+        self.layer1, self.layer2, self.layer3, self.layer4 = stages
+        self.channels = inplanes
+        # CLIP's preprocessing: its image mean and std (RGB, on [0, 1] pixels).
+        # Not in the state dict: CLIP's own has no such keys.
+        mean, std = [0.48145466, 0.4578275, 0.40821073], [0.26862954, 0.26130258, 0.27577711]
+        self.register_buffer("mean", torch.tensor(mean), persistent=False)
+        self.register_buffer("std", torch.tensor(std), persistent=False)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        x = (x - self.mean[:, None, None]) / self.std[:, None, None]
+        x = F.relu(self.bn1(self.conv1(x)))
+        x = F.relu(self.bn2(self.conv2(x)))
+        x = self.avgpool(F.relu(self.bn3(self.conv3(x))))
+        return self.layer4(self.layer3(self.layer2(self.layer1(x))))
+
+
+class ClipEncoder(nn.Module):
+    """The frozen CLIP trunk and a trainable compressor (1x1 convs to 128 and 32 channels,
+    flattened, a 512 linear), AllenAct's ``ClipResNetEncoder`` + ``ResNetTensorGoalEncoder``."""
+
+    def __init__(self, side: int, layers: tuple[int, ...] = (3, 4, 6, 3), width: int = 64):
+        super().__init__()
+        self.trunk = ClipResNetTrunk(layers, width)
+        self.compress = nn.Sequential(
+            nn.Conv2d(self.trunk.channels, 128, 1),
+            nn.ReLU(),
+            nn.Conv2d(128, 32, 1),
+            nn.ReLU(),
+            nn.Flatten(),
+        )
+        with torch.no_grad():
+            flat = self.compress(self.trunk(torch.zeros(1, 3, side, side))).shape[1]
+        self.out = nn.Sequential(nn.Linear(flat, 512), nn.ReLU())
+        self.dim = 512
+
+    def frozen_part(self) -> nn.Module:
+        """The part pretrained weights go into (the trunk)."""
+        return self.trunk
+
+    def train(self, mode: bool = True) -> ClipEncoder:
+        """Trains the compressor; the frozen trunk's batch norms stay in eval mode."""
+        super().train(mode)
+        self.trunk.eval()
+        return self
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        with torch.no_grad():
+            features = self.trunk(x)
+        return self.out(self.compress(features))
+
+
+def make_image_encoder(name: str, side: int) -> nn.Module:
+    """A fresh encoder ``name`` (one of :data:`ENCODERS`) for ``side`` x ``side`` images."""
+    if name == "nature":
+        return NatureCnn(side)
+    if name == "impala":
+        return ImpalaCnn(side)
+    if name == "clip-rn50":
+        return ClipEncoder(side)
+    raise ValueError(f"unknown encoder {name!r}; accepted: {', '.join(ENCODERS)}")
+
+
+def clip_trunk_state(state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """A CLIP image model's state dict (``model.visual.state_dict()``, or the whole model's
+    with ``visual.`` prefixes) without the attention pool: what :class:`ClipResNetTrunk`
+    holds."""
+    if any(k.startswith("visual.") for k in state):
+        state = {k[len("visual.") :]: v for k, v in state.items() if k.startswith("visual.")}
+    return {k: v for k, v in state.items() if not k.startswith("attnpool.")}
+
+
+def load_frozen(encoder: nn.Module, path: str | Path) -> None:
+    """Loads the state dict at ``path`` into ``encoder``'s pretrained part (the CLIP trunk, or
+    the whole encoder) and freezes that part (no gradients, batch norm in eval mode).
+
+    Raises:
+        ValueError: the file is not a state dict, or a key is missing, unexpected or of
+            another shape (the message names it, with both shapes).
+    """
+    target = encoder.frozen_part() if hasattr(encoder, "frozen_part") else encoder
+    try:
+        state = torch.load(Path(path), map_location="cpu", weights_only=True)
+    except Exception as e:  # noqa: BLE001  (any unreadable file: OSError, UnpicklingError, ...)
+        raise ValueError(f"encoder weights {path}: cannot be read as a state dict ({e})") from e
+    if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor) for v in state.values()):
+        raise ValueError(f"encoder weights {path}: not a state dict of tensors")
+    if isinstance(target, ClipResNetTrunk):
+        state = clip_trunk_state(state)
+    own = target.state_dict()
+    for key, value in own.items():
+        if key not in state:
+            raise ValueError(f"encoder weights {path}: key `{key}` missing")
+        if state[key].shape != value.shape:
+            raise ValueError(
+                f"encoder weights {path}: `{key}` has shape {tuple(state[key].shape)}; "
+                f"this encoder needs {tuple(value.shape)}"
+            )
+    unexpected = sorted(set(state) - set(own))
+    if unexpected:
+        raise ValueError(
+            f"encoder weights {path}: unexpected key `{unexpected[0]}` "
+            f"({len(unexpected)} in all); is it the state dict of another encoder?"
+        )
+    target.load_state_dict(state)
+    target.requires_grad_(False)
+    target.eval()
+
+
+def _fnv1a64(word: str) -> int:
+    h = 0xCBF29CE484222325
+    for b in word.encode():
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def prompt_tokens(prompts: list[str]) -> np.ndarray:
+    """Word buckets of each prompt, ``(len(prompts), PROMPT_WORDS)`` int64, the Rust PPO's
+    scheme (``baselines/src/agents/ppo/prompt.rs``): words split at every non-alphanumeric
+    character, numbers dropped (the goal vector carries them), lower-cased, FNV-1a 64 hashed
+    into ``0..PROMPT_VOCAB``; ``PROMPT_VOCAB`` pads."""
+    out = np.full((len(prompts), PROMPT_WORDS), PROMPT_VOCAB, dtype=np.int64)
+    for i, prompt in enumerate(prompts):
+        cleaned = "".join(c if c.isalnum() else " " for c in prompt)
+        words = [w for w in cleaned.split() if not w.isdigit()][:PROMPT_WORDS]
+        for j, word in enumerate(words):
+            out[i, j] = _fnv1a64(word.lower()) % PROMPT_VOCAB
+    return out
+
+
+def resize_frames(pixels: torch.Tensor, side: int) -> torch.Tensor:
+    """Camera frames as the env gives them (uint8 ``(N, H, W, 3)``, on the device) to uint8
+    ``(N, 3, side, side)``, area-averaged where the camera has another size: done once per
+    step, so a rollout holds small frames and the update does not resize them again."""
+    x = pixels.permute(0, 3, 1, 2)
+    if x.shape[-1] == side and x.shape[-2] == side:
+        return x.contiguous()
+    small = F.interpolate(x.float(), size=(side, side), mode="area")
+    return small.round_().clamp_(0, 255).to(torch.uint8)
+
+
+class ObsEncoder(nn.Module):
+    """Every camera through one image encoder each (uint8 frames from
+    :func:`resize_frames`, normalised on the device), concatenated with ``proprio``, ``goal``,
+    the one-hot ``goal_kind``, the state vector where there is one, and the mean word
+    embedding of the prompt."""
+
+    def __init__(
+        self,
+        cameras: list[str],
+        vector_dim: int,
+        encoder: str,
+        image_size: int,
+        use_prompt: bool,
+    ) -> None:
+        super().__init__()
+        self.cameras = cameras
+        self.image_size = image_size
+        self.images = nn.ModuleDict({c: make_image_encoder(encoder, image_size) for c in cameras})
+        self.prompt = nn.EmbeddingBag(
+            PROMPT_VOCAB + 1, PROMPT_DIM, mode="mean", padding_idx=PROMPT_VOCAB
+        )
+        self.use_prompt = use_prompt
+        self.dim = (
+            sum(e.dim for e in self.images.values())
+            + vector_dim
+            + (PROMPT_DIM if use_prompt else 0)
+        )
+
+    def frame(self, pixels: torch.Tensor) -> torch.Tensor:
+        """A batch of frames as :func:`resize_frames` keeps them (uint8 ``(N, 3, S, S)``) to
+        floats in [0, 1]."""
+        return pixels.float().div_(255.0)
+
+    def forward(
+        self,
+        pixels: dict[str, torch.Tensor],
+        vector: torch.Tensor,
+        tokens: torch.Tensor | None,
+    ) -> torch.Tensor:
+        parts = [self.images[c](self.frame(pixels[c])) for c in self.cameras]
+        parts.append(vector)
+        if self.use_prompt:
+            assert tokens is not None
+            parts.append(self.prompt(tokens))
+        return torch.cat(parts, dim=-1)
