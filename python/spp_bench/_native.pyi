@@ -64,6 +64,9 @@ def evaluate(
 def tasks_json() -> str: ...
 def rust_agents() -> list[tuple[str, str]]: ...
 def build_info() -> tuple[str, str]: ...
+def limits() -> tuple[int, int, int]:
+    """The bounds of a run's counts: (most envs, most threads, most episodes per split)."""
+
 def goal_kinds() -> list[str]:
     """Goal kind names in the order of their ``goal_kind`` codes."""
 

@@ -58,9 +58,14 @@ def _seed(seed: Any) -> int:
     return int(seed)
 
 
+#: The bounds Rust owns (``spp_runner::limits``, the CLI's too): most envs, threads, and
+#: evaluation episodes per split.
+MAX_ENVS, MAX_THREADS, MAX_EPISODES = _native.limits()
+
+
 def default_threads() -> int:
-    """Worker threads when none are given: one per core (at most 256)."""
-    return max(1, min(os.cpu_count() or 1, 256))
+    """Worker threads when none are given: one per core (at most ``MAX_THREADS``)."""
+    return max(1, min(os.cpu_count() or 1, MAX_THREADS))
 
 
 class VectorEnv(gym.vector.VectorEnv):
@@ -139,10 +144,11 @@ class VectorEnv(gym.vector.VectorEnv):
         threads = default_threads() if threads is None else threads
         if isinstance(threads, bool) or not isinstance(threads, int | np.integer):
             raise TypeError(f"threads must be an integer or None, got {threads!r}")
-        if not 0 <= int(num_envs) <= 4096:
-            raise ValueError(f"num_envs = {num_envs}; accepted: 1..=4096")
-        if not 1 <= int(threads) <= 256:
-            raise ValueError(f"threads = {threads}; accepted: 1..=256")
+        # Negative numbers cannot cross into Rust's unsigned fields: refused here, in its words.
+        if not 1 <= int(num_envs) <= MAX_ENVS:
+            raise ValueError(f"num_envs = {num_envs}; accepted: 1..={MAX_ENVS}")
+        if not 1 <= int(threads) <= MAX_THREADS:
+            raise ValueError(f"threads = {threads}; accepted: 1..={MAX_THREADS}")
         self._seed_value = _seed(seed)
         self._native = _native.NativeVecEnv(
             task,

@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 
 use pyo3::prelude::*;
 use spp_benchmark::harness::{evaluate as run_evaluation, EvalSpec, Workers};
+use spp_runner::limits;
 
 use crate::policy::EvalAgent;
 use crate::{errors, registry, run_folder};
@@ -28,15 +29,11 @@ pub fn evaluate(
     let factory = registry::factory(task)?;
     let obs_mode = registry::obs_mode(obs_mode)?;
     let spec = registry::spec(factory, obs_mode, &options)?;
-    if episodes == Some(0) || episodes.is_some_and(|e| e > 100_000) {
-        return Err(errors::value(format!(
-            "episodes = {}; accepted: 1..=100000, or None for the split's",
-            episodes.unwrap_or(0)
-        )));
+    if let Some(e) = episodes {
+        limits::check_episodes(e)
+            .map_err(|m| errors::value(format!("{m}, or None for the split's")))?;
     }
-    if threads == 0 || threads > 256 {
-        return Err(errors::value(format!("threads = {threads}; accepted: 1..=256")));
-    }
+    limits::check_threads(threads).map_err(errors::value)?;
     let mut pools = run_folder::eval_pools(factory, &[split.to_string()], obs_mode, &options)?;
     let pool = pools.remove(0);
     let mut agent = EvalAgent::resolve(&policy, agent_name, factory, &spec, true)?;

@@ -66,6 +66,14 @@ fn reset_causes() -> Vec<&'static str> {
     spp_benchmark::harness::ResetCause::ALL.iter().map(|c| c.as_str()).collect()
 }
 
+/// The bounds of a run's counts (`spp_runner::limits`, the CLI's and the runner's):
+/// `(max_envs, max_threads, max_episodes)`.
+#[pyfunction]
+fn limits() -> (usize, usize, u32) {
+    use spp_runner::limits::{MAX_ENVS, MAX_EPISODES, MAX_THREADS};
+    (MAX_ENVS, MAX_THREADS, MAX_EPISODES)
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vec_env::NativeVecEnv>()?;
@@ -75,6 +83,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(build_info, m)?)?;
     m.add_function(wrap_pyfunction!(goal_kinds, m)?)?;
     m.add_function(wrap_pyfunction!(reset_causes, m)?)?;
+    m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add_function(wrap_pyfunction!(train::train_run, m)?)?;
     m.add_function(wrap_pyfunction!(train::check_run, m)?)?;
     m.add_function(wrap_pyfunction!(report::write_report, m)?)?;

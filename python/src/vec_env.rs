@@ -13,6 +13,7 @@ use pyo3::types::{PyDict, PyTuple};
 use spp_benchmark::harness::ResetCause;
 use spp_benchmark::harness::ResolvedEnd;
 use spp_benchmark::results::MemoryOutput;
+use spp_runner::limits;
 
 use crate::env_state::{Autoreset, EnvSettings, EnvState};
 use crate::obs::{ObsLayout, PackedObs};
@@ -102,12 +103,8 @@ impl NativeVecEnv {
     ) -> PyResult<Self> {
         let factory = registry::factory(task)?;
         let obs_mode = registry::obs_mode(obs_mode)?;
-        if num_envs == 0 || num_envs > 4096 {
-            return Err(errors::value(format!("num_envs = {num_envs}; accepted: 1..=4096")));
-        }
-        if threads == 0 || threads > 256 {
-            return Err(errors::value(format!("threads = {threads}; accepted: 1..=256")));
-        }
+        limits::check_envs("num_envs", num_envs).map_err(errors::value)?;
+        limits::check_threads(threads).map_err(errors::value)?;
         let autoreset = match autoreset {
             "next-step" => Autoreset::NextStep,
             "same-step" => Autoreset::SameStep,

@@ -114,3 +114,19 @@ def test_a_policy_exception_reaches_the_caller_unchanged() -> None:
 def test_gym_make_passes_bad_kwargs_through_as_errors() -> None:
     with pytest.raises(ValueError, match="did you mean"):
         gym.make_vec("spp_bench/Line-v1", num_envs=2, regime="episodc")
+
+
+def test_count_bounds_are_rusts_in_every_entry_point() -> None:
+    """One place for the bounds (``spp_runner::limits``): the vector env and ``evaluate``
+    refuse what the CLI refuses, in the same words."""
+    from spp_bench import vector
+
+    assert (vector.MAX_ENVS, vector.MAX_THREADS, vector.MAX_EPISODES) == (4096, 512, 100_000)
+    with pytest.raises(ValueError, match=r"threads = 513; accepted: 1\.\.=512"):
+        spp_bench.VectorEnv("line", 1, threads=513)
+    with pytest.raises(ValueError, match=r"num_envs = 4097; accepted: 1\.\.=4096"):
+        spp_bench.VectorEnv("line", 4097)
+    with pytest.raises(ValueError, match=r"threads = 513; accepted: 1\.\.=512"):
+        spp_bench.evaluate("random", "line", "train", episodes=1, threads=513)
+    with pytest.raises(ValueError, match=r"episodes = 100001; accepted: 1\.\.=100000 per split"):
+        spp_bench.evaluate("random", "line", "train", episodes=100_001)

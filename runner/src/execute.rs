@@ -89,12 +89,7 @@ pub fn execute(
     recording: Option<Recording>,
     events: &mut dyn HarnessEvents,
 ) -> Result<Finished> {
-    if !(1..=512).contains(&invocation.threads) {
-        return Err(RunnerError::Invalid(format!(
-            "threads = {}; accepted: 1..=512",
-            invocation.threads
-        )));
-    }
+    crate::limits::check_threads(invocation.threads).map_err(RunnerError::Invalid)?;
     if let Some(n) = invocation.keep_checkpoints.filter(|n| !(1..=MAX_KEEP_CHECKPOINTS).contains(n))
     {
         return Err(RunnerError::Invalid(format!(

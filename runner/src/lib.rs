@@ -7,6 +7,7 @@
 pub mod agent_config;
 pub mod cpu;
 pub mod execute;
+pub mod limits;
 pub mod memory;
 pub mod new_run;
 pub mod registry;

@@ -48,17 +48,14 @@ pub struct NewRun {
 
 impl NewRun {
     /// Refuses counts out of range (the CLI's flags have the same bounds): `eval_every` and
-    /// `episodes` at least 1, `envs` in 1..=4096.
+    /// `episodes` and `envs` within [`crate::limits`].
     pub fn check_bounds(&self) -> Result<()> {
         let bad = |what: String| Err(RunnerError::Invalid(what));
         if self.eval_every == Some(0) {
             return bad("eval_every = 0; accepted: at least 1".into());
         }
-        match self.episodes {
-            Some(n) if !(1..=MAX_EPISODES).contains(&n) => {
-                return bad(format!("episodes = {n}; accepted: 1..={MAX_EPISODES} per split"));
-            }
-            _ => {}
+        if let Some(n) = self.episodes {
+            crate::limits::check_episodes(n).map_err(RunnerError::Invalid)?;
         }
         if let Some(id) = &self.run_id {
             check_run_id(id)?;
@@ -73,8 +70,8 @@ impl NewRun {
             }
         }
         match self.envs {
-            Some(k) if !(1..=4096).contains(&k) => bad(format!("envs = {k}; accepted: 1..=4096")),
-            _ => Ok(()),
+            Some(k) => crate::limits::check_envs("envs", k).map_err(RunnerError::Invalid),
+            None => Ok(()),
         }
     }
 }
@@ -85,8 +82,7 @@ fn first_repeat<'a>(items: impl Iterator<Item = &'a String>) -> Option<&'a Strin
     items.into_iter().find(|item| !seen.insert(*item))
 }
 
-/// Most evaluation episodes per split a run may ask for (the official protocol uses 200).
-pub const MAX_EPISODES: u32 = 100_000;
+pub use crate::limits::MAX_EPISODES;
 /// Longest run id.
 pub const MAX_RUN_ID: usize = 128;
 

@@ -8,6 +8,7 @@ use spp_baselines::RandomAgent;
 use spp_benchmark::harness::{TrainConfig, Trainer};
 use spp_benchmark::results::MemoryOutput;
 
+use spp_runner::limits::{MAX_ENVS, MAX_THREADS};
 use spp_runner::Registry;
 
 /// What to measure.
@@ -34,13 +35,13 @@ pub struct BenchArgs {
     #[arg(value_enum, default_value = "harness")]
     target: BenchTarget,
     /// Envs K.
-    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=MAX_ENVS as u64))]
     envs: u64,
     /// Env steps per measurement.
     #[arg(long, default_value_t = 4_000_000, value_parser = clap::value_parser!(u64).range(1..))]
     steps: u64,
     /// Worker threads (comma-separated list to compare).
-    #[arg(long, value_delimiter = ',', default_value = "1", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=512))]
+    #[arg(long, value_delimiter = ',', default_value = "1", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_THREADS as u64))]
     threads: Vec<usize>,
     /// Regime.
     #[arg(long, default_value = "periodic-10k")]

@@ -15,6 +15,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
+use spp_runner::limits::{MAX_ENVS, MAX_THREADS};
 
 /// spp-bench: a benchmark for reset-minimizing reinforcement learning.
 #[derive(Parser, Debug)]
@@ -78,10 +79,10 @@ pub struct RunArgs {
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub episodes: Option<u32>,
     /// Training envs K (default: the task's protocol value).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=MAX_ENVS as u64))]
     pub envs: Option<u64>,
     /// Worker threads (results are bit-identical for any number).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=512))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=MAX_THREADS as u64))]
     pub threads: Option<u64>,
     /// Run seed.
     #[arg(long, default_value_t = 0)]

@@ -1,0 +1,52 @@
+//! The bounds of a run's counts, in one place for every entry point: the CLI's flags, the
+//! runner's checks and the Python package's envs and evaluations all take them from here, so a
+//! value accepted by one is accepted by all.
+
+/// Most training envs K.
+pub const MAX_ENVS: usize = 4096;
+/// Most worker threads (results are bit-identical for any number).
+pub const MAX_THREADS: usize = 512;
+/// Most evaluation episodes per split a run may ask for (the official protocol uses 200).
+pub const MAX_EPISODES: u32 = 100_000;
+
+/// `what = value; accepted: 1..=max` unless `value` lies in `1..=max`.
+fn within(what: &str, value: u64, max: u64) -> Result<(), String> {
+    if (1..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(format!("{what} = {value}; accepted: 1..={max}"))
+    }
+}
+
+/// Refuses a number of envs outside `1..=MAX_ENVS`, naming the field (`envs`, `num_envs`).
+pub fn check_envs(what: &str, envs: usize) -> Result<(), String> {
+    within(what, envs as u64, MAX_ENVS as u64)
+}
+
+/// Refuses a number of worker threads outside `1..=MAX_THREADS`.
+pub fn check_threads(threads: usize) -> Result<(), String> {
+    within("threads", threads as u64, MAX_THREADS as u64)
+}
+
+/// Refuses a number of evaluation episodes per split outside `1..=MAX_EPISODES`.
+pub fn check_episodes(episodes: u32) -> Result<(), String> {
+    within("episodes", u64::from(episodes), u64::from(MAX_EPISODES))
+        .map_err(|e| format!("{e} per split"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_bound_accepts_its_range_and_names_the_value_outside_it() {
+        assert!(check_envs("envs", 1).is_ok() && check_envs("envs", MAX_ENVS).is_ok());
+        assert_eq!(check_envs("num_envs", 0).unwrap_err(), "num_envs = 0; accepted: 1..=4096");
+        assert_eq!(check_threads(513).unwrap_err(), "threads = 513; accepted: 1..=512");
+        assert!(check_threads(512).is_ok());
+        assert_eq!(
+            check_episodes(100_001).unwrap_err(),
+            "episodes = 100001; accepted: 1..=100000 per split"
+        );
+    }
+}
