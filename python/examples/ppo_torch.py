@@ -68,6 +68,7 @@ COMMON: dict[str, Any] = {
     "encoder": "nature",
     "image_size": 84,
     "encoder_weights": "",
+    "shift": 0,
     "device": "auto",
     "amp": "auto",
     "compile": False,
@@ -84,8 +85,9 @@ PROTOCOL = {
 }
 #: The reference's visual configs where they differ from the task's protocol (zcczhang/rmrl:
 #: ``projects/sawyer_peg/experiments/cfg/visual.yaml``; SPP's ``rgb.yaml`` matches SPP's
-#: protocol: lr 3e-4 to 2e-4, rollout 200, 10 epochs, 4 minibatches, clip 0.1, value 0.5).
-VISUAL: dict[str, dict[str, Any]] = {"sawyer-peg": {"lr_final": 3.5e-4, "vf_coef": 0.3}}
+#: protocol: lr 3e-4 to 2e-4, rollout 200, 10 epochs, 4 minibatches, clip 0.1, value 0.5;
+#: ``shift``: the random-shift augmentation's padding in pixels, Sawyer-Peg's ``pad: 4``).
+VISUAL: dict[str, dict[str, Any]] = {"sawyer-peg": {"lr_final": 3.5e-4, "vf_coef": 0.3, "shift": 4}}
 #: Every setting's name.
 SETTINGS = tuple(COMMON) + tuple(PROTOCOL)
 
@@ -124,6 +126,8 @@ def hyper_parameters(
         )
     if values["encoder"] == "clip-rn50" and not values["encoder_weights"]:
         raise ValueError("encoder clip-rn50 is a frozen pretrained trunk: give encoder_weights")
+    if not 0 <= values["shift"] <= values["image_size"] // 4:
+        raise ValueError(f"shift {values['shift']}; accepted: 0..={values['image_size'] // 4}")
     if not 16 <= values["image_size"] <= 512:
         raise ValueError(f"image_size {values['image_size']}; accepted: 16..=512")
     if values["device"] not in ("auto", "cpu", "cuda"):
@@ -180,7 +184,7 @@ class ActorCritic(nn.Module):
         self.visual = bool(cameras)
         if self.visual:
             self.encoder = torch_nets.ObsEncoder(
-                cameras, vector_dim, hp.encoder, hp.image_size, use_prompt=True
+                cameras, vector_dim, hp.encoder, hp.image_size, use_prompt=True, shift=hp.shift
             )
             self.trunk = nn.Sequential(nn.Linear(self.encoder.dim, 512), nn.ReLU())
             self.actor = _linear(512, sum(nvec), 0.01)

@@ -285,6 +285,23 @@ def prompt_tokens(prompts: list[str]) -> np.ndarray:
     return out
 
 
+def random_shift(frames: list[torch.Tensor], pad: int) -> list[torch.Tensor]:
+    """DrQ's random shift (the reference's ``random_shift`` augmentation, ``pad: 4``): each
+    sample's frames edge-padded by ``pad`` pixels and cropped back at one random offset, the
+    same offset for every camera of a sample (its ``shift_together_if_cat``); draws from
+    torch's seeded generator."""
+    n, _, h, w = frames[0].shape
+    dx, dy = (torch.randint(0, 2 * pad + 1, (n,), device=frames[0].device) for _ in range(2))
+    rows = torch.arange(h, device=frames[0].device)[None, :] + dy[:, None]
+    cols = torch.arange(w, device=frames[0].device)[None, :] + dx[:, None]
+    out = []
+    for x in frames:
+        padded = F.pad(x, (pad, pad, pad, pad), mode="replicate")
+        gathered = padded[torch.arange(n)[:, None, None], :, rows[:, :, None], cols[:, None, :]]
+        out.append(gathered.permute(0, 3, 1, 2))
+    return out
+
+
 def resize_frames(pixels: torch.Tensor, side: int) -> torch.Tensor:
     """Camera frames as the env gives them (uint8 ``(N, H, W, 3)``, on the device) to uint8
     ``(N, 3, side, side)``, area-averaged where the camera has another size: done once per
@@ -300,7 +317,8 @@ class ObsEncoder(nn.Module):
     """Every camera through one image encoder each (uint8 frames from
     :func:`resize_frames`, normalised on the device), concatenated with ``proprio``, ``goal``,
     the one-hot ``goal_kind``, the state vector where there is one, and the mean word
-    embedding of the prompt."""
+    embedding of the prompt. With ``shift`` > 0, training passes (``module.train()``)
+    randomly shift the frames by up to that many pixels (:func:`random_shift`)."""
 
     def __init__(
         self,
@@ -309,6 +327,7 @@ class ObsEncoder(nn.Module):
         encoder: str,
         image_size: int,
         use_prompt: bool,
+        shift: int = 0,
     ) -> None:
         super().__init__()
         self.cameras = cameras
@@ -318,6 +337,7 @@ class ObsEncoder(nn.Module):
             PROMPT_VOCAB + 1, PROMPT_DIM, mode="mean", padding_idx=PROMPT_VOCAB
         )
         self.use_prompt = use_prompt
+        self.shift = shift
         self.dim = (
             sum(e.dim for e in self.images.values())
             + vector_dim
@@ -335,7 +355,10 @@ class ObsEncoder(nn.Module):
         vector: torch.Tensor,
         tokens: torch.Tensor | None,
     ) -> torch.Tensor:
-        parts = [self.images[c](self.frame(pixels[c])) for c in self.cameras]
+        frames = [self.frame(pixels[c]) for c in self.cameras]
+        if self.training and self.shift > 0:
+            frames = random_shift(frames, self.shift)
+        parts = [self.images[c](f) for c, f in zip(self.cameras, frames, strict=True)]
         parts.append(vector)
         if self.use_prompt:
             assert tokens is not None

@@ -179,3 +179,23 @@ def test_gpu_check_runs_on_the_cpu_and_prints_its_figures() -> None:
         env=env,
     )
     assert bad.returncode == 2 and "--steps `0`" in bad.stderr
+
+
+def test_random_shift_crops_each_sample_at_one_offset_for_every_camera() -> None:
+    torch.manual_seed(0)
+    a = torch.rand(6, 3, 12, 12)
+    b = a + 1.0
+    out_a, out_b = torch_nets.random_shift([a, b], pad=2)
+    assert out_a.shape == a.shape and torch.allclose(out_b, out_a + 1.0), "cameras shift together"
+    padded = torch.nn.functional.pad(a, (2, 2, 2, 2), mode="replicate")
+    offsets = []
+    for i in range(6):
+        found = [
+            (dy, dx)
+            for dy in range(5)
+            for dx in range(5)
+            if torch.equal(out_a[i], padded[i, :, dy : dy + 12, dx : dx + 12])
+        ]
+        assert found, f"sample {i} is no crop of its padded frame"
+        offsets.append(found[0])
+    assert len(set(offsets)) > 1, "one offset per sample, not one per batch"
