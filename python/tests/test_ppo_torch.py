@@ -199,3 +199,16 @@ def test_random_shift_crops_each_sample_at_one_offset_for_every_camera() -> None
         assert found, f"sample {i} is no crop of its padded frame"
         offsets.append(found[0])
     assert len(set(offsets)) > 1, "one offset per sample, not one per batch"
+
+
+def test_the_ppo_core_learns_the_line_world_well_above_random(tmp_path: Path) -> None:
+    """A cheap learning check of the example's PPO core (state mode): 10k steps on the line
+    world take episodic success from the random agent's 0.14 to above 0.5."""
+    env = dict(os.environ, PYTHONPATH=str(REPO / "python"))
+    cmd = [sys.executable, str(EXAMPLE), "--task", "line", "--regime", "episodic",
+           "--train-steps", "10000", "--eval-every", "10000", "--splits", "train", "--seed", "1",
+           "--out", str(tmp_path), "--run-id", "line"]  # fmt: skip
+    done = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    record = json.loads((tmp_path / "line" / "eval.jsonl").read_text().splitlines()[-1])
+    assert record["success_rate"] > 0.5, record
