@@ -365,6 +365,8 @@ def train(trial: Trial, timer: Timer | None = None) -> None:
                 run.after_step(policy)  # evaluates at checkpoints (reported to trial.report)
             if run.done:
                 break
+        if run.done:
+            break  # the rollout was cut by the run's end: no update after the last step
         net.train()
         update(model, net, opt, params, hp, autocast, timer, x, roll)
 
