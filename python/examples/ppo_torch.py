@@ -22,7 +22,7 @@ autocast (``--amp``) and ``--compile`` compiles the network.
 
 Hyper-parameters default to the task's protocol (its spec's ``defaults.learner``: the Rust
 PPO's), and in rgb mode to the reference's visual configs where they say otherwise
-(:data:`VISUAL`).
+(`ppo_settings.VISUAL`).
 
 ``train(trial)`` is also a sweep trainer: ``agent = "python:python/examples/ppo_torch.py:train"``
 in a grid (``examples/sweeps/spp_torch.toml``); hyper-parameters are ``agent_options``.
@@ -45,7 +45,8 @@ from torch import nn
 from torch.distributions import Categorical
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import torch_nets  # noqa: E402  (the sibling file, also when a sweep loads this one by path)
+import torch_nets  # noqa: E402  (the sibling files, also when a sweep loads this one by path)
+from ppo_settings import COMMON, SETTINGS, hyper_parameters, pick_device  # noqa: E402
 
 import spp_bench  # noqa: E402
 from spp_bench.sweep import Point, Trial  # noqa: E402
@@ -56,94 +57,6 @@ GYM_IDS = {
     "objectnav": "spp_bench/ObjectNav-v1",
     "line": "spp_bench/Line-v1",
 }
-
-#: Settings that are the same for every task (the Rust PPO's), and the rgb network's.
-COMMON: dict[str, Any] = {
-    "hidden": 128,
-    "gamma": 0.99,
-    "gae_lambda": 0.95,
-    "ent_coef": 0.01,
-    "vf_coef": 0.5,
-    "max_grad_norm": 0.5,
-    "encoder": "nature",
-    "image_size": 84,
-    "encoder_weights": "",
-    "shift": 0,
-    "device": "auto",
-    "amp": "auto",
-    "compile": False,
-    "deterministic": False,
-}
-#: Settings the task's protocol gives (``spec["defaults"]["learner"]``), by their names there.
-PROTOCOL = {
-    "lr": "lr",
-    "lr_final": "lr_end",
-    "rollout": "rollout",
-    "epochs": "epochs",
-    "minibatches": "minibatches",
-    "clip": "clip",
-}
-#: The reference's visual configs where they differ from the task's protocol (zcczhang/rmrl:
-#: ``projects/sawyer_peg/experiments/cfg/visual.yaml``; SPP's ``rgb.yaml`` matches SPP's
-#: protocol: lr 3e-4 to 2e-4, rollout 200, 10 epochs, 4 minibatches, clip 0.1, value 0.5;
-#: ``shift``: the random-shift augmentation's padding in pixels, Sawyer-Peg's ``pad: 4``).
-VISUAL: dict[str, dict[str, Any]] = {"sawyer-peg": {"lr_final": 3.5e-4, "vf_coef": 0.3, "shift": 4}}
-#: Every setting's name.
-SETTINGS = tuple(COMMON) + tuple(PROTOCOL)
-
-
-def _parse(name: str, text: str, like: Any) -> Any:
-    if isinstance(like, bool):
-        if text.lower() in ("1", "true", "yes", "on"):
-            return True
-        if text.lower() in ("0", "false", "no", "off"):
-            return False
-        raise ValueError(f"PPO option {name}={text!r}; accepted: true, false")
-    try:
-        return type(like)(text)
-    except ValueError as e:
-        raise ValueError(f"PPO option {name}={text!r}: {e}") from e
-
-
-def hyper_parameters(
-    options: dict[str, str], task: str, spec: dict[str, Any], obs_mode: str
-) -> argparse.Namespace:
-    """The run's settings: :data:`COMMON`, the task's protocol (``spec``'s learner defaults),
-    :data:`VISUAL` in rgb mode, then ``options`` (strings, as a grid's ``agent_options``)."""
-    unknown = sorted(set(options) - set(SETTINGS))
-    if unknown:
-        raise ValueError(f"unknown PPO options {unknown}; accepted: {', '.join(SETTINGS)}")
-    learner = spec["defaults"]["learner"]
-    values = dict(COMMON)
-    values.update({ours: learner[theirs] for ours, theirs in PROTOCOL.items()})
-    if obs_mode == "rgb":
-        values.update(VISUAL.get(task, {}))
-    for key, text in options.items():
-        values[key] = _parse(key, text, values[key])
-    if values["encoder"] not in torch_nets.ENCODERS:
-        raise ValueError(
-            f"encoder {values['encoder']!r}; accepted: {', '.join(torch_nets.ENCODERS)}"
-        )
-    if values["encoder"] == "clip-rn50" and not values["encoder_weights"]:
-        raise ValueError("encoder clip-rn50 is a frozen pretrained trunk: give encoder_weights")
-    if not 0 <= values["shift"] <= values["image_size"] // 4:
-        raise ValueError(f"shift {values['shift']}; accepted: 0..={values['image_size'] // 4}")
-    if not 16 <= values["image_size"] <= 512:
-        raise ValueError(f"image_size {values['image_size']}; accepted: 16..=512")
-    if values["device"] not in ("auto", "cpu", "cuda"):
-        raise ValueError(f"device {values['device']!r}; accepted: auto, cpu, cuda")
-    if values["amp"] not in ("auto", "on", "off"):
-        raise ValueError(f"amp {values['amp']!r}; accepted: auto, on, off")
-    return argparse.Namespace(**values)
-
-
-def pick_device(name: str) -> torch.device:
-    """``auto``: CUDA where there is a GPU, else the CPU."""
-    if name == "auto":
-        name = "cuda" if torch.cuda.is_available() else "cpu"
-    if name == "cuda" and not torch.cuda.is_available():
-        raise ValueError("device cuda: torch sees no CUDA GPU here; accepted: auto, cpu")
-    return torch.device(name)
 
 
 class Observations:
