@@ -21,7 +21,7 @@ from typing import Any
 
 import gymnasium as gym
 
-from spp_bench import _native
+from spp_bench import _native, checkpoint
 from spp_bench._spaces import GOAL_KINDS, RESET_CAUSES, TaskInfo
 from spp_bench.env import Env
 from spp_bench.evaluation import evaluate
@@ -36,6 +36,7 @@ __all__ = [
     "TaskInfo",
     "VectorEnv",
     "__version__",
+    "checkpoint",
     "env_ids",
     "evaluate",
     "tasks",

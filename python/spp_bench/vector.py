@@ -263,6 +263,14 @@ class VectorEnv(gym.vector.VectorEnv):
         assert self._last_obs is not None
         return self._last_obs, {"reset_requested": requested, "_reset_requested": requested.copy()}
 
+    def _adopt_run(self, obs: dict[str, np.ndarray], run_seed: int) -> None:
+        """Takes on the envs a resumed ``Run`` rebuilt in Rust (seed ``run_seed``, now at
+        ``obs``), as ``reset(seed=run_seed)`` would have."""
+        gym.vector.VectorEnv.reset(self, seed=run_seed)
+        self._seed_value = run_seed
+        self._started = True
+        self._last_obs = obs
+
     def request_reset(self, env_ids: Any) -> None:
         """Asks for a reset of envs ``env_ids`` at their next phase end (counted as agent
         resets). In ``NEXT_STEP`` mode, asking right after a phase ended (before the next

@@ -34,7 +34,7 @@ pub fn evaluate(
             .map_err(|m| errors::value(format!("{m}, or None for the split's")))?;
     }
     limits::check_threads(threads).map_err(errors::value)?;
-    let mut pools = run_folder::eval_pools(factory, &[split.to_string()], obs_mode, &options)?;
+    let mut pools = run_folder::build_pools(factory, &[split.to_string()], obs_mode, &options)?;
     let pool = pools.remove(0);
     let mut agent = EvalAgent::resolve(&policy, agent_name, factory, &spec, true)?;
     let eval_spec = EvalSpec {

@@ -337,41 +337,56 @@ impl NativeVecEnv {
         Ok(numpy::PyArrayMethods::reshape(&flat.into_pyarray(py), [rows.len(), d])?.into_any())
     }
 
-    /// Attaches a run folder (see `spp_bench.Run`); returns its path.
-    #[pyo3(signature = (out, run_id, agent_name, agent_params_json, splits, train_steps, eval_every, episodes, greedy, privileged_agent, command_line))]
-    #[allow(clippy::too_many_arguments)]
+    /// Attaches the run folder of a new run (see `spp_bench.Run`): `request_json` is the
+    /// run's request (`run_folder::RunRequest` as JSON), `save(dir)` writes the agent's part
+    /// of each checkpoint. Returns the folder's path.
+    #[pyo3(signature = (request_json, save=None))]
     fn attach_run(
         &self,
         py: Python<'_>,
-        out: std::path::PathBuf,
-        run_id: Option<String>,
-        agent_name: String,
-        agent_params_json: Option<String>,
-        splits: Vec<String>,
-        train_steps: u64,
-        eval_every: u64,
-        episodes: Option<u32>,
-        greedy: bool,
-        privileged_agent: bool,
-        command_line: Vec<String>,
+        request_json: &str,
+        save: Option<Py<PyAny>>,
     ) -> PyResult<String> {
+        let request = run_folder::parse_request(request_json)?;
         let mut guard = self.lock()?;
         Self::started(&guard)?;
-        let request = run_folder::RunRequest {
-            out,
-            run_id,
-            agent_name,
-            agent_params_json,
-            splits,
-            train_steps,
-            eval_every,
-            episodes,
-            greedy,
-            privileged_agent,
-            command_line,
-        };
         let state: &mut EnvState = &mut guard;
-        py.detach(|| run_folder::attach(state, request))
+        py.detach(|| run_folder::attach(state, request, save))
+    }
+
+    /// Continues the stopped run in `dir` (see `spp_bench.Run`): rebuilds the envs with the
+    /// run's seed (`seed`, when given, must be it), restores the newest undamaged checkpoint
+    /// (`load(dir)` reads the agent's part) and cuts the logs back to it. Returns
+    /// `(path, obs, prompts, at_step, checkpoint or None, skipped)`.
+    #[pyo3(signature = (dir, request_json, seed=None, save=None, load=None))]
+    fn resume_run<'py>(
+        &self,
+        py: Python<'py>,
+        dir: std::path::PathBuf,
+        request_json: &str,
+        seed: Option<u64>,
+        save: Option<Py<PyAny>>,
+        load: Option<Py<PyAny>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let request = run_folder::parse_request(request_json)?;
+        let mut guard = self.lock()?;
+        let state: &mut EnvState = &mut guard;
+        let resumed = run_folder::resume(py, state, dir, request, seed, save, load)?;
+        let packed = pack_current(state);
+        let all = vec![true; state.settings.num_envs];
+        let obs = packed.into_dict(py, &state.layout, true)?;
+        let checkpoint = resumed.checkpoint.map(|p| p.display().to_string());
+        PyTuple::new(
+            py,
+            [
+                resumed.root.display().to_string().into_pyobject(py)?.into_any(),
+                obs.into_any(),
+                prompts(state, &all).into_pyobject(py)?.into_any(),
+                resumed.at_step.into_pyobject(py)?.into_any(),
+                checkpoint.into_pyobject(py)?.into_any(),
+                resumed.skipped.into_pyobject(py)?.into_any(),
+            ],
+        )
     }
 
     /// After a step: evaluates `policy` when a checkpoint is due; returns the evaluation
@@ -389,7 +404,8 @@ impl NativeVecEnv {
         py.detach(|| run_folder::finish(state))
     }
 
-    /// Closes the env: later calls raise (an attached run keeps its last `run.json`).
+    /// Closes the env: later calls raise; an attached run keeps its last `run.json` and
+    /// checkpoint, and its folder's lock is released (it can be resumed).
     fn close(&self) -> PyResult<()> {
         let mut state = match self.state.try_lock() {
             Ok(guard) => guard,
@@ -399,6 +415,9 @@ impl NativeVecEnv {
             }
         };
         state.core = None;
+        // Dropping the run folder's writer releases its lock: the run can be resumed.
+        state.run = None;
+        state.out = Box::new(MemoryOutput::default());
         state.closed = true;
         Ok(())
     }

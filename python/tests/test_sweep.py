@@ -203,6 +203,32 @@ def test_a_python_trainer_trial_retried_after_a_crash_equals_an_uncrashed_one(
     assert _records(plain) == _records(crashed)
     run = json.loads((crashed / "run.json").read_text())
     assert run["driver"] == "python" and run["agent"]["name"] == "numpy-random"
+    assert len(run["command_lines"]) == 1  # no save/load: the retry started over
+
+
+def test_a_python_trainer_with_save_and_load_resumes_mid_run(tmp_path: Path, local_ray) -> None:
+    trainer = f"python:{HELPERS / 'numpy_trainer.py'}:train"
+    base = {
+        "task": "line",
+        "splits": ["train"],
+        "agent": trainer,
+        "regime": "periodic-1k",
+        "seed": 4,
+        "train_steps": 3000,
+        "eval_every": 1000,
+        "episodes": 6,
+    }
+    crash = {"crash_at_step": "2500", "marker": str(tmp_path / "marker"), "resumable": "1"}
+    grid = sweep.expand(
+        {**base, "experiment": [{"agent_options": {"resumable": "1"}}, {"agent_options": crash}]}
+    )
+    result = sweep.run_sweep(grid, tmp_path / "sweep", max_failures=1, printer=None)
+    assert result.ok, result.trials
+    plain, crashed = (tmp_path / "sweep" / p.run_id for p in grid.points)
+    assert (tmp_path / "marker").exists(), "the first attempt did not crash"
+    assert _records(plain) == _records(crashed)
+    run = json.loads((crashed / "run.json").read_text())
+    assert len(run["command_lines"]) == 2  # started, then resumed from ckpt-2000
 
 
 def test_the_torch_rgb_ppo_example_runs_as_a_sweep_trainer(tmp_path: Path, local_ray) -> None:

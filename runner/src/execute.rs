@@ -4,22 +4,20 @@
 //! folder is the same whichever started it.
 
 use std::path::{Path, PathBuf};
-use std::time::{SystemTime, UNIX_EPOCH};
 
 use spp_benchmark::harness::checkpoint::latest_valid_checkpoint;
 use spp_benchmark::harness::{Counters, HarnessError, HarnessEvents, RunSummary, Trainer};
 use spp_benchmark::record::Recorder;
 use spp_benchmark::results::{
-    names, read_run, write_json_atomic, ComponentRecord, EvalRecord, RunDir, RunRecord,
-    RunSettings, RunStatus, RESULTS_SCHEMA_VERSION, SEMANTICS_VERSION,
+    names, write_json_atomic, ComponentRecord, EvalRecord, RunDir, RunRecord, RunSettings,
 };
 use spp_benchmark::{ObsMode, TaskFactory, TaskMode, TaskOptions, TaskRequest, TaskSpec};
 
 use crate::new_run::NewRun;
-use crate::{
-    agent_config, memory, provenance, track, train_config, Registry, RunnerError, CRATE_VERSION,
-    GIT_COMMIT,
+use crate::run_record::{
+    continue_record, default_run_id, finish_record, new_record, resumable_record, RecordStart,
 };
+use crate::{agent_config, memory, train_config, Registry, RunnerError};
 
 type Result<T, E = RunnerError> = std::result::Result<T, E>;
 
@@ -166,49 +164,34 @@ pub fn execute(
                 None => (0, 0),
             };
             let run_dir = RunDir::resume(&dir, train_bytes, eval_bytes)?;
-            if record.commits.is_empty() {
-                record.commits =
-                    vec![record.provenance.git_commit.clone(); record.command_lines.len()];
-            }
-            if record.cpus.is_empty() {
-                record.cpus = vec![crate::cpu::NOT_RECORDED.into(); record.command_lines.len()];
-            }
-            record.command_lines.push(invocation.command_line);
-            record.commits.push(GIT_COMMIT.to_string());
-            record.cpus.push(crate::cpu::cpu_description());
-            record.threads = invocation.threads;
-            if invocation.keep_checkpoints.is_some() {
-                record.keep_checkpoints = invocation.keep_checkpoints;
-            }
+            continue_record(
+                &mut record,
+                invocation.threads,
+                invocation.command_line,
+                invocation.keep_checkpoints,
+            );
             (run_dir, *record)
         }
         Start::New(new) => {
             let run_id = new.run_id.clone().unwrap_or_else(|| default_run_id(&settings));
             let run_dir = RunDir::create(&new.out.join(&run_id))?;
-            let record = RunRecord {
-                schema_version: RESULTS_SCHEMA_VERSION,
-                run_id,
-                status: RunStatus::Running,
-                track: track(&settings, &spec),
+            let start = RecordStart {
+                run_id: run_id.clone(),
                 agent: ComponentRecord { name: agent.name(), params: agent.params() },
                 privileged_agent: agent.uses_privileged_state(),
                 regime: ComponentRecord {
                     name: regime_probe.name(),
                     params: regime_probe.params(),
                 },
-                provenance: provenance(factory.id(), trainer.simulator_provenance()),
+                simulator: trainer.simulator_provenance(),
                 threads: invocation.threads,
-                command_lines: vec![invocation.command_line],
+                command_line: invocation.command_line,
                 counters: trainer.totals(),
-                started_at: now(),
-                finished_at: None,
-                semantics_version: SEMANTICS_VERSION,
                 driver: None,
-                commits: vec![GIT_COMMIT.to_string()],
-                cpus: vec![crate::cpu::cpu_description()],
                 keep_checkpoints: invocation.keep_checkpoints,
                 settings,
             };
+            let record = new_record(start, &spec);
             (run_dir, record)
         }
     };
@@ -223,9 +206,7 @@ pub fn execute(
         }
         Err(e) => return Err(e.into()),
     };
-    record.counters = summary.totals.clone();
-    record.status = RunStatus::Complete;
-    record.finished_at = Some(now());
+    finish_record(&mut record, summary.totals.clone());
     run_dir.write_run(&record)?;
     Ok(Finished { root, summary })
 }
@@ -262,31 +243,12 @@ fn resumable<'r>(
     dir: &Path,
     allow_commit_change: bool,
 ) -> Result<(&'r dyn TaskFactory, RunRecord)> {
-    let record = read_run(dir, CRATE_VERSION)?;
-    let refuse =
-        |why: String| RunnerError::Invalid(format!("cannot resume {}: {why}", dir.display()));
-    if record.semantics_version != SEMANTICS_VERSION {
-        return Err(refuse(format!(
-            "it was run under semantics version {}; this spp-bench has {} and cannot continue \
-             it with the same meaning: start a new run",
-            record.semantics_version, SEMANTICS_VERSION
-        )));
-    }
-    if record.status == RunStatus::Complete {
-        return Err(refuse("it is a complete run; nothing to resume".into()));
-    }
-    if record.last_commit() != GIT_COMMIT && !allow_commit_change {
-        return Err(refuse(format!(
-            "it was last written by the build of commit {}, this is {GIT_COMMIT}: its records \
-             would mix two versions of the code; resume it with that build, or pass \
-             --allow-commit-change to continue anyway (the commits are recorded in run.json)",
-            record.last_commit()
-        )));
-    }
+    let record = resumable_record(dir, allow_commit_change)?;
     let factory = registry.task(&record.settings.task.name)?;
     if factory.id() != record.settings.task {
-        return Err(refuse(format!(
-            "it was run on {}, this spp-bench has {}",
+        return Err(RunnerError::Invalid(format!(
+            "cannot resume {}: it was run on {}, this spp-bench has {}",
+            dir.display(),
             record.settings.task,
             factory.id()
         )));
@@ -329,10 +291,6 @@ impl HarnessEvents for RunJsonKeeper<'_> {
     }
 }
 
-fn now() -> u64 {
-    SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0)
-}
-
 fn options_of(new: &NewRun) -> TaskOptions {
     new.options.iter().cloned().collect()
 }
@@ -368,26 +326,6 @@ fn new_settings(
         eval_episodes: new.episodes,
         greedy: new.greedy,
     })
-}
-
-/// `<task>-<splits>-<agent>-<regime>-s<seed>-<UTC time>`.
-fn default_run_id(s: &RunSettings) -> String {
-    let stamp =
-        humantime::format_rfc3339_seconds(SystemTime::now()).to_string().replace([':', '-'], "");
-    let split = s.eval_splits.join("+");
-    // An agent given as a checkpoint path is named by its last components, without slashes.
-    let agent: String = s
-        .agent
-        .trim_end_matches('/')
-        .rsplit('/')
-        .take(2)
-        .collect::<Vec<_>>()
-        .into_iter()
-        .rev()
-        .collect::<Vec<_>>()
-        .join("_")
-        .replace(['.', ' '], "_");
-    format!("{}-{split}-{agent}-{}-s{}-{}", s.task, s.regime, s.seed, stamp.trim_end_matches('Z'))
 }
 
 /// The spec of `factory`'s training task in `obs_mode` with `options` (the task checks the

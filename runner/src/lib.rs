@@ -11,6 +11,7 @@ pub mod limits;
 pub mod memory;
 pub mod new_run;
 pub mod registry;
+pub mod run_record;
 pub mod run_settings;
 pub mod trajectory;
 
@@ -26,6 +27,9 @@ pub use execute::{
 };
 pub use new_run::{check_run_id, NewRun, MAX_EPISODES};
 pub use registry::{AgentInfo, Registry, AGENTS};
+pub use run_record::{
+    continue_record, default_run_id, finish_record, new_record, resumable_record, RecordStart,
+};
 pub use run_settings::{provenance, track, train_config, EVAL_BATCH};
 
 /// The crate version written into every result record.

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::harness::checkpoint_manifest::{seal, verify, MANIFEST_FILE};
 use crate::harness::counters::Counters;
-use crate::harness::env_slot::{EnvStreams, PhaseState};
+use crate::harness::env_slot::{EnvStreams, PendingEnd, PhaseState};
 use crate::harness::HarnessError;
 use crate::results::atomic::sync_dir;
 use crate::results::{names, read_json, write_json_atomic};
@@ -39,6 +39,10 @@ pub struct EnvCheckpoint {
     pub phase_start: bool,
     /// The regime's saved state.
     pub regime: serde_json::Value,
+    /// A phase end not yet resolved (a driver with next-step autoreset checkpoints between the
+    /// end and its resolution; absent otherwise, so the trainer's checkpoints are unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pending: Option<PendingEnd>,
 }
 
 /// `harness.json` of a checkpoint.
@@ -60,6 +64,10 @@ pub struct CheckpointState {
     pub eval_log_bytes: u64,
     /// Per-env state.
     pub envs: Vec<EnvCheckpoint>,
+    /// What the driver keeps beyond the envs (the Python vector env: its pending reset
+    /// requests); absent for the CLI's trainer.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub driver: Option<serde_json::Value>,
 }
 
 const STATE_FILE: &str = "harness.json";

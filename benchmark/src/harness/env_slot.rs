@@ -60,10 +60,13 @@ impl EnvStreams {
 }
 
 /// A phase that ended at this lockstep, waiting for the agent's reset request and the decision.
-#[derive(Clone, Debug)]
-pub(crate) struct PendingEnd {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PendingEnd {
+    /// How the phase ended.
     pub end: PhaseEnd,
+    /// Whether it reached its goal.
     pub success: bool,
+    /// Whether it ended in a ground-truth irreversible state.
     pub ground_truth: bool,
     /// The fault that ended the phase, if one did.
     pub fault: Option<crate::task::SimFault>,

@@ -5,20 +5,22 @@
 //! up to K - 1 steps past it), and a checkpoint falls at the first lockstep at or past each
 //! multiple of `eval_every`, and at the end.
 
+use std::path::Path;
+
 use crate::agent::{ActInput, ActMode, Agent};
 use crate::harness::counters::Counters;
-use crate::harness::eval::{evaluate, EvalSpec};
+use crate::harness::eval_pool::{evaluate_at_checkpoint, CheckpointEval, EvalPool, EvalRecorder};
 use crate::harness::events::HarnessEvents;
 use crate::harness::lockstep::{Lockstep, LockstepConfig, RegimeBuilder};
+use crate::harness::persist::{restore_run_checkpoint, save_run_checkpoint};
 use crate::harness::schedule::CheckpointSchedule;
 use crate::harness::workers::{Parallelism, Workers};
 use crate::harness::HarnessError;
 use crate::observation::ObsMode;
-use crate::record::{Recorder, Recording};
+use crate::record::Recorder;
 use crate::results::{EvalRecord, RunOutput};
 use crate::space::Action;
-use crate::split::SplitDef;
-use crate::task::{Task, TaskId, TaskMode, TaskSpec};
+use crate::task::{TaskId, TaskMode, TaskSpec};
 use crate::task_factory::{TaskFactory, TaskOptions, TaskRequest};
 
 /// What to train and evaluate.
@@ -80,11 +82,6 @@ pub struct RunSummary {
     pub evals: Vec<EvalRecord>,
 }
 
-struct EvalPool {
-    split: SplitDef,
-    tasks: Vec<Box<dyn Task>>,
-}
-
 /// The phase loop over K envs, with checkpointing and evaluation.
 pub struct Trainer<'f> {
     factory: &'f dyn TaskFactory,
@@ -112,26 +109,13 @@ impl<'f> Trainer<'f> {
         }
         let workers = Workers::with_policy(threads, config.parallelism)
             .map_err(|e| HarnessError::Config(format!("threads: {e}")))?;
-        let make = |split: &SplitDef, mode, env| {
-            factory
-                .make(&TaskRequest {
-                    split,
-                    mode,
-                    obs_mode: config.obs_mode,
-                    options: &config.options,
-                    env,
-                })
-                .map_err(|e| HarnessError::task(0, e))
-        };
-        let mut eval_pools = Vec::new();
-        for name in &config.eval_splits {
-            let split =
-                factory.split(name).map_err(|e| HarnessError::Config(e.to_string()))?.clone();
-            let tasks = (0..config.eval_batch)
-                .map(|_| make(&split, TaskMode::Eval, 0))
-                .collect::<Result<Vec<_>, _>>()?;
-            eval_pools.push(EvalPool { split, tasks });
-        }
+        let eval_pools = EvalPool::build(
+            factory,
+            &config.eval_splits,
+            config.obs_mode,
+            &config.options,
+            config.eval_batch,
+        )?;
         let core_config = LockstepConfig {
             seed: config.seed,
             num_envs: if config.train_steps > 0 { config.num_envs } else { 0 },
@@ -141,8 +125,18 @@ impl<'f> Trainer<'f> {
         let core = Lockstep::new(factory, &core_config, workers, make_regime)?;
         let spec = match (core.spec(), eval_pools.first()) {
             (Some(s), _) => s.clone(),
-            (None, Some(p)) => p.tasks[0].spec().clone(),
-            (None, None) => make(factory.train_split(), TaskMode::Train, 0)?.spec().clone(),
+            (None, Some(p)) => p.first_task().spec().clone(),
+            (None, None) => factory
+                .make(&TaskRequest {
+                    split: factory.train_split(),
+                    mode: TaskMode::Train,
+                    obs_mode: config.obs_mode,
+                    options: &config.options,
+                    env: 0,
+                })
+                .map_err(|e| HarnessError::task(0, e))?
+                .spec()
+                .clone(),
         };
         Ok(Self {
             factory,
@@ -268,47 +262,35 @@ impl<'f> Trainer<'f> {
         events: &mut dyn HarnessEvents,
         last: bool,
     ) -> Result<Vec<EvalRecord>, HarnessError> {
-        let totals = self.totals();
-        let mut records = Vec::new();
-        for pool in &mut self.eval_pools {
-            let spec = EvalSpec {
-                task: self.spec.id.clone(),
-                split: pool.split.name.clone(),
-                episodes: self.config.eval_episodes.unwrap_or(pool.split.episodes),
-                episode_len: self.spec.defaults.eval_episode_len,
-                greedy: self.config.greedy,
-            };
-            let mut recording = match (&mut self.recording, last) {
-                (Some((episodes, recorder)), true) => {
-                    Some(Recording { episodes: episodes.clone(), recorder: recorder.as_mut() })
-                }
-                _ => None,
-            };
-            let summary = evaluate(
-                &mut pool.tasks,
-                agent,
-                &spec,
-                self.core.workers(),
-                events,
-                recording.as_mut(),
-            )?;
-            let record =
-                summary.record(&spec, self.schedule.done, self.core.total_steps(), totals.resets);
-            out.eval(&record)?;
-            if let Some((_, r)) = self.recording.as_mut() {
-                r.evaluation(&record).map_err(|e| HarnessError::Config(e.to_string()))?;
-            }
-            events.eval_finished(&record);
-            records.push(record);
-        }
-        Ok(records)
+        let at = CheckpointEval {
+            task: &self.spec.id,
+            episodes: self.config.eval_episodes,
+            episode_len: self.spec.defaults.eval_episode_len,
+            greedy: self.config.greedy,
+            checkpoint: self.schedule.done,
+            total_steps: self.core.total_steps(),
+            resets: self.core.totals().resets,
+        };
+        let recording = self.recording.as_mut().map(|(episodes, recorder)| EvalRecorder {
+            recorder: recorder.as_mut(),
+            episodes: last.then_some(episodes.as_slice()),
+        });
+        evaluate_at_checkpoint(
+            &mut self.eval_pools,
+            agent,
+            &at,
+            self.core.workers(),
+            out,
+            events,
+            recording,
+        )
     }
 
     /// Simulator provenance reported by the first task instance.
     pub fn simulator_provenance(&self) -> std::collections::BTreeMap<String, String> {
         match (self.core.num_envs(), self.eval_pools.first()) {
             (1.., _) => self.core.simulator_provenance(),
-            (0, Some(p)) => p.tasks[0].provenance(),
+            (0, Some(p)) => p.first_task().provenance(),
             (0, None) => Default::default(),
         }
     }
@@ -322,7 +304,34 @@ impl<'f> Trainer<'f> {
     pub fn task_id(&self) -> &TaskId {
         &self.spec.id
     }
-}
 
-#[path = "train_persist.rs"]
-mod persist;
+    /// Restores the state of checkpoint folder `dir` into the envs and `agent`; returns the
+    /// (train, eval) log sizes the checkpoint covers.
+    pub fn restore(
+        &mut self,
+        dir: &Path,
+        agent: &mut dyn Agent,
+    ) -> Result<(u64, u64), HarnessError> {
+        let restored =
+            restore_run_checkpoint(dir, &mut self.core, &self.spec.id, &mut self.schedule, |d| {
+                agent.load(d).map_err(HarnessError::Agent)
+            })?;
+        Ok((restored.train_log_bytes, restored.eval_log_bytes))
+    }
+
+    fn save_checkpoint(
+        &mut self,
+        agent: &mut dyn Agent,
+        out: &mut dyn RunOutput,
+        events: &mut dyn HarnessEvents,
+    ) -> Result<(), HarnessError> {
+        let saved =
+            save_run_checkpoint(&self.core, &self.spec.id, &self.schedule, None, out, |d| {
+                agent.save(d).map_err(HarnessError::Agent)
+            })?;
+        if let Some(path) = saved {
+            events.checkpoint_saved(&path, &self.totals());
+        }
+        Ok(())
+    }
+}

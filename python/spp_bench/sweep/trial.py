@@ -6,9 +6,10 @@ loop of its own through ``trial.make_envs()`` and ``trial.make_run()``.
 
 A trial is idempotent, which is what makes a sweep restorable: a complete run folder is
 reported and kept, an incomplete Rust-agent run resumes from its last checkpoint (the harness
-resumes bit-identically, so no record is lost or duplicated), and an incomplete Python-trainer
-run starts again from step 0 (its agent's state is the trainer's own; a deterministic trainer
-gives the same records).
+resumes bit-identically, so no record is lost or duplicated), and so does an incomplete
+Python-trainer run whose trainer gives ``trial.make_run`` its agent's ``save`` and ``load``
+(the run's checkpoints then hold the agent's state); one that does not starts again from step 0
+(a deterministic trainer gives the same records).
 """
 
 from __future__ import annotations
@@ -148,10 +149,20 @@ class Trial:
         *,
         agent_params: dict[str, Any] | None = None,
         privileged_agent: bool = False,
+        save: Callable[[str], Any] | None = None,
+        load: Callable[[str], Any] | None = None,
     ) -> Run:
         """The run folder of this point for ``envs`` (train steps and checkpoint interval from
-        the grid, else the task's lite protocol); its evaluations are reported to the sweep."""
+        the grid, else the task's lite protocol); its evaluations are reported to the sweep.
+
+        With the agent's ``save`` and ``load`` (see :class:`spp_bench.Run`), a trial killed
+        mid-run continues from its newest checkpoint when the sweep resumes; without them it
+        starts over."""
         p = self.point
+        root = self.out / p.run_id
+        resumable = save is not None and load is not None
+        if not resumable and root.exists():
+            shutil.rmtree(root)
         spec = json.loads(envs._native.spec_json())["defaults"]
         train_steps = p.train_steps if p.train_steps is not None else spec["lite_train_steps"]
         eval_every = p.eval_every if p.eval_every is not None else spec["lite_eval_every"]
@@ -167,6 +178,9 @@ class Trial:
             greedy=p.greedy,
             agent_params=agent_params,
             privileged_agent=privileged_agent,
+            save=save,
+            load=load,
+            resume="auto" if resumable else False,
         )
         run.grouper = CheckpointGrouper(len(p.splits), p.run_id, self.report or (lambda m: None))
         self._run = run
@@ -222,19 +236,25 @@ def run_point(
             report(metrics)
         return "complete"
     if point.python_agent:
-        how = "new" if status is None else "restarted"
-        if root.exists():
+        if status is None and root.exists():  # nothing to resume without its run.json
             shutil.rmtree(root)
         trainer = load_trainer(point.agent, base)
         trial = Trial(point=point, out=out, report=report)
-        trainer(trial)
+        try:
+            trainer(trial)
+        except BaseException:
+            if trial.run is not None:  # release the run folder for the retry
+                trial.run.env.close()
+            raise
         if trial.run is None:
             raise RuntimeError(f"trainer {point.agent} returned without calling trial.make_run")
         if not trial.run.close():
             raise RuntimeError(
                 f"trainer {point.agent} returned before training reached its steps ({root})"
             )
-        return how
+        if status is None:
+            return "new"
+        return "restarted" if trial.run.resumed_at_step is None else "resumed"
     grouper = CheckpointGrouper(len(point.splits), point.run_id, report)
 
     def on_eval(line: str) -> None:

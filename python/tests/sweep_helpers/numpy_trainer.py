@@ -1,6 +1,8 @@
 """A Python trainer for sweep tests: a seeded random policy (numpy, no torch) that "trains"
 by stepping until the run is done. ``agent_options.crash_at_step`` with ``marker`` makes its
-first attempt crash there (a killed trial); the retry finds the marker and runs through."""
+first attempt crash there (a killed trial); the retry finds the marker and runs through.
+``agent_options.resumable = "1"`` gives the run the trainer's ``save``/``load`` (its RNG state),
+so the retry continues from the newest checkpoint instead of starting over."""
 
 from __future__ import annotations
 
@@ -8,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from spp_bench.checkpoint import numpy_rng_io
 from spp_bench.sweep import Trial
 
 
@@ -17,9 +20,13 @@ def train(trial: Trial) -> None:
     crash_at = int(options.get("crash_at_step", 0))
     marker = Path(options["marker"]) if "marker" in options else None
     envs = trial.make_envs()
-    run = trial.make_run(envs, "numpy-random", agent_params={"kind": "random"})
-    run.reset(seed=trial.seed)
     rng = np.random.default_rng(trial.seed)
+    io = {}
+    if options.get("resumable") == "1":
+        save, load = numpy_rng_io({"actions": rng})
+        io = {"save": save, "load": load}
+    run = trial.make_run(envs, "numpy-random", agent_params={"kind": "random"}, **io)
+    run.reset(seed=trial.seed)
     n = int(envs.single_action_space.n)
 
     def policy(obs, seeds, first):

@@ -1,0 +1,1 @@
+"""Helpers of the resume tests: a deterministic NumPy agent and a self-resuming run."""

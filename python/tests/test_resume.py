@@ -1,0 +1,456 @@
+"""Python-driven runs survive: a run stopped at any moment (kill -9, an exception, Ctrl-C)
+continues from its newest checkpoint and writes the records of a run never stopped, byte for
+byte; a resume with other settings, a damaged checkpoint, a failing ``save`` and a second
+writer are handled as the CLI handles them."""
+
+from __future__ import annotations
+
+import _thread
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from resume_helpers import driver
+from resume_helpers.driver import drive
+
+import spp_bench
+
+AGENTS = ["rust-random", "numpy"]
+DRIVER = Path(driver.__file__)
+
+
+def _records(path: Path) -> tuple[bytes, bytes]:
+    return (path / "train.jsonl").read_bytes(), (path / "eval.jsonl").read_bytes()
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[bytes, bytes]]:
+    """Each agent's records from a run never stopped."""
+    out = tmp_path_factory.mktemp("reference")
+    return {a: _records(drive(out, f"ref-{a}", a, resume=False)) for a in AGENTS}
+
+
+def _steps(checkpoint: Path) -> int:
+    return int(checkpoint.name.split("-")[1])
+
+
+def _checkpoints(root: Path) -> list[Path]:
+    return sorted(root.glob("ckpt-*"), key=_steps)
+
+
+def _stop_at(out: Path, run_id: str, agent: str, steps: int) -> Path:
+    """Drives the run to ``steps`` env steps and drops it without closing it (a crash)."""
+    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
+    a = driver.NumpyAgent(driver.SEED, 3)
+    io = {"save": a.save, "load": a.load} if agent == "numpy" else {}
+    run = spp_bench.Run(
+        out,
+        envs,
+        agent,
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        driver.TRAIN_STEPS,
+        run_id=run_id,
+        episodes=driver.EPISODES,
+        resume="auto",
+        **io,
+    )
+    obs, _ = run.reset(seed=driver.SEED)
+    while run.total_steps < steps:
+        if agent == "numpy":
+            obs, reward, *_ = envs.step(a.act(obs))
+            a.learn(reward)
+            run.after_step(a.policy)
+        else:
+            envs.step(envs.sample_agent_actions())
+            run.after_step("random")
+    envs.close()
+    assert run.path is not None
+    return run.path
+
+
+@pytest.mark.parametrize("agent", AGENTS)
+def test_a_run_stopped_between_checkpoints_resumes_to_the_same_bytes(
+    tmp_path: Path, reference: dict[str, tuple[bytes, bytes]], agent: str
+) -> None:
+    path = _stop_at(tmp_path, "r", agent, 9_300)
+    assert 8_000 <= _steps(_checkpoints(path)[-1]) < 9_300  # stopped between checkpoints
+    done = drive(tmp_path, "r", agent)
+    assert _records(done) == reference[agent]
+    record = json.loads((done / "run.json").read_text())
+    assert record["status"] == "complete" and len(record["command_lines"]) == 2
+
+
+def test_resume_true_continues_and_reports_where(tmp_path: Path) -> None:
+    newest = _checkpoints(_stop_at(tmp_path, "r", "rust-random", 5_000))[-1]
+    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
+    run = spp_bench.Run(
+        tmp_path,
+        envs,
+        "rust-random",
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        driver.TRAIN_STEPS,
+        run_id="r",
+        episodes=driver.EPISODES,
+        resume=True,
+    )
+    obs, info = run.reset()
+    assert run.resumed_at_step == info["resumed_at_step"] == _steps(newest) >= 4_000
+    assert info["checkpoint"] == str(newest)
+    assert envs.total_steps == _steps(newest) and envs.seed == driver.SEED
+    assert obs["proprio"].shape == (driver.NUM_ENVS, 1)
+    assert len(run.evaluations) == 2 * len(driver.SPLITS)
+    envs.close()
+
+
+def _child_env() -> dict[str, str]:
+    """The environment of a driver process: this one's, with spp_bench importable."""
+    package = str(Path(spp_bench.__file__).resolve().parent.parent)
+    path = os.environ.get("PYTHONPATH")
+    return dict(os.environ, PYTHONPATH=package if not path else f"{package}{os.pathsep}{path}")
+
+
+# Long enough that 20 kills land before the run ends (the NumPy agent steps at about 16k env
+# steps/s here, the Rust random agent's actions at 37k).
+KILL_RUN_STEPS = {"rust-random": 400_000, "numpy": 240_000}
+
+
+def _kill_loop(out: Path, run_id: str, agent: str, kills: int, seed: int) -> int:
+    """Starts the driver script again and again, killing it (SIGKILL) after a random delay
+    (import, reset, stepping, evaluating or checkpointing), until ``kills`` kills have landed
+    or the run completed; returns how many landed."""
+    rng = random.Random(seed)
+    env = _child_env()
+    landed = 0
+    command = [sys.executable, str(DRIVER), str(out), run_id, agent, str(KILL_RUN_STEPS[agent])]
+    while landed < kills:
+        proc = subprocess.Popen(command, env=env, stderr=subprocess.PIPE)
+        time.sleep(rng.uniform(0.3, 1.2))
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGKILL)
+            landed += 1
+        _, err = proc.communicate()
+        if proc.returncode == 0:
+            break  # the run completed between kills
+        assert proc.returncode == -signal.SIGKILL, err.decode()
+    return landed
+
+
+@pytest.mark.parametrize("agent", AGENTS)
+def test_twenty_kill_9s_at_random_moments_leave_the_records_of_an_unbroken_run(
+    tmp_path: Path, agent: str
+) -> None:
+    landed = _kill_loop(tmp_path, "k", agent, kills=20, seed=11 + AGENTS.index(agent))
+    assert landed == 20, f"only {landed} kills landed before the run completed"
+    record = json.loads((tmp_path / "k" / "run.json").read_text())
+    assert record["status"] == "running" and len(record["command_lines"]) > 1
+    steps = KILL_RUN_STEPS[agent]
+    done = drive(tmp_path, "k", agent, train_steps=steps)
+    unbroken = drive(tmp_path, "unbroken", agent, resume=False, train_steps=steps)
+    assert _records(done) == _records(unbroken)
+
+
+def test_ctrl_c_at_random_moments_leaves_a_resumable_folder(
+    tmp_path: Path, reference: dict[str, tuple[bytes, bytes]]
+) -> None:
+    rng = random.Random(3)
+    interrupted = 0
+    for _ in range(6):
+        timer = threading.Timer(rng.uniform(0.05, 0.4), _thread.interrupt_main)
+        timer.start()
+        try:
+            drive(tmp_path, "c", "numpy")
+            timer.cancel()
+            break
+        except KeyboardInterrupt:
+            interrupted += 1
+        finally:
+            timer.join()
+    assert interrupted >= 1
+    done = drive(tmp_path, "c", "numpy")
+    assert _records(done) == reference["numpy"]
+
+
+@pytest.mark.parametrize(
+    ("field", "change"),
+    [
+        ("regime", {"regime": "periodic-1k"}),
+        ("seed", {"seed": 6}),
+        ("num_envs", {"num_envs": 2}),
+        ("agent_name", {"agent_name": "other"}),
+        ("train_steps", {"train_steps": 50_000}),
+        ("obs_mode", {"obs_mode": "rgb"}),
+    ],
+)
+def test_a_resume_with_other_settings_is_refused_naming_the_field(
+    tmp_path: Path, field: str, change: dict
+) -> None:
+    _stop_at(tmp_path, "m", "rust-random", 3_000)
+    before = _records(tmp_path / "m")
+    envs = spp_bench.VectorEnv(
+        "line",
+        change.get("num_envs", driver.NUM_ENVS),
+        regime=change.get("regime", "ours-std"),
+        obs_mode=change.get("obs_mode", "state"),
+        seed=driver.SEED,
+    )
+    run = spp_bench.Run(
+        tmp_path,
+        envs,
+        change.get("agent_name", "rust-random"),
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        change.get("train_steps", driver.TRAIN_STEPS),
+        run_id="m",
+        episodes=driver.EPISODES,
+        resume=True,
+    )
+    with pytest.raises(ValueError, match=f"`{field}`"):
+        run.reset(seed=change.get("seed", driver.SEED))
+    envs.close()
+    assert _records(tmp_path / "m") == before
+
+
+def test_a_damaged_checkpoint_is_passed_over(
+    tmp_path: Path, reference: dict[str, tuple[bytes, bytes]]
+) -> None:
+    path = _stop_at(tmp_path, "d", "numpy", 7_000)
+    newest = _checkpoints(path)[-1]
+    (newest / "agent" / "numpy_agent.json").write_text("{}")
+    with pytest.warns(UserWarning, match="damaged checkpoint"):
+        done = drive(tmp_path, "d", "numpy")
+    assert _records(done) == reference["numpy"]
+
+
+def test_a_save_that_raises_leaves_the_previous_checkpoint_whole(
+    tmp_path: Path, reference: dict[str, tuple[bytes, bytes]]
+) -> None:
+    class Boom(Exception):
+        pass
+
+    calls = []
+
+    def save(folder: str) -> None:
+        calls.append(folder)
+        if len(calls) == 2:
+            raise Boom("disk full")
+        (Path(folder) / "numpy_agent.json").write_text("{}")
+
+    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
+    run = spp_bench.Run(
+        tmp_path,
+        envs,
+        "numpy",
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        driver.TRAIN_STEPS,
+        run_id="s",
+        episodes=driver.EPISODES,
+        save=save,
+    )
+    run.reset(seed=driver.SEED)
+    with pytest.raises(Boom, match="disk full"):
+        while not run.done:
+            envs.step(envs.sample_agent_actions())
+            run.after_step("random")
+    envs.close()
+    (kept,) = _checkpoints(tmp_path / "s")  # the first; the second's save raised
+    # The sealed checkpoint is intact: a resume with a loader starts from it.
+    seen = []
+    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
+    run = spp_bench.Run(
+        tmp_path,
+        envs,
+        "numpy",
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        driver.TRAIN_STEPS,
+        run_id="s",
+        episodes=driver.EPISODES,
+        load=seen.append,
+        resume=True,
+    )
+    run.reset()
+    assert run.resumed_at_step == _steps(kept) and seen == [str(kept / "agent")]
+    envs.close()
+
+
+def test_a_checkpoint_with_an_agent_part_needs_load(tmp_path: Path) -> None:
+    _stop_at(tmp_path, "a", "numpy", 3_000)
+    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
+    run = spp_bench.Run(
+        tmp_path,
+        envs,
+        "numpy",
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        driver.TRAIN_STEPS,
+        run_id="a",
+        episodes=driver.EPISODES,
+        resume=True,
+    )
+    with pytest.raises(ValueError, match="give `load`"):
+        run.reset()
+    envs.close()
+
+
+def test_a_second_writer_of_one_run_folder_is_refused(tmp_path: Path) -> None:
+    first = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
+    run = spp_bench.Run(
+        tmp_path,
+        first,
+        "rust-random",
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        driver.TRAIN_STEPS,
+        run_id="w",
+        episodes=driver.EPISODES,
+    )
+    run.reset(seed=driver.SEED)
+    for _ in range(600):
+        first.step(first.sample_agent_actions())
+        run.after_step("random")
+    # Another process: refused while this one holds the folder.
+    env = _child_env()
+    other = subprocess.run(
+        [sys.executable, str(DRIVER), str(tmp_path), "w", "rust-random"],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert other.returncode != 0
+    assert str(os.getpid()) in other.stderr, other.stderr
+    # A second env in this process: refused too.
+    second = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
+    again = spp_bench.Run(
+        tmp_path,
+        second,
+        "rust-random",
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        driver.TRAIN_STEPS,
+        run_id="w",
+        episodes=driver.EPISODES,
+        resume=True,
+    )
+    with pytest.raises(Exception, match=str(os.getpid())):
+        again.reset()
+    second.close()
+    first.close()
+
+
+def test_resume_refuses_a_complete_run_and_a_cli_run(tmp_path: Path, spp_bench_bin: Path) -> None:
+    drive(tmp_path, "done", "rust-random", resume=False)
+    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
+    run = spp_bench.Run(
+        tmp_path,
+        envs,
+        "rust-random",
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        driver.TRAIN_STEPS,
+        run_id="done",
+        episodes=driver.EPISODES,
+        resume=True,
+    )
+    with pytest.raises(ValueError, match="complete run"):
+        run.reset()
+    subprocess.run(
+        [
+            str(spp_bench_bin),
+            "run",
+            "--task",
+            "line",
+            "--split",
+            "train",
+            "--agent",
+            "random",
+            "--regime",
+            "ours-std",
+            "--train-steps",
+            "4000",
+            "--eval-every",
+            "2000",
+            "--envs",
+            "4",
+            "--out",
+            str(tmp_path),
+            "--run-id",
+            "cli",
+            "--quiet",
+            "--interrupt-at-step",
+            "3000",
+        ],
+        capture_output=True,
+        check=False,
+        timeout=120,
+    )
+    assert (tmp_path / "cli" / "run.json").exists()
+    run = spp_bench.Run(tmp_path, envs, "random", ["train"], 2000, 4000, run_id="cli", resume=True)
+    with pytest.raises(ValueError, match="spp-bench run --resume"):
+        run.reset()
+    envs.close()
+
+
+def test_resume_needs_a_run_id_and_a_known_mode(tmp_path: Path) -> None:
+    envs = spp_bench.VectorEnv("line", 2, seed=0)
+    with pytest.raises(ValueError, match="run_id"):
+        spp_bench.Run(tmp_path, envs, "a", ["train"], 100, 200, resume="auto")
+    with pytest.raises(ValueError, match="accepted: False, True, 'auto'"):
+        spp_bench.Run(tmp_path, envs, "a", ["train"], 100, 200, run_id="x", resume="yes")
+    with pytest.raises(FileNotFoundError, match="no run.json"):
+        spp_bench.Run(tmp_path, envs, "a", ["train"], 100, 200, run_id="x", resume=True).reset()
+    with pytest.raises(ValueError, match="keep_checkpoints = 0"):
+        spp_bench.Run(
+            tmp_path, envs, "a", ["train"], 100, 200, run_id="y", keep_checkpoints=0
+        ).reset(seed=0)
+    envs.close()
+
+
+def test_keep_checkpoints_prunes_the_older_ones(tmp_path: Path) -> None:
+    path = _stop_at(tmp_path, "p", "rust-random", 1)  # creates the folder with all kept
+    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
+    run = spp_bench.Run(
+        tmp_path,
+        envs,
+        "rust-random",
+        driver.SPLITS,
+        driver.EVAL_EVERY,
+        driver.TRAIN_STEPS,
+        run_id="p",
+        episodes=driver.EPISODES,
+        resume=True,
+        keep_checkpoints=2,
+    )
+    run.reset()
+    while run.total_steps < 9_000:
+        envs.step(envs.sample_agent_actions())
+        run.after_step("random")
+    envs.close()
+    kept = _checkpoints(path)
+    assert len(kept) == 2 and 8_000 <= _steps(kept[-1]) < 9_000
+    assert 6_000 <= _steps(kept[0]) < 8_000
+    assert json.loads((path / "run.json").read_text())["keep_checkpoints"] == 2
+
+
+def test_numpy_rng_io_round_trips_generator_states(tmp_path: Path) -> None:
+    from spp_bench.checkpoint import numpy_rng_io
+
+    g = np.random.default_rng(1)
+    save, load = numpy_rng_io({"g": g})
+    save(str(tmp_path))
+    first = g.random(3)
+    load(str(tmp_path))
+    assert np.array_equal(g.random(3), first)
+    with pytest.raises(KeyError, match="'h'"):
+        numpy_rng_io({"h": g})[1](str(tmp_path))
