@@ -14,7 +14,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode
 
 from spp_bench._spaces import RESET_CAUSES
-from spp_bench.vector import VectorEnv
+from spp_bench.vector import RENDER_FPS, VectorEnv
 
 
 def _unbatch(obs: dict[str, np.ndarray]) -> dict[str, Any]:
@@ -44,7 +44,7 @@ class Env(gym.Env[dict[str, np.ndarray], Any]):
     phase end is resolved by ``reset()``.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": RENDER_FPS}
 
     def __init__(self, task: str, **kwargs: Any) -> None:
         for bad in ("num_envs", "autoreset_mode"):
@@ -54,7 +54,7 @@ class Env(gym.Env[dict[str, np.ndarray], Any]):
         self._vec = VectorEnv(task, 1, autoreset_mode=AutoresetMode.NEXT_STEP, **kwargs)
         self.observation_space = self._vec.single_observation_space
         self.action_space = self._vec.single_action_space
-        self.render_mode = None
+        self.render_mode = kwargs.get("render_mode")
         self._ended = False
         self._obs: dict[str, Any] | None = None
 
@@ -114,6 +114,12 @@ class Env(gym.Env[dict[str, np.ndarray], Any]):
             bool(truncated[0]),
             _scalar_info(info),
         )
+
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``: a frame of the scene, ``uint8 (H, W, 3)`` (see
+        ``VectorEnv.render``); ``None`` without a render mode."""
+        frames = self._vec.render()
+        return None if frames is None else frames[0]
 
     def close(self) -> None:
         """Releases the env."""

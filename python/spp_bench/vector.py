@@ -25,6 +25,14 @@ _GOAL_KIND_NAMES = np.array(GOAL_KINDS, dtype=object)
 _CAUSE_NAMES = np.array((None, *RESET_CAUSES), dtype=object)
 
 
+RENDER_MODES = (None, "rgb_array")
+"""Gymnasium render modes the envs accept."""
+
+RENDER_FPS = 10
+"""The playback rate ``metadata["render_fps"]`` declares for recorded videos (env steps per
+second of video; the tasks' specs hold no wall-clock control rate)."""
+
+
 def _options(options: dict[str, Any] | None) -> dict[str, str]:
     if options is None:
         return {}
@@ -86,6 +94,7 @@ class VectorEnv(gym.vector.VectorEnv):
             default ``None``: one per core (``os.cpu_count()``), as ``spp-bench run`` does.
             Camera envs render on every thread (a renderer per core).
         autoreset_mode: ``NEXT_STEP`` (default; RLlib, CleanRL) or ``SAME_STEP`` (SB3).
+        render_mode: ``None`` or ``"rgb_array"`` (``render()`` returns a frame per env).
 
     Observations (``obs``, a dict): one ``uint8 (num_envs, H, W, 3)`` array per camera (rgb
     mode), ``proprio`` and ``goal`` ``float32 (num_envs, D)``, ``goal_kind`` ``int64
@@ -117,10 +126,10 @@ class VectorEnv(gym.vector.VectorEnv):
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         render_mode: str | None = None,
     ) -> None:
-        if render_mode is not None:
+        if render_mode not in RENDER_MODES:
             raise ValueError(
-                f"render_mode {render_mode!r}; accepted: None (camera images are observations "
-                "in obs_mode='rgb'; episodes are visualised with spp-bench --record-rerun)"
+                f"render_mode {render_mode!r}; accepted: None, 'rgb_array' (a frame of each "
+                "env's scene; camera images are also observations in obs_mode='rgb')"
             )
         mode = _autoreset(autoreset_mode)
         tasks = {t["name"]: t for t in json.loads(_native.tasks_json())}
@@ -171,8 +180,12 @@ class VectorEnv(gym.vector.VectorEnv):
         self.single_action_space = info.action_space
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self.metadata = {"autoreset_mode": mode, "render_modes": []}
-        self.render_mode = None
+        self.metadata = {
+            "autoreset_mode": mode,
+            "render_modes": ["rgb_array"],
+            "render_fps": RENDER_FPS,
+        }
+        self.render_mode = render_mode
         self._started = False
         self._closed = False
         self._last_obs: dict[str, np.ndarray] | None = None
@@ -262,6 +275,18 @@ class VectorEnv(gym.vector.VectorEnv):
         requested[ids] = True
         assert self._last_obs is not None
         return self._last_obs, {"reset_requested": requested, "_reset_requested": requested.copy()}
+
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        """With ``render_mode="rgb_array"``: a frame of every env's scene, ``uint8 (H, W, 3)``
+        each (the task's first camera: in rgb mode the observation's own image, in state mode
+        an rgb twin of the task restored from the env's state, built at the first call; it
+        never changes a number). ``None`` without a render mode (Gymnasium's rule)."""
+        self._check_open()
+        if self.render_mode is None:
+            return None
+        if not self._started:
+            raise RuntimeError("call reset() before render()")
+        return tuple(self._native.render(i) for i in range(self.num_envs))
 
     def _adopt_run(self, obs: dict[str, np.ndarray], run_seed: int) -> None:
         """Takes on the envs a resumed ``Run`` rebuilt in Rust (seed ``run_seed``, now at

@@ -7,6 +7,7 @@ use spp_benchmark::{Action, ObsMode, TaskFactory, TaskOptions, TaskSpec, Transit
 
 use crate::obs::ObsLayout;
 use crate::run_folder::RunState;
+use crate::viewer::Viewer;
 
 /// When an ended phase is resolved (Gymnasium's autoreset modes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,6 +46,8 @@ pub struct EnvState {
     pub requests: Vec<bool>,
     pub out: Box<dyn RunOutput + Send>,
     pub run: Option<RunState>,
+    /// The twin that renders `render()` frames in state mode (built at the first call).
+    pub viewer: Option<Viewer>,
     pub closed: bool,
 }
 

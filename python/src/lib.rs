@@ -16,6 +16,7 @@ mod report;
 mod run_folder;
 mod train;
 mod vec_env;
+mod viewer;
 
 use pyo3::prelude::*;
 

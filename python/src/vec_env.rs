@@ -137,6 +137,7 @@ impl NativeVecEnv {
                 requests: vec![false; num_envs],
                 out: Box::new(MemoryOutput::default()),
                 run: None,
+                viewer: None,
                 closed: false,
             }),
         })
@@ -305,6 +306,17 @@ impl NativeVecEnv {
         let (_, _, _, rngs) = core.act_view();
         let sampled: Vec<_> = rngs.iter_mut().map(|r| space.sample(r)).collect();
         actions::write(py, &sampled, &space)
+    }
+
+    /// A frame of env `env`'s scene, `uint8 (H, W, 3)` (`render_mode="rgb_array"`; see
+    /// `viewer`): the env's first camera in rgb mode, a viewer twin's in state mode.
+    fn render<'py>(&self, py: Python<'py>, env: usize) -> PyResult<Bound<'py, PyAny>> {
+        let mut guard = self.lock()?;
+        let state: &mut EnvState = &mut guard;
+        let image = py.detach(|| crate::viewer::frame(state, env)).map_err(errors::harness)?;
+        let (h, w) = (image.height as usize, image.width as usize);
+        let array = image.rgb.into_pyarray(py);
+        Ok(numpy::PyArrayMethods::reshape(&array, [h, w, 3])?.into_any())
     }
 
     /// Counters over all envs, as JSON (the same fields as `run.json`'s `counters`).

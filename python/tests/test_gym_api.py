@@ -32,14 +32,14 @@ def test_import_registers_every_task_with_its_rust_version() -> None:
     ["spp_bench/Line-v1", "spp_bench/SPP-v2", "spp_bench/SawyerPeg-v3", "spp_bench/ObjectNav-v1"],
 )
 def test_check_env_passes_in_state_mode(gym_id: str) -> None:
-    env = gym.make(gym_id, regime="ours-std")
-    check_env(env.unwrapped, skip_render_check=True)
+    env = gym.make(gym_id, regime="ours-std", render_mode="rgb_array")
+    check_env(env.unwrapped)  # with its render check
     env.close()
 
 
 def test_check_env_passes_with_cameras() -> None:
-    env = gym.make("spp_bench/SawyerPeg-v3", obs_mode="rgb")
-    check_env(env.unwrapped, skip_render_check=True)
+    env = gym.make("spp_bench/SawyerPeg-v3", obs_mode="rgb", render_mode="rgb_array")
+    check_env(env.unwrapped)
     obs, _ = env.reset(seed=3)
     for cam in ("third_person", "wrist"):
         assert obs[cam].shape == (84, 84, 3) and obs[cam].dtype == np.uint8

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+import pytest
 
 import spp_bench  # noqa: F401  (registers the ids)
 
@@ -36,3 +37,25 @@ def test_gymnasium_sync_vector_env_over_gym_make_with_flatten_observation() -> N
         assert by["initial"] == 1 and by["regime"] >= 1, c
         assert c["resets"] == by["initial"] + by["regime"], c
     envs.close()
+
+
+def test_stable_baselines3_as_it_is_make_vec_env_check_env_and_ppo() -> None:
+    """SB3's own ``make_vec_env`` (it asks for ``render_mode="rgb_array"`` first),
+    ``check_env`` and PPO with ``MultiInputPolicy``, over the registered ids, no adapter."""
+    sb3 = pytest.importorskip("stable_baselines3", reason="needs stable-baselines3")
+    from stable_baselines3.common.env_checker import check_env
+    from stable_baselines3.common.env_util import make_vec_env
+
+    for gym_id in ("spp_bench/Line-v1", "spp_bench/SawyerPeg-v3"):
+        env = gym.make(gym_id)
+        check_env(env, warn=False)
+        env.close()
+    vec = make_vec_env("spp_bench/Line-v1", n_envs=2, seed=3, env_kwargs={"regime": "episodic"})
+    assert vec.render_mode == "rgb_array"
+    model = sb3.PPO("MultiInputPolicy", vec, n_steps=64, batch_size=64, n_epochs=1, seed=0)
+    model.learn(256)
+    assert model.num_timesteps >= 256
+    assert vec.render().ndim == 3  # SB3 tiles the envs' frames
+    runs = [e.unwrapped.counters for e in vec.envs]
+    assert all(c["resets_by_cause"]["initial"] == 1 and c["env_steps"] >= 128 for c in runs)
+    vec.close()

@@ -121,6 +121,14 @@ impl Lockstep {
         self.envs.first().map(|e| e.task.spec())
     }
 
+    /// A snapshot of env `i`'s task (a viewer renders it; the env is not touched).
+    pub fn snapshot_env(&self, i: usize) -> Result<crate::task::TaskSnapshot, HarnessError> {
+        let env = self.envs.get(i).ok_or_else(|| {
+            HarnessError::Config(format!("env {i}; accepted: 0..{}", self.envs.len()))
+        })?;
+        env.task.snapshot().map_err(|e| HarnessError::task(i, e))
+    }
+
     /// The current observation of every env.
     pub fn observations(&self) -> &[Observation] {
         &self.observations
