@@ -9,7 +9,9 @@ Vector env in lockstep (K = the task's protocol value), GAE, clipped surrogate a
 losses, normalised advantages, a linearly decaying learning rate. Envs run in ``SAME_STEP``
 mode so a truncated phase bootstraps from its final observation (``info["final_obs"]``).
 The run folder is the CLI's format: ``spp-bench report runs/<id>`` and ``spp-bench submit``
-read it.
+read it. Its checkpoints hold the agent too (weights, Adam, the rollout so far, torch's RNG):
+a killed run given the same ``--run-id`` again continues where it stopped, and with
+``--deterministic`` on a CPU writes the records of a run never killed.
 
 State mode: two tanh MLPs (actor, critic) over ``proprio``, ``goal``, the state vector and the
 one-hot goal kind, the Rust PPO's input. Rgb mode (``--obs-mode rgb``): every camera of the
@@ -205,13 +207,22 @@ def train(trial: Trial, timer: Timer | None = None) -> None:
             )
         for encoder in net.encoder.images.values():
             torch_nets.load_frozen(encoder, hp.encoder_weights)
-    run = trial.make_run(envs, "ppo-torch", agent_params=vars(hp))
+    params = [p for p in net.parameters() if p.requires_grad]
+    opt = torch.optim.Adam(params, lr=hp.lr, eps=1e-5)
+    # The agent's part of each checkpoint: weights, Adam, torch's RNG, and the rollout so far
+    # (a checkpoint falls mid-rollout): a killed run continues where it stopped, same bytes.
+    at = {"t": 0}  # the rollout step the loop is at
+    saved: dict[str, Any] = {}
+    save, load = spp_bench.checkpoint.torch_io(
+        {"net": net, "opt": opt},
+        extra=lambda: {"t": at["t"], "roll": vars(roll)},
+        restore_extra=saved.update,
+    )
+    run = trial.make_run(envs, "ppo-torch", agent_params=vars(hp), save=save, load=load)
     obs, info = run.reset(seed=trial.seed)
     prompts = list(info["prompt"])
     x = to_device(obs, prompts)
     model = torch.compile(net) if hp.compile else net
-    params = [p for p in net.parameters() if p.requires_grad]
-    opt = torch.optim.Adam(params, lr=hp.lr, eps=1e-5)
 
     @torch.no_grad()
     def policy(
@@ -236,12 +247,18 @@ def train(trial: Trial, timer: Timer | None = None) -> None:
         dones=torch.zeros((T, k), device=device),
         values=torch.zeros((T, k), device=device),
     )
+    if saved:  # resumed: the rollout as the checkpoint left it (the lr is in Adam's state)
+        at["t"] = int(saved["t"])
+        for name, value in saved["roll"].items():
+            setattr(roll, name, value.to(device) if torch.is_tensor(value) else value)
+        roll.obs = {key: v.to(device) for key, v in roll.obs.items()}
     while not run.done:
-        frac = min(run.total_steps / run.train_steps, 1.0)
-        for group in opt.param_groups:
-            group["lr"] = hp.lr + frac * (hp.lr_final - hp.lr)
+        if at["t"] == 0:
+            frac = min(run.total_steps / run.train_steps, 1.0)
+            for group in opt.param_groups:
+                group["lr"] = hp.lr + frac * (hp.lr_final - hp.lr)
         net.eval()
-        for t in range(T):
+        for t in range(at["t"], T):
             with timer.part("act"), torch.no_grad(), autocast():
                 logits, value = model(x)
                 ds = net.dists(logits)
@@ -274,14 +291,16 @@ def train(trial: Trial, timer: Timer | None = None) -> None:
                 for i in np.flatnonzero(info["_prompt"]):
                     prompts[i] = info["prompt"][i]
             x = to_device(obs, prompts)
+            at["t"] = t + 1
             with timer.part("eval"):
-                run.after_step(policy)  # evaluates at checkpoints (reported to trial.report)
+                run.after_step(policy)  # evaluates and checkpoints when due
             if run.done:
                 break
         if run.done:
             break  # the rollout was cut by the run's end: no update after the last step
         net.train()
         update(model, net, opt, params, hp, autocast, timer, x, roll)
+        at["t"] = 0
 
 
 def update(

@@ -212,3 +212,35 @@ def test_the_ppo_core_learns_the_line_world_well_above_random(tmp_path: Path) ->
     assert done.returncode == 0, done.stderr[-3000:]
     record = json.loads((tmp_path / "line" / "eval.jsonl").read_text().splitlines()[-1])
     assert record["success_rate"] > 0.5, record
+
+
+def test_a_killed_run_continues_from_its_checkpoint_to_the_same_bytes(tmp_path: Path) -> None:
+    """kill -9 once two checkpoints exist (they fall mid-rollout: 300-step interval, 256-step
+    rollouts), run the same command again: it continues (weights, Adam, the rollout so far,
+    torch's RNG from the checkpoint) and writes the records of a run never killed."""
+    import signal
+    import time
+
+    env = dict(os.environ, PYTHONPATH=str(REPO / "python"))
+    base = [sys.executable, str(EXAMPLE), "--task", "line", "--regime", "ours-std",
+            "--train-steps", "6000", "--eval-every", "300", "--splits", "train",
+            "--episodes", "4", "--rollout", "64", "--deterministic", "--seed", "2",
+            "--out", str(tmp_path)]  # fmt: skip
+    proc = subprocess.Popen([*base, "--run-id", "killed"], env=env, stdout=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    while len(list((tmp_path / "killed").glob("ckpt-*"))) < 2:
+        assert proc.poll() is None and time.time() < deadline, "no checkpoints before it ended"
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    run = json.loads((tmp_path / "killed" / "run.json").read_text())
+    assert run["status"] == "running"
+    for run_id in ("killed", "unbroken"):
+        done = subprocess.run(
+            [*base, "--run-id", run_id], capture_output=True, text=True, env=env, timeout=600
+        )
+        assert done.returncode == 0, done.stderr[-3000:]
+    killed, unbroken = tmp_path / "killed", tmp_path / "unbroken"
+    assert len(json.loads((killed / "run.json").read_text())["command_lines"]) == 2
+    for name in ("train.jsonl", "eval.jsonl"):
+        assert (killed / name).read_bytes() == (unbroken / name).read_bytes(), name
