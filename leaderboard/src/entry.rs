@@ -133,68 +133,8 @@ pub fn entry_of(
     official_episodes: &dyn Fn(&str) -> Option<u32>,
 ) -> Result<Entry, String> {
     let first = runs.first().ok_or("no runs given")?;
-    let key = |r: &LoadedRun| {
-        (
-            r.run.settings.task.to_string(),
-            r.run.track.clone(),
-            r.run.agent.name.clone(),
-            r.run.regime.name.clone(),
-        )
-    };
     for r in runs {
-        let id = &r.run.run_id;
-        if key(r) != key(first) {
-            return Err(format!(
-                "run {id}: task, track, agent and regime must match the other runs ({:?} vs {:?})",
-                key(r),
-                key(first)
-            ));
-        }
-        let (a, b) = (protocol(r), protocol(first));
-        if a != b {
-            return Err(format!(
-                "run {id}: its protocol differs from run {}'s (task options, obs mode, K, train \
-                 steps, eval interval, eval episodes, greedy, agent settings): {a:?} vs {b:?}; \
-                 an entry's seeds must share every setting but the seed",
-                first.run.run_id
-            ));
-        }
-        if r.run.semantics_version != spp_benchmark::results::SEMANTICS_VERSION {
-            return Err(format!(
-                "run {id}: made under semantics version {} (this spp-bench has {}): re-run it; \
-                 results of other semantics are not comparable",
-                r.run.semantics_version,
-                spp_benchmark::results::SEMANTICS_VERSION
-            ));
-        }
-        if r.run.status != spp_benchmark::results::RunStatus::Complete {
-            return Err(format!("run {id}: status is not complete (resume or finish it first)"));
-        }
-        for e in &r.evals {
-            check_eval(e).map_err(|why| {
-                format!("run {id}: eval.jsonl split {} at {} steps: {why}", e.split, e.total_steps)
-            })?;
-            match official_episodes(&e.split) {
-                Some(n) if n == e.episodes => {}
-                Some(n) => return Err(format!("run {id}: eval.jsonl split {} used {} episodes; the official evaluation uses {n}", e.split, e.episodes)),
-                None => return Err(format!("run {id}: eval.jsonl names unknown split {}", e.split)),
-            }
-        }
-        let resets: Vec<u64> = r.evals.iter().map(|e| e.total_resets).collect();
-        if resets.windows(2).any(|w| w[1] < w[0])
-            || resets.last().is_some_and(|&l| l > r.run.counters.resets)
-        {
-            return Err(format!(
-                "run {id}: eval.jsonl total_resets are inconsistent with run.json counters.resets"
-            ));
-        }
-        if r.run.settings.train_steps > 0
-            && r.run.counters.resets_by_cause.initial != r.run.settings.num_envs as u64
-        {
-            return Err(format!(
-                "run {id}: counters.resets_by_cause.initial differs from the envs K"
-            ));
-        }
+        check_run(r, first, official_episodes)?;
     }
     let mut splits = BTreeMap::new();
     let by_split = crate::group_evals(runs);
@@ -233,6 +173,83 @@ pub fn entry_of(
         splits,
         semantics_version: first.run.semantics_version,
     })
+}
+
+/// What makes runs one entry's seeds: task, track, agent and regime.
+fn entry_key(r: &LoadedRun) -> (String, String, String, String) {
+    (
+        r.run.settings.task.to_string(),
+        r.run.track.clone(),
+        r.run.agent.name.clone(),
+        r.run.regime.name.clone(),
+    )
+}
+
+/// Refuses run `r` as a seed of the entry whose first run is `first`: another key or
+/// protocol, other semantics, unfinished, an invalid or unofficial evaluation, counters that
+/// disagree with its evaluations.
+fn check_run(
+    r: &LoadedRun,
+    first: &LoadedRun,
+    official_episodes: &dyn Fn(&str) -> Option<u32>,
+) -> Result<(), String> {
+    let id = &r.run.run_id;
+    let (theirs, ours) = (entry_key(r), entry_key(first));
+    if theirs != ours {
+        return Err(format!(
+            "run {id}: task, track, agent and regime must match the other runs ({theirs:?} vs \
+             {ours:?})"
+        ));
+    }
+    let (a, b) = (protocol(r), protocol(first));
+    if a != b {
+        return Err(format!(
+            "run {id}: its protocol differs from run {}'s (task options, obs mode, K, train \
+             steps, eval interval, eval episodes, greedy, agent settings): {a:?} vs {b:?}; \
+             an entry's seeds must share every setting but the seed",
+            first.run.run_id
+        ));
+    }
+    if r.run.semantics_version != spp_benchmark::results::SEMANTICS_VERSION {
+        return Err(format!(
+            "run {id}: made under semantics version {} (this spp-bench has {}): re-run it; \
+             results of other semantics are not comparable",
+            r.run.semantics_version,
+            spp_benchmark::results::SEMANTICS_VERSION
+        ));
+    }
+    if r.run.status != spp_benchmark::results::RunStatus::Complete {
+        return Err(format!("run {id}: status is not complete (resume or finish it first)"));
+    }
+    for e in &r.evals {
+        check_eval(e).map_err(|why| {
+            format!("run {id}: eval.jsonl split {} at {} steps: {why}", e.split, e.total_steps)
+        })?;
+        match official_episodes(&e.split) {
+            Some(n) if n == e.episodes => {}
+            Some(n) => {
+                return Err(format!(
+                "run {id}: eval.jsonl split {} used {} episodes; the official evaluation uses {n}",
+                e.split, e.episodes
+            ))
+            }
+            None => return Err(format!("run {id}: eval.jsonl names unknown split {}", e.split)),
+        }
+    }
+    let resets: Vec<u64> = r.evals.iter().map(|e| e.total_resets).collect();
+    if resets.windows(2).any(|w| w[1] < w[0])
+        || resets.last().is_some_and(|&l| l > r.run.counters.resets)
+    {
+        return Err(format!(
+            "run {id}: eval.jsonl total_resets are inconsistent with run.json counters.resets"
+        ));
+    }
+    if r.run.settings.train_steps > 0
+        && r.run.counters.resets_by_cause.initial != r.run.settings.num_envs as u64
+    {
+        return Err(format!("run {id}: counters.resets_by_cause.initial differs from the envs K"));
+    }
+    Ok(())
 }
 
 /// The settings every seed of an entry must share (all but the seed and the run id).

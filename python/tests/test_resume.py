@@ -454,3 +454,18 @@ def test_numpy_rng_io_round_trips_generator_states(tmp_path: Path) -> None:
     assert np.array_equal(g.random(3), first)
     with pytest.raises(KeyError, match="'h'"):
         numpy_rng_io({"h": g})[1](str(tmp_path))
+
+
+def test_a_run_last_written_by_another_build_needs_allow_commit_change(
+    tmp_path: Path, reference: dict[str, tuple[bytes, bytes]]
+) -> None:
+    path = _stop_at(tmp_path, "g", "rust-random", 3_000)
+    record = json.loads((path / "run.json").read_text())
+    record["commits"][-1] = "0" * 40
+    (path / "run.json").write_text(json.dumps(record))
+    with pytest.raises(ValueError, match="allow_commit_change=True"):
+        drive(tmp_path, "g", "rust-random")
+    done = drive(tmp_path, "g", "rust-random", allow_commit_change=True)
+    assert _records(done) == reference["rust-random"]
+    commits = json.loads((done / "run.json").read_text())["commits"]
+    assert commits[0] == "0" * 40 and len(commits) == 2

@@ -87,13 +87,7 @@ pub fn execute(
     recording: Option<Recording>,
     events: &mut dyn HarnessEvents,
 ) -> Result<Finished> {
-    crate::limits::check_threads(invocation.threads).map_err(RunnerError::Invalid)?;
-    if let Some(n) = invocation.keep_checkpoints.filter(|n| !(1..=MAX_KEEP_CHECKPOINTS).contains(n))
-    {
-        return Err(RunnerError::Invalid(format!(
-            "keep_checkpoints = {n}; accepted: 1..={MAX_KEEP_CHECKPOINTS}"
-        )));
-    }
+    check_invocation(&invocation)?;
     let (factory, mut settings, start) = match &plan {
         RunPlan::Resume(dir) => {
             let (factory, record) = resumable(registry, dir, invocation.allow_commit_change)?;
@@ -147,36 +141,14 @@ pub fn execute(
         trainer.record(episodes, recorder);
     }
     let (mut run_dir, mut record) = match start {
-        Start::Resume(dir, mut record) => {
-            let (latest, skipped) = latest_valid_checkpoint(&dir)?;
-            if latest.is_none() && !skipped.is_empty() {
-                return Err(RunnerError::Invalid(format!(
-                    "cannot resume {}: no undamaged checkpoint ({}); nothing was changed",
-                    dir.display(),
-                    skipped.join("; ")
-                )));
-            }
-            for why in &skipped {
-                eprintln!("warning: passing over a damaged checkpoint: {why}");
-            }
-            let (train_bytes, eval_bytes) = match latest {
-                Some((_, ckpt)) => trainer.restore(&ckpt, agent.as_mut())?,
-                None => (0, 0),
-            };
-            let run_dir = RunDir::resume(&dir, train_bytes, eval_bytes)?;
-            continue_record(
-                &mut record,
-                invocation.threads,
-                invocation.command_line,
-                invocation.keep_checkpoints,
-            );
-            (run_dir, *record)
+        Start::Resume(dir, record) => {
+            resume_from_checkpoint(&dir, &mut trainer, agent.as_mut(), *record, invocation)?
         }
         Start::New(new) => {
             let run_id = new.run_id.clone().unwrap_or_else(|| default_run_id(&settings));
             let run_dir = RunDir::create(&new.out.join(&run_id))?;
             let start = RecordStart {
-                run_id: run_id.clone(),
+                run_id,
                 agent: ComponentRecord { name: agent.name(), params: agent.params() },
                 privileged_agent: agent.uses_privileged_state(),
                 regime: ComponentRecord {
@@ -191,8 +163,7 @@ pub fn execute(
                 keep_checkpoints: invocation.keep_checkpoints,
                 settings,
             };
-            let record = new_record(start, &spec);
-            (run_dir, record)
+            (run_dir, new_record(start, &spec))
         }
     };
     run_dir.set_keep_checkpoints(record.keep_checkpoints);
@@ -209,6 +180,53 @@ pub fn execute(
     finish_record(&mut record, summary.totals.clone());
     run_dir.write_run(&record)?;
     Ok(Finished { root, summary })
+}
+
+/// Refuses an invocation's bad counts (threads, `keep_checkpoints`), naming the accepted range.
+fn check_invocation(invocation: &Invocation) -> Result<()> {
+    crate::limits::check_threads(invocation.threads).map_err(RunnerError::Invalid)?;
+    if let Some(n) = invocation.keep_checkpoints.filter(|n| !(1..=MAX_KEEP_CHECKPOINTS).contains(n))
+    {
+        return Err(RunnerError::Invalid(format!(
+            "keep_checkpoints = {n}; accepted: 1..={MAX_KEEP_CHECKPOINTS}"
+        )));
+    }
+    Ok(())
+}
+
+/// Restores the stopped run in `dir` from its newest undamaged checkpoint (from the start when
+/// it has none; refused when every one is damaged), cuts its logs back to it and adds this
+/// invocation to its record.
+fn resume_from_checkpoint(
+    dir: &Path,
+    trainer: &mut Trainer<'_>,
+    agent: &mut dyn spp_benchmark::Agent,
+    mut record: RunRecord,
+    invocation: Invocation,
+) -> Result<(RunDir, RunRecord)> {
+    let (latest, skipped) = latest_valid_checkpoint(dir)?;
+    if latest.is_none() && !skipped.is_empty() {
+        return Err(RunnerError::Invalid(format!(
+            "cannot resume {}: no undamaged checkpoint ({}); nothing was changed",
+            dir.display(),
+            skipped.join("; ")
+        )));
+    }
+    for why in &skipped {
+        eprintln!("warning: passing over a damaged checkpoint: {why}");
+    }
+    let (train_bytes, eval_bytes) = match latest {
+        Some((_, ckpt)) => trainer.restore(&ckpt, agent)?,
+        None => (0, 0),
+    };
+    let run_dir = RunDir::resume(dir, train_bytes, eval_bytes)?;
+    continue_record(
+        &mut record,
+        invocation.threads,
+        invocation.command_line,
+        invocation.keep_checkpoints,
+    );
+    Ok((run_dir, record))
 }
 
 /// Refuses recorded episode indices that some evaluated split does not have (they would be

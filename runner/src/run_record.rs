@@ -141,7 +141,8 @@ pub fn resumable_record(dir: &Path, allow_commit_change: bool) -> Result<RunReco
         return Err(refuse(format!(
             "it was last written by the build of commit {}, this is {GIT_COMMIT}: its records \
              would mix two versions of the code; resume it with that build, or pass \
-             --allow-commit-change to continue anyway (the commits are recorded in run.json)",
+             --allow-commit-change (Python: `allow_commit_change=True`) to continue anyway (the \
+             commits are recorded in run.json)",
             record.last_commit()
         )));
     }

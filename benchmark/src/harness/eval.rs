@@ -139,6 +139,77 @@ struct Running {
     fault: bool,
 }
 
+/// A chunk's episodes as they start: first observations, agent streams, running records and
+/// official seeds, one each per task.
+type ChunkStart = (Vec<Observation>, Vec<StreamRng>, Vec<Running>, Vec<u64>);
+
+/// Resets `tasks` to the chunk of episodes from `start` on (each on its official seed, with its
+/// task goal).
+fn start_chunk(
+    tasks: &mut [Box<dyn Task>],
+    spec: &EvalSpec,
+    start: u32,
+    workers: &Workers,
+) -> Result<ChunkStart, HarnessError> {
+    let n = tasks.len();
+    let mut obs: Vec<Observation> = vec![Observation::default(); n];
+    let mut rngs: Vec<StreamRng> = Vec::with_capacity(n);
+    let mut running: Vec<Running> = Vec::with_capacity(n);
+    let seeds: Vec<u64> = (0..n)
+        .map(|j| eval_task_seed(&spec.task, &spec.split, u64::from(start) + j as u64))
+        .collect();
+    let started = workers.map3(tasks, &mut obs, &seeds, |_, task, o, &seed| {
+        task.reset(seed)?;
+        let goal = task.sample_goal(GoalKind::Task, &mut stream(seed, "goal", 0));
+        task.set_goal(&goal)?;
+        task.observe(o);
+        Ok::<(), crate::task::TaskError>(())
+    });
+    for (j, r) in started.into_iter().enumerate() {
+        r.map_err(|e| HarnessError::task(j, e))?;
+        rngs.push(stream(seeds[j], "agent", 0));
+        running.push(Running {
+            index: start + j as u32,
+            return_: 0.0,
+            length: 0,
+            first: true,
+            done: false,
+            success: false,
+            fault: false,
+        });
+    }
+    Ok((obs, rngs, running, seeds))
+}
+
+/// Hands the chunk's recorded episodes to the recorder whole, in task order.
+fn hand_over_recorded(
+    rec: &mut Recording<'_>,
+    split: &str,
+    running: &[Running],
+    seeds: &[u64],
+    recorded: &[bool],
+    buffers: &[Vec<RecordedEntry>],
+) -> Result<(), HarnessError> {
+    let record_err = |e: RecordError| HarnessError::Config(e.to_string());
+    for j in (0..running.len()).filter(|&j| recorded[j]) {
+        let r = &running[j];
+        rec.recorder.begin_episode(split, r.index, seeds[j]).map_err(record_err)?;
+        for (k, (o, scene, a, reward, success)) in buffers[j].iter().enumerate() {
+            let step = RecordedStep {
+                step: k as u32,
+                observation: o,
+                action: a,
+                reward: *reward,
+                success: *success,
+                scene,
+            };
+            rec.recorder.step(&step).map_err(record_err)?;
+        }
+        rec.recorder.end_episode(r.success, r.return_, r.length).map_err(record_err)?;
+    }
+    Ok(())
+}
+
 /// Evaluates `agent` on `spec`, running up to `pool.len()` tasks in lockstep at a time.
 ///
 /// The pool's instances must have been built for the split in evaluation mode. Episodes run
@@ -151,7 +222,6 @@ pub fn evaluate(
     events: &mut dyn HarnessEvents,
     mut recording: Option<&mut Recording<'_>>,
 ) -> Result<EvalSummary, HarnessError> {
-    let record_err = |e: RecordError| HarnessError::Config(e.to_string());
     assert!(!pool.is_empty(), "evaluation needs at least one task instance");
     let privileged_agent = agent.uses_privileged_state();
     let action_space = pool[0].spec().action_space.clone();
@@ -161,32 +231,7 @@ pub fn evaluate(
     while start < spec.episodes {
         let n = (spec.episodes - start).min(pool.len() as u32) as usize;
         let tasks = &mut pool[..n];
-        let mut obs: Vec<Observation> = vec![Observation::default(); n];
-        let mut rngs: Vec<StreamRng> = Vec::with_capacity(n);
-        let mut running: Vec<Running> = Vec::with_capacity(n);
-        let seeds: Vec<u64> = (0..n)
-            .map(|j| eval_task_seed(&spec.task, &spec.split, u64::from(start) + j as u64))
-            .collect();
-        let started = workers.map3(tasks, &mut obs, &seeds, |_, task, o, &seed| {
-            task.reset(seed)?;
-            let goal = task.sample_goal(GoalKind::Task, &mut stream(seed, "goal", 0));
-            task.set_goal(&goal)?;
-            task.observe(o);
-            Ok::<(), crate::task::TaskError>(())
-        });
-        for (j, r) in started.into_iter().enumerate() {
-            r.map_err(|e| HarnessError::task(j, e))?;
-            rngs.push(stream(seeds[j], "agent", 0));
-            running.push(Running {
-                index: start + j as u32,
-                return_: 0.0,
-                length: 0,
-                first: true,
-                done: false,
-                success: false,
-                fault: false,
-            });
-        }
+        let (mut obs, mut rngs, mut running, seeds) = start_chunk(tasks, spec, start, workers)?;
         let mut active: Vec<usize> = (0..n).collect();
         // Recorded episodes are buffered and handed over whole, in task order, at the chunk's
         // end, so a recorder sees one episode at a time.
@@ -271,22 +316,7 @@ pub fn evaluate(
             active.retain(|&j| !running[j].done);
         }
         if let Some(rec) = recording.as_mut() {
-            for j in (0..n).filter(|&j| recorded[j]) {
-                let r = &running[j];
-                rec.recorder.begin_episode(&spec.split, r.index, seeds[j]).map_err(record_err)?;
-                for (k, (o, scene, a, reward, success)) in buffers[j].iter().enumerate() {
-                    let step = RecordedStep {
-                        step: k as u32,
-                        observation: o,
-                        action: a,
-                        reward: *reward,
-                        success: *success,
-                        scene,
-                    };
-                    rec.recorder.step(&step).map_err(record_err)?;
-                }
-                rec.recorder.end_episode(r.success, r.return_, r.length).map_err(record_err)?;
-            }
+            hand_over_recorded(rec, &spec.split, &running, &seeds, &recorded, &buffers)?;
         }
         for (j, r) in running.into_iter().enumerate() {
             results.push(EpisodeResult {

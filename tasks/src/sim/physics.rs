@@ -371,11 +371,9 @@ impl Physics {
     }
 }
 
-#[path = "snapshot_check.rs"]
 mod snapshot_check;
 
 #[cfg(test)]
-#[path = "physics_tests.rs"]
 mod tests;
 
 /// How [`Physics::settle_guarded`] ended.

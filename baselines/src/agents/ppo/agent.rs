@@ -22,11 +22,8 @@ use super::prompt::{bag_of_words, push_tokens};
 use super::update::{Learner, UpdateStats};
 use super::PpoError;
 
-#[path = "checkpoint.rs"]
 mod checkpoint;
-#[path = "memory.rs"]
 mod memory;
-#[path = "state_check.rs"]
 mod state_check;
 
 /// What `act` in training left for `observe`.
