@@ -49,15 +49,15 @@ def evaluate(
     probe = VectorEnv(task, 1, obs_mode=obs_mode, options=options)
     call = adapt(policy, probe.single_action_space)
     probe.close()
-    record = _native.evaluate(
-        call,
-        task,
-        split,
-        episodes,
-        obs_mode,
-        _options(options),
-        bool(greedy),
-        int(default_threads() if threads is None else threads),
-        agent_name,
+    request = dict(
+        task=task,
+        split=split,
+        episodes=episodes,
+        obs_mode=obs_mode,
+        options=_options(options),
+        greedy=bool(greedy),
+        threads=int(default_threads() if threads is None else threads),
+        agent_name=agent_name,
     )
+    record = _native.evaluate(call, json.dumps(request))
     return json.loads(record)

@@ -33,6 +33,30 @@ RENDER_FPS = 10
 second of video; the tasks' specs hold no wall-clock control rate)."""
 
 
+def _native_env(
+    task: str,
+    regime: str,
+    obs_mode: str,
+    options: dict[str, str],
+    num_envs: int,
+    seed: int,
+    threads: int,
+    autoreset: str,
+) -> _native.NativeVecEnv:
+    """The native env of these settings (one typed request; Rust checks every value)."""
+    request = dict(
+        task=task,
+        regime=regime,
+        obs_mode=obs_mode,
+        options=options,
+        num_envs=num_envs,
+        seed=seed,
+        threads=threads,
+        autoreset=autoreset,
+    )
+    return _native.NativeVecEnv(json.dumps(request))
+
+
 def _options(options: dict[str, Any] | None) -> dict[str, str]:
     if options is None:
         return {}
@@ -136,7 +160,7 @@ class VectorEnv(gym.vector.VectorEnv):
         tasks.update({t["id"]: t for t in list(tasks.values())})
         if task not in tasks:
             # The native layer words the did-you-mean error.
-            _native.NativeVecEnv(task, regime, obs_mode, {}, 1, 0, 1, "next-step")
+            _native_env(task, regime, obs_mode, {}, 1, 0, 1, "next-step")
         train = [s["name"] for s in tasks[task]["splits"] if s["role"] == "train"]
         if split is not None and split not in train:
             raise ValueError(
@@ -144,22 +168,15 @@ class VectorEnv(gym.vector.VectorEnv):
                 f"{', '.join(train)} (evaluation splits go to spp_bench.Run or evaluate)"
             )
         if num_envs is None:
-            probe = _native.NativeVecEnv(
-                task, regime, obs_mode, _options(options), 1, 0, 1, "next-step"
-            )
+            probe = _native_env(task, regime, obs_mode, _options(options), 1, 0, 1, "next-step")
             num_envs = int(json.loads(probe.spec_json())["defaults"]["num_envs"])
         if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer):
             raise TypeError(f"num_envs must be an integer, got {num_envs!r}")
         threads = default_threads() if threads is None else threads
         if isinstance(threads, bool) or not isinstance(threads, int | np.integer):
             raise TypeError(f"threads must be an integer or None, got {threads!r}")
-        # Negative numbers cannot cross into Rust's unsigned fields: refused here, in its words.
-        if not 1 <= int(num_envs) <= MAX_ENVS:
-            raise ValueError(f"num_envs = {num_envs}; accepted: 1..={MAX_ENVS}")
-        if not 1 <= int(threads) <= MAX_THREADS:
-            raise ValueError(f"threads = {threads}; accepted: 1..={MAX_THREADS}")
         self._seed_value = _seed(seed)
-        self._native = _native.NativeVecEnv(
+        self._native = _native_env(
             task,
             regime,
             obs_mode,

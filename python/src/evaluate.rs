@@ -9,31 +9,48 @@ use spp_runner::limits;
 use crate::policy::EvalAgent;
 use crate::{errors, registry, run_folder};
 
-/// Evaluates `policy` (a callable or a Rust agent name) on `split` of `task`; returns the
-/// `eval.jsonl` record as JSON (checkpoint 0, no training steps or resets).
-#[pyfunction]
-#[pyo3(signature = (policy, task, split, episodes, obs_mode, options, greedy, threads, agent_name))]
-#[allow(clippy::too_many_arguments)]
-pub fn evaluate(
-    py: Python<'_>,
-    policy: Bound<'_, PyAny>,
-    task: &str,
-    split: &str,
-    episodes: Option<u32>,
-    obs_mode: &str,
+/// What `spp_bench.evaluate` asks for (JSON; an unknown field is refused).
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EvalRequest {
+    /// Task name or ID.
+    task: String,
+    /// The split.
+    split: String,
+    /// Episodes (`None`: the split's own number; signed, so a negative one is named).
+    episodes: Option<i64>,
+    /// `state` or `rgb`.
+    obs_mode: String,
+    /// Task options.
     options: BTreeMap<String, String>,
+    /// Greedy evaluation.
     greedy: bool,
-    threads: usize,
-    agent_name: &str,
-) -> PyResult<String> {
+    /// Worker threads.
+    threads: i64,
+    /// The policy's name in the record.
+    agent_name: String,
+}
+
+/// Evaluates `policy` (a callable or a Rust agent name) as `request_json` (an `EvalRequest`)
+/// asks; returns the `eval.jsonl` record as JSON (checkpoint 0, no training steps or resets).
+#[pyfunction]
+pub fn evaluate(py: Python<'_>, policy: Bound<'_, PyAny>, request_json: &str) -> PyResult<String> {
+    let request: EvalRequest = serde_json::from_str(request_json)
+        .map_err(|e| errors::value(format!("evaluation request: {e}")))?;
+    let EvalRequest { task, split, episodes, obs_mode, options, greedy, threads, agent_name } =
+        request;
+    let (task, split, obs_mode, agent_name) =
+        (task.as_str(), split.as_str(), obs_mode.as_str(), agent_name.as_str());
     let factory = registry::factory(task)?;
     let obs_mode = registry::obs_mode(obs_mode)?;
     let spec = registry::spec(factory, obs_mode, &options)?;
-    if let Some(e) = episodes {
-        limits::check_episodes(e)
-            .map_err(|m| errors::value(format!("{m}, or None for the split's")))?;
-    }
-    limits::check_threads(threads).map_err(errors::value)?;
+    let episodes = episodes
+        .map(|e| limits::count_from("episodes", e, u64::from(limits::MAX_EPISODES)))
+        .transpose()
+        .map_err(|m| errors::value(format!("{m} per split, or None for the split's")))?
+        .map(|e| e as u32);
+    let threads = limits::count_from("threads", threads, limits::MAX_THREADS as u64)
+        .map_err(errors::value)? as usize;
     let mut pools = run_folder::build_pools(factory, &[split.to_string()], obs_mode, &options)?;
     let pool = pools.remove(0);
     let mut agent = EvalAgent::resolve(&policy, agent_name, factory, &spec, true)?;

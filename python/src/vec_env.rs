@@ -25,6 +25,28 @@ fn cause_code(cause: Option<ResetCause>) -> i64 {
     cause.map_or(-1, |c| c.index() as i64)
 }
 
+/// What `spp_bench.VectorEnv` asks the native env for (JSON; an unknown field is refused).
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EnvRequest {
+    /// Task name or ID.
+    task: String,
+    /// Any `--regime` value.
+    regime: String,
+    /// `state` or `rgb`.
+    obs_mode: String,
+    /// Task options.
+    options: BTreeMap<String, String>,
+    /// K (signed, so a negative one is named).
+    num_envs: i64,
+    /// Run seed.
+    seed: u64,
+    /// Worker threads.
+    threads: i64,
+    /// `next-step` or `same-step`.
+    autoreset: String,
+}
+
 /// K envs of one task in lockstep (see the module docs).
 #[pyclass(module = "spp_bench._native")]
 pub struct NativeVecEnv {
@@ -87,24 +109,21 @@ fn final_observations<'py>(
 
 #[pymethods]
 impl NativeVecEnv {
-    /// Builds (without resetting) `num_envs` envs of `task` under `regime`.
+    /// Builds (without resetting) the envs `request_json` asks for (an `EnvRequest` as JSON).
     #[new]
-    #[pyo3(signature = (task, regime, obs_mode, options, num_envs, seed, threads, autoreset))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        task: &str,
-        regime: &str,
-        obs_mode: &str,
-        options: BTreeMap<String, String>,
-        num_envs: usize,
-        seed: u64,
-        threads: usize,
-        autoreset: &str,
-    ) -> PyResult<Self> {
+    fn new(request_json: &str) -> PyResult<Self> {
+        let request: EnvRequest = serde_json::from_str(request_json)
+            .map_err(|e| errors::value(format!("env request: {e}")))?;
+        let EnvRequest { task, regime, obs_mode, options, num_envs, seed, threads, autoreset } =
+            request;
+        let (task, regime, obs_mode, autoreset) =
+            (task.as_str(), regime.as_str(), obs_mode.as_str(), autoreset.as_str());
         let factory = registry::factory(task)?;
         let obs_mode = registry::obs_mode(obs_mode)?;
-        limits::check_envs("num_envs", num_envs).map_err(errors::value)?;
-        limits::check_threads(threads).map_err(errors::value)?;
+        let num_envs = limits::count_from("num_envs", num_envs, limits::MAX_ENVS as u64)
+            .map_err(errors::value)? as usize;
+        let threads = limits::count_from("threads", threads, limits::MAX_THREADS as u64)
+            .map_err(errors::value)? as usize;
         let autoreset = match autoreset {
             "next-step" => Autoreset::NextStep,
             "same-step" => Autoreset::SameStep,

@@ -18,6 +18,15 @@ fn within(what: &str, value: u64, max: u64) -> Result<(), String> {
     }
 }
 
+/// A count as a typed request gives it (JSON from Python, where it may be negative): its value
+/// when in `1..=max`, else `what = value; accepted: 1..=max`, the value as given.
+pub fn count_from(what: &str, value: i64, max: u64) -> Result<u64, String> {
+    u64::try_from(value)
+        .ok()
+        .filter(|v| (1..=max).contains(v))
+        .ok_or_else(|| format!("{what} = {value}; accepted: 1..={max}"))
+}
+
 /// Refuses a number of envs outside `1..=MAX_ENVS`, naming the field (`envs`, `num_envs`).
 pub fn check_envs(what: &str, envs: usize) -> Result<(), String> {
     within(what, envs as u64, MAX_ENVS as u64)
@@ -44,6 +53,8 @@ mod tests {
         assert_eq!(check_envs("num_envs", 0).unwrap_err(), "num_envs = 0; accepted: 1..=4096");
         assert_eq!(check_threads(513).unwrap_err(), "threads = 513; accepted: 1..=512");
         assert!(check_threads(512).is_ok());
+        assert_eq!(count_from("threads", -2, 512).unwrap_err(), "threads = -2; accepted: 1..=512");
+        assert_eq!(count_from("num_envs", 16, 4096), Ok(16));
         assert_eq!(
             check_episodes(100_001).unwrap_err(),
             "episodes = 100001; accepted: 1..=100000 per split"
