@@ -67,7 +67,7 @@ fn roll(
             return Err(format!("reward {} is not finite", out.reward));
         }
         let mut obs = Observation::default();
-        task.observe(&mut obs);
+        task.observe(&mut obs).map_err(|e| e.to_string())?;
         let ended = out.success || out.terminated;
         trace.push((outcome_bits(&out), obs));
         if out.fault.is_some() {
@@ -134,7 +134,7 @@ fn check_instance(
         let g = t.sample_goal(GoalKind::Task, &mut stream(seed, "goal", 0));
         t.set_goal(&g).map_err(|e| fail("set_goal", e.to_string()))?;
         let mut o = Observation::default();
-        t.observe(&mut o);
+        t.observe(&mut o).map_err(|e| fail("observe", e.to_string()))?;
         space.check(&o).map_err(|e| fail("observation space", e.to_string()))?;
         Ok(o)
     };
@@ -184,7 +184,7 @@ fn check_instance(
         }
         a.set_goal(&g).map_err(|e| fail("goals", e.to_string()))?;
         let mut o = Observation::default();
-        a.observe(&mut o);
+        a.observe(&mut o).map_err(|e| fail("goals", e.to_string()))?;
         if a.goal() != &g || o.goal_kind != Some(kind) {
             return Err(fail(
                 "goals",

@@ -219,7 +219,7 @@ pub trait Task: Send {
     }
 
     /// Writes the current observation into `out`, reusing its buffers.
-    fn observe(&mut self, out: &mut Observation);
+    fn observe(&mut self, out: &mut Observation) -> Result<(), TaskError>;
 
     /// Applies one action (already validated against the action space by the harness).
     fn step(&mut self, action: &Action) -> Result<StepOutcome, TaskError>;

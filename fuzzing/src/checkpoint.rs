@@ -85,7 +85,9 @@ pub fn ppo_checkpoint(data: &[u8]) {
     }
     let _ = task.reset(2);
     let mut obs = Observation::default();
-    task.observe(&mut obs);
+    if task.observe(&mut obs).is_err() {
+        return;
+    }
     let observations = vec![obs; spec.defaults.num_envs];
     let envs: Vec<usize> = (0..observations.len()).collect();
     let starts = vec![false; observations.len()];

@@ -68,7 +68,9 @@ pub(crate) fn step_a_little(task: &mut dyn Task, seed: u64, steps: usize) {
         if task.step(&action).is_err() {
             return;
         }
-        task.observe(&mut obs);
+        if task.observe(&mut obs).is_err() {
+            return;
+        }
     }
 }
 

@@ -56,7 +56,7 @@ pub fn frame(state: &mut EnvState, env: usize) -> Result<Image, HarnessError> {
     }
     let viewer = state.viewer.as_mut().expect("built above");
     viewer.task.restore(&snapshot).map_err(|e| HarnessError::task(env, e))?;
-    viewer.task.observe(&mut viewer.obs);
+    viewer.task.observe(&mut viewer.obs).map_err(|e| HarnessError::task(env, e))?;
     let order: Vec<String> =
         viewer.task.spec().observation_space.cameras.iter().map(|c| c.name.clone()).collect();
     first_camera(&viewer.obs, &order)

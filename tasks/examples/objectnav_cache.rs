@@ -28,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut obs = Default::default();
     let t = std::time::Instant::now();
     for _ in 0..steps {
-        task.observe(&mut obs);
+        task.observe(&mut obs).expect("observe");
         task.step(&Action::Discrete(rng.random_range(0..6)))?;
     }
     let (hits, misses) = task.frame_cache_stats();

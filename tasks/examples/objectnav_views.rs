@@ -57,7 +57,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let goal = task.sample_goal(GoalKind::Task, &mut stream(seed, "goal", 0));
         task.set_goal(&goal)?;
         let mut obs = Default::default();
-        task.observe(&mut obs);
+        task.observe(&mut obs).expect("observe");
         save_png(&obs.images["rgb"], &out.join(format!("house{}_start.png", house_index + 1)))?;
         let mut steps = 0;
         loop {
@@ -69,7 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             task.step(&Action::Discrete(a))?;
             steps += 1;
         }
-        task.observe(&mut obs);
+        task.observe(&mut obs).expect("observe");
         save_png(&obs.images["rgb"], &out.join(format!("house{}_goal.png", house_index + 1)))?;
         let outcome = task.step(&Action::Discrete(5))?;
         println!("  task: {} -> {} steps, success {}", goal.label, steps, outcome.success);

@@ -34,7 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut rngs = vec![StreamRng::seed_from_u64(0)];
         let mut stage = "start";
         for i in 0..300 {
-            task.observe(&mut obs[0]);
+            task.observe(&mut obs[0]).expect("observe");
             let privileged = [task.privileged_state()];
             let held = privileged[0][4] > 0.5;
             if i == 0 || (held && stage == "start") {
@@ -54,7 +54,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             };
             let a = oracle.act(input)?;
             if task.step(&a[0])?.success {
-                task.observe(&mut obs[0]);
+                task.observe(&mut obs[0]).expect("observe");
                 save_views(&obs[0], out, split, "inserted", &mut sheet)?;
                 break;
             }

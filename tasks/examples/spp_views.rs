@@ -27,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut task = factory.make(&request)?;
         task.reset(eval_task_seed(&factory.id(), &split.name, 0))?;
         let mut obs = Observation::default();
-        task.observe(&mut obs);
+        task.observe(&mut obs).expect("observe");
         let file = out.join(format!("wrist-{}.png", split.name));
         save_png(&obs.images["wrist"], &file)?;
         println!("{} ({}): {}", split.name, obs.prompt, file.display());

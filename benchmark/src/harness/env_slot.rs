@@ -128,7 +128,7 @@ impl EnvSlot {
     pub fn start(&mut self, obs: &mut Observation) -> Result<(), HarnessError> {
         self.reset(ResetCause::Initial)?;
         self.begin_phase(GoalKind::Task)?;
-        self.task.observe(obs);
+        self.task.observe(obs).map_err(|e| HarnessError::task(self.index, e))?;
         Ok(())
     }
 
@@ -198,7 +198,7 @@ impl EnvSlot {
         } else {
             None
         };
-        self.task.observe(obs);
+        self.task.observe(obs).map_err(|e| HarnessError::task(self.index, e))?;
         let success = out.success && out.fault.is_none();
         if let Some(end) = end {
             self.pending =
@@ -288,7 +288,7 @@ impl EnvSlot {
         };
         self.begin_phase(next_kind)?;
         record.env_resets = self.counters.resets;
-        self.task.observe(obs);
+        self.task.observe(obs).map_err(|e| HarnessError::task(self.index, e))?;
         Ok(Some(PhaseOutcome { record, final_observation }))
     }
 }

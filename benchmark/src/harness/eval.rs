@@ -162,7 +162,7 @@ fn start_chunk(
         task.reset(seed)?;
         let goal = task.sample_goal(GoalKind::Task, &mut stream(seed, "goal", 0));
         task.set_goal(&goal)?;
-        task.observe(o);
+        task.observe(o)?;
         Ok::<(), crate::task::TaskError>(())
     });
     for (j, r) in started.into_iter().enumerate() {
@@ -291,7 +291,7 @@ pub fn evaluate(
                 None => Ok(None),
                 Some(a) => {
                     let out = task.step(a)?;
-                    task.observe(o);
+                    task.observe(o)?;
                     Ok(Some(out))
                 }
             });

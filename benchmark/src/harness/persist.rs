@@ -59,7 +59,7 @@ impl Lockstep {
             env.pending = saved.pending;
             self.agent_rngs[i] = saved.agent_rng;
             self.phase_start[i] = saved.phase_start;
-            env.task.observe(&mut self.observations[i]);
+            env.task.observe(&mut self.observations[i]).map_err(|e| HarnessError::task(i, e))?;
         }
         Ok(())
     }

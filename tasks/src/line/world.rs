@@ -191,7 +191,7 @@ impl Task for LineWorld {
         self.state.position == TARGET
     }
 
-    fn observe(&mut self, out: &mut Observation) {
+    fn observe(&mut self, out: &mut Observation) -> Result<(), TaskError> {
         let s = &self.state;
         out.proprio.clear();
         out.proprio.push(s.position as f32 / SCALE);
@@ -214,6 +214,7 @@ impl Task for LineWorld {
                 draw_strip(img, s.position, s.goal_cell);
             }
         }
+        Ok(())
     }
 
     fn step(&mut self, action: &Action) -> Result<StepOutcome, TaskError> {

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use spp_benchmark::{ObsMode, Observation};
+use spp_benchmark::{ObsMode, Observation, TaskError};
 
 use super::category::CATEGORY_COUNT;
 use super::frames::FrameKey;
@@ -34,14 +34,16 @@ impl ObjectNavTask {
         ]
     }
 
-    fn render_view(&mut self, out: &mut Observation) {
-        let Some(renderer) = self.renderer else { return };
-        let (name, side, _) = CAMERA;
+    /// Renders the camera into `out` (rgb mode), from the frame cache when the pose was seen;
+    /// a renderer failure is the observation's error.
+    fn render_view(&mut self, out: &mut Observation) -> Result<(), TaskError> {
+        let Some(renderer) = self.renderer else { return Ok(()) };
+        let (name, _, _) = CAMERA;
         let key = FrameKey::of(self.state.house, &self.pose());
         if let Some(image) = self.frames.get(&key) {
             let slot = out.images.entry(name.into()).or_default();
             slot.clone_from(image);
-            return;
+            return Ok(());
         }
         let camera = self.camera();
         let frames = renderer.render(
@@ -49,28 +51,14 @@ impl ObjectNavTask {
             &[View { scene: 0, camera }],
             false,
         );
-        match frames {
-            Ok(mut frames) if frames.len() == 1 => {
-                let image = frames.remove(0).image;
-                self.frames.insert(key, image.clone());
-                *out.images.entry(name.into()).or_default() = image;
-            }
-            // A device loss mid-run: keep the frame's shape; the next step returns the error.
-            other => {
-                self.render_error = Some(
-                    other.err().map_or("the renderer returned no frame".into(), |e| e.to_string()),
-                );
-                let image = out.images.entry(name.into()).or_default();
-                image.width = side;
-                image.height = side;
-                image.rgb.clear();
-                image.rgb.resize((side * side * 3) as usize, 0);
-            }
-        }
+        let image = crate::sim::render::observed_frame(frames, "camera")?.image;
+        self.frames.insert(key, image.clone());
+        *out.images.entry(name.into()).or_default() = image;
+        Ok(())
     }
 
     /// Writes the current observation into `out`.
-    pub(super) fn write_observation(&mut self, out: &mut Observation) {
+    pub(super) fn write_observation(&mut self, out: &mut Observation) -> Result<(), TaskError> {
         out.proprio.clear();
         out.proprio.push(self.pose().tilt_rad());
         out.goal.clear();
@@ -87,8 +75,9 @@ impl ObjectNavTask {
             }
             ObsMode::Rgb => {
                 out.state = None;
-                self.render_view(out);
+                self.render_view(out)?;
             }
         }
+        Ok(())
     }
 }

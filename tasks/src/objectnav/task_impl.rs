@@ -40,7 +40,6 @@ impl Task for ObjectNavTask {
     }
 
     fn reset(&mut self, seed: u64) -> Result<(), TaskError> {
-        self.render_error = None;
         self.reset_world(seed);
         Ok(())
     }
@@ -61,15 +60,12 @@ impl Task for ObjectNavTask {
         &self.state.goal
     }
 
-    fn observe(&mut self, out: &mut Observation) {
-        self.write_observation(out);
+    fn observe(&mut self, out: &mut Observation) -> Result<(), TaskError> {
+        self.write_observation(out)
     }
 
     fn step(&mut self, action: &Action) -> Result<StepOutcome, TaskError> {
         self.spec.action_space.validate(action)?;
-        if let Some(e) = self.render_error.take() {
-            return Err(TaskError::Other(format!("camera: {e}")));
-        }
         let Action::Discrete(i) = action else { unreachable!("validated") };
         let action = NavAction::ALL[*i as usize];
         let mut out = StepOutcome { reward: reward::STEP, ..StepOutcome::default() };
@@ -139,15 +135,11 @@ impl Task for ObjectNavTask {
             hard_end: self.hard_end,
             state: self.state.clone(),
         };
-        bincode::serde::encode_to_vec(&s, bincode::config::standard())
-            .map(TaskSnapshot)
-            .map_err(|e| TaskError::Snapshot(e.to_string()))
+        crate::sim::encode_snapshot(&s)
     }
 
     fn restore(&mut self, snapshot: &TaskSnapshot) -> Result<(), TaskError> {
-        let (s, _): (Snapshot, usize) =
-            bincode::serde::decode_from_slice(&snapshot.0, crate::sim::SNAPSHOT_DECODING)
-                .map_err(|e| TaskError::Snapshot(format!("objectnav: {e}")))?;
+        let s: Snapshot = crate::sim::decode_snapshot(snapshot, "objectnav")?;
         super::world::check_goal(&s.state.goal)
             .map_err(|e| TaskError::Snapshot(format!("objectnav: {e}")))?;
         let house =

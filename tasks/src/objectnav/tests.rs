@@ -312,8 +312,8 @@ fn a_snapshot_resumes_bit_identically() {
             (a.step(&Action::Discrete(x)).unwrap(), b.step(&Action::Discrete(x)).unwrap());
         assert_eq!(oa, ob);
         let (mut xa, mut xb) = (Default::default(), Default::default());
-        a.observe(&mut xa);
-        b.observe(&mut xb);
+        a.observe(&mut xa).expect("observe");
+        b.observe(&mut xb).expect("observe");
         assert!(spp_benchmark::Observation::bit_eq(&xa, &xb));
     }
     assert!(b.restore(&spp_benchmark::TaskSnapshot(vec![1, 2, 3])).is_err());
@@ -325,7 +325,7 @@ fn the_egocentric_view_renders_the_house() {
     let mut task = make(&f, "train", TaskMode::Train, ObsMode::Rgb);
     start_task(task.as_mut(), 4);
     let mut obs = spp_benchmark::Observation::default();
-    task.observe(&mut obs);
+    task.observe(&mut obs).expect("observe");
     let img = &obs.images["rgb"];
     assert_eq!((img.width, img.height), (224, 224));
     let distinct: std::collections::BTreeSet<[u8; 3]> = (0..224)
@@ -363,7 +363,7 @@ fn cached_views_equal_fresh_renders() {
     start_task(a.as_mut(), 13);
     let view = |t: &mut dyn Task| {
         let mut o = spp_benchmark::Observation::default();
-        t.observe(&mut o);
+        t.observe(&mut o).expect("observe");
         o.images["rgb"].clone()
     };
     let first = view(a.as_mut());

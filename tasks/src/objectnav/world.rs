@@ -102,7 +102,6 @@ pub struct ObjectNavTask {
     pub(super) renderer: Option<&'static RenderPool>,
     pub(super) state: State,
     pub(super) prompt: Arc<str>,
-    pub(super) render_error: Option<String>,
     /// Recently rendered views (rgb mode).
     pub(super) frames: FrameCache,
 }
@@ -152,7 +151,6 @@ impl ObjectNavTask {
             renderer,
             state,
             prompt: "".into(),
-            render_error: None,
             frames: FrameCache::default(),
         };
         task.reset_world(0);

@@ -5,7 +5,7 @@
 use std::sync::Arc;
 
 use glam::Vec3;
-use spp_benchmark::{ObsMode, Observation};
+use spp_benchmark::{ObsMode, Observation, TaskError};
 
 use super::spec::CAMERAS;
 use super::world::SawyerPegTask;
@@ -46,40 +46,25 @@ impl SawyerPegTask {
         }
     }
 
-    /// Renders both views into `out` (rgb mode) in one submission.
-    fn render_views(&mut self, out: &mut Observation) {
-        let Some(renderer) = self.renderer else { return };
+    /// Renders both views into `out` (rgb mode) in one submission; a renderer failure is the
+    /// observation's error.
+    fn render_views(&mut self, out: &mut Observation) -> Result<(), TaskError> {
+        let Some(renderer) = self.renderer else { return Ok(()) };
         let scene = self.bench.scene();
         let views = [
             View { scene: 0, camera: self.third_person_camera() },
             View { scene: 0, camera: self.wrist_camera() },
         ];
         let frames = renderer.render(std::slice::from_ref(&scene), &views, false);
-        match frames {
-            Ok(frames) if frames.len() == CAMERAS.len() => {
-                for (frame, (name, _, _)) in frames.into_iter().zip(CAMERAS) {
-                    *out.images.entry(name.into()).or_default() = frame.image;
-                }
-            }
-            // A device loss mid-run: keep the frame shapes so the observation stays in its
-            // space; the next step returns the error, so no number is computed on it.
-            other => {
-                self.render_error = Some(
-                    other.err().map_or("the renderer returned no frames".into(), |e| e.to_string()),
-                );
-                for (name, side, _) in CAMERAS {
-                    let image = out.images.entry(name.into()).or_default();
-                    image.width = side;
-                    image.height = side;
-                    image.rgb.clear();
-                    image.rgb.resize((side * side * 3) as usize, 0);
-                }
-            }
+        let frames = crate::sim::render::observed_frames(frames, CAMERAS.len(), "cameras")?;
+        for (frame, (name, _, _)) in frames.into_iter().zip(CAMERAS) {
+            *out.images.entry(name.into()).or_default() = frame.image;
         }
+        Ok(())
     }
 
     /// Writes the current observation into `out`.
-    pub(super) fn write_observation(&mut self, out: &mut Observation) {
+    pub(super) fn write_observation(&mut self, out: &mut Observation) -> Result<(), TaskError> {
         out.proprio.clear();
         out.proprio.extend_from_slice(&self.tcp().to_array());
         out.proprio.push(self.opening() as f32);
@@ -98,8 +83,9 @@ impl SawyerPegTask {
             }
             ObsMode::Rgb => {
                 out.state = None;
-                self.render_views(out);
+                self.render_views(out)?;
             }
         }
+        Ok(())
     }
 }

@@ -99,17 +99,17 @@ pub fn profile(
     });
     fig("  of which IK (warm-started 1 cm move)", ik * 1e6, "us");
     let mut obs = Observation::default();
-    let observe = per_call(steps, || task.observe(&mut obs));
+    let observe = per_call(steps, || task.observe(&mut obs).expect("state mode renders nothing"));
     fig("observe, state mode", observe * 1e6, "us");
     if rgb_frames > 0 {
         let renderer = render_pool().map_err(|e| TaskError::Other(e.to_string()))?;
         let mut rgb = SawyerPegTask::new(config.clone(), arm, ObsMode::Rgb, Some(renderer))?;
         rgb.reset(3)?;
-        rgb.observe(&mut obs);
+        rgb.observe(&mut obs)?;
         let render = per_call(rgb_frames, || {
             let a = random_action(&mut rng);
             rgb.step(&a).expect("valid action");
-            rgb.observe(&mut obs);
+            rgb.observe(&mut obs).expect("a frame");
         });
         fig("step + observe, rgb mode (two 84x84 views, one submission)", render * 1e3, "ms");
         let scene = rgb.bench.scene();

@@ -39,7 +39,6 @@ impl Task for SawyerPegTask {
     }
 
     fn reset(&mut self, seed: u64) -> Result<(), TaskError> {
-        self.render_error = None;
         self.reset_world(seed);
         Ok(())
     }
@@ -60,15 +59,12 @@ impl Task for SawyerPegTask {
         self.peg_inserted()
     }
 
-    fn observe(&mut self, out: &mut Observation) {
-        self.write_observation(out);
+    fn observe(&mut self, out: &mut Observation) -> Result<(), TaskError> {
+        self.write_observation(out)
     }
 
     fn step(&mut self, action: &Action) -> Result<StepOutcome, TaskError> {
         self.spec.action_space.validate(action)?;
-        if let Some(e) = self.render_error.take() {
-            return Err(TaskError::Other(format!("camera: {e}")));
-        }
         let Action::MultiDiscrete(bins) = action else { unreachable!("validated") };
         self.remember_frame();
         let effect = self.apply([0, 1, 2, 3].map(|i| bin_value(bins[i])));
@@ -121,15 +117,11 @@ impl Task for SawyerPegTask {
             state: self.state.clone(),
             physics: self.bench.physics.to_bytes(),
         };
-        bincode::serde::encode_to_vec(&s, bincode::config::standard())
-            .map(TaskSnapshot)
-            .map_err(|e| TaskError::Snapshot(e.to_string()))
+        crate::sim::encode_snapshot(&s)
     }
 
     fn restore(&mut self, snapshot: &TaskSnapshot) -> Result<(), TaskError> {
-        let (s, _): (Snapshot, usize) =
-            bincode::serde::decode_from_slice(&snapshot.0, crate::sim::SNAPSHOT_DECODING)
-                .map_err(|e| TaskError::Snapshot(format!("sawyer-peg: {e}")))?;
+        let s: Snapshot = crate::sim::decode_snapshot(snapshot, "sawyer-peg")?;
         super::goals::check_goal(&s.state.goal)
             .map_err(|e| TaskError::Snapshot(format!("sawyer-peg: {e}")))?;
         s.state

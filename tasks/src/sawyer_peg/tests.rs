@@ -63,7 +63,7 @@ pub(super) fn run_agent(
     let mut obs = vec![Observation::default()];
     let mut rngs = vec![StreamRng::seed_from_u64(seed)];
     for i in 0..max {
-        t.observe(&mut obs[0]);
+        t.observe(&mut obs[0]).expect("observe");
         let privileged = vec![t.privileged_state()];
         let a = agent
             .act(ActInput {
@@ -331,7 +331,7 @@ fn random_rollout(seed: u64, steps: usize) -> Vec<Observation> {
         let a: Vec<u32> = (0..4).map(|_| rng.random_range(0..7)).collect();
         t.step(&Action::MultiDiscrete(a)).unwrap();
         let mut o = Observation::default();
-        t.observe(&mut o);
+        t.observe(&mut o).expect("observe");
         out.push(o);
     }
     out
@@ -358,8 +358,8 @@ fn a_snapshot_with_a_held_peg_resumes_bit_identically() {
         let (x, y) = (t.step(&a).unwrap(), u.step(&a).unwrap());
         assert_eq!(x, y);
         let (mut ox, mut oy) = (Observation::default(), Observation::default());
-        t.observe(&mut ox);
-        u.observe(&mut oy);
+        t.observe(&mut ox).expect("observe");
+        u.observe(&mut oy).expect("observe");
         assert!(ox.bit_eq(&oy), "step {i}");
     }
     assert!(u.restore(&spp_benchmark::TaskSnapshot(vec![1, 2, 3])).is_err());
@@ -379,7 +379,7 @@ fn both_views_render_the_peg_and_the_box() {
     .unwrap();
     t.reset(3).unwrap();
     let mut o = Observation::default();
-    t.observe(&mut o);
+    t.observe(&mut o).expect("observe");
     for (name, side, _) in super::CAMERAS {
         let img = &o.images[name];
         assert_eq!(

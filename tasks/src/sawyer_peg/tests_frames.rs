@@ -13,7 +13,7 @@ fn the_state_vector_stacks_the_reference_frames_newest_first_and_a_reset_clears_
     let mut t = env(in_domain(), 5);
     let frames = |t: &mut SawyerPegTask| {
         let mut o = Observation::default();
-        t.observe(&mut o);
+        t.observe(&mut o).expect("observe");
         let v = o.state.expect("state mode has the stacked frames");
         assert_eq!(v.len(), FRAME_LEN * STACK);
         v.chunks(FRAME_LEN).map(<[f32]>::to_vec).collect::<Vec<_>>()

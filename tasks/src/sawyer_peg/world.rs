@@ -67,8 +67,6 @@ pub struct SawyerPegTask {
     /// World poses of every robot link at `state.q`.
     pub(super) poses: Vec<Isometry3<f64>>,
     pub(super) prompt: Arc<str>,
-    /// A render failure of the last observation, returned by the next step.
-    pub(super) render_error: Option<String>,
     /// Step phase timings, while `spp-bench bench sawyer-peg` profiles.
     pub(super) times: Option<StepTimes>,
 }
@@ -108,7 +106,6 @@ impl SawyerPegTask {
             state,
             poses,
             prompt: "".into(),
-            render_error: None,
             times: None,
         };
         let goal = task.task_goal();

@@ -13,6 +13,7 @@ mod queries;
 pub mod render;
 pub mod robot;
 pub mod shapes;
+mod task_snapshot;
 
 pub use drive::{DriveId, DriveLimits};
 /// How snapshots are decoded: bincode's standard format, with at most 256 MiB allocated while
@@ -29,3 +30,4 @@ pub use physics::{
 pub use primitives::color_bytes;
 pub use provenance::provenance;
 pub use shapes::Shape;
+pub use task_snapshot::{decode_snapshot, encode_snapshot};

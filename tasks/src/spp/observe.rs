@@ -5,7 +5,7 @@
 use std::sync::Arc;
 
 use glam::Vec3;
-use spp_benchmark::{ObsMode, Observation};
+use spp_benchmark::{ObsMode, Observation, TaskError};
 
 use super::spec::WRIST_CAMERA;
 use super::world::SppTask;
@@ -70,32 +70,20 @@ impl SppTask {
         }
     }
 
-    /// Renders the wrist image into `out` (rgb mode).
-    fn render_wrist(&mut self, out: &mut Observation) {
-        let Some(renderer) = self.renderer else { return };
+    /// Renders the wrist image into `out` (rgb mode); a renderer failure (a device lost
+    /// mid-run) is the observation's error, so no number is computed on a missing frame.
+    fn render_wrist(&mut self, out: &mut Observation) -> Result<(), TaskError> {
+        let Some(renderer) = self.renderer else { return Ok(()) };
         let scene = self.room.scene(&self.recipe.looks);
         let view = View { scene: 0, camera: self.wrist_camera() };
         let frame = renderer.render(std::slice::from_ref(&scene), &[view], false);
-        let image = out.images.entry(WRIST_CAMERA.0.into()).or_default();
-        match frame {
-            Ok(mut frames) if !frames.is_empty() => *image = frames.swap_remove(0).image,
-            // A device loss mid-run: keep the frame shape so the observation stays in its
-            // space; the next step returns the error, so no number is computed on it.
-            other => {
-                self.render_error = Some(
-                    other.err().map_or("the renderer returned no frame".into(), |e| e.to_string()),
-                );
-                let side = WRIST_CAMERA.1;
-                image.width = side;
-                image.height = side;
-                image.rgb.clear();
-                image.rgb.resize((side * side * 3) as usize, 0);
-            }
-        }
+        let frame = crate::sim::render::observed_frame(frame, "wrist camera")?;
+        *out.images.entry(WRIST_CAMERA.0.into()).or_default() = frame.image;
+        Ok(())
     }
 
     /// Writes the current observation into `out`.
-    pub(super) fn write_observation(&mut self, out: &mut Observation) {
+    pub(super) fn write_observation(&mut self, out: &mut Observation) -> Result<(), TaskError> {
         let q = self.state.q;
         out.proprio.clear();
         // Lift, arm extension and wrist yaw: the arm's position; the base's x is a world
@@ -118,8 +106,9 @@ impl SppTask {
             }
             ObsMode::Rgb => {
                 out.state = None;
-                self.render_wrist(out);
+                self.render_wrist(out)?;
             }
         }
+        Ok(())
     }
 }

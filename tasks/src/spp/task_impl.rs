@@ -44,7 +44,6 @@ impl Task for SppTask {
     }
 
     fn reset(&mut self, seed: u64) -> Result<(), TaskError> {
-        self.render_error = None;
         self.reset_world(seed)
     }
 
@@ -64,15 +63,12 @@ impl Task for SppTask {
         self.object_in_container()
     }
 
-    fn observe(&mut self, out: &mut Observation) {
-        self.write_observation(out);
+    fn observe(&mut self, out: &mut Observation) -> Result<(), TaskError> {
+        self.write_observation(out)
     }
 
     fn step(&mut self, action: &Action) -> Result<StepOutcome, TaskError> {
         self.spec.action_space.validate(action)?;
-        if let Some(e) = self.render_error.take() {
-            return Err(TaskError::Other(format!("wrist camera: {e}")));
-        }
         let Action::Discrete(a) = action else { unreachable!("validated as discrete") };
         let effect = self.apply(decode(*a));
         let hand_object = self.hand().distance(self.object());
@@ -131,15 +127,11 @@ impl Task for SppTask {
             state: self.state.clone(),
             physics: self.room.physics.to_bytes(),
         };
-        bincode::serde::encode_to_vec(&s, bincode::config::standard())
-            .map(TaskSnapshot)
-            .map_err(|e| TaskError::Snapshot(e.to_string()))
+        crate::sim::encode_snapshot(&s)
     }
 
     fn restore(&mut self, snapshot: &TaskSnapshot) -> Result<(), TaskError> {
-        let (s, _): (Snapshot, usize) =
-            bincode::serde::decode_from_slice(&snapshot.0, crate::sim::SNAPSHOT_DECODING)
-                .map_err(|e| TaskError::Snapshot(format!("spp: {e}")))?;
+        let s: Snapshot = crate::sim::decode_snapshot(snapshot, "spp")?;
         super::goals::check_goal(&s.state.goal)
             .map_err(|e| TaskError::Snapshot(format!("spp: {e}")))?;
         let within = s

@@ -28,7 +28,7 @@ pub(super) fn run_oracle(t: &mut SppTask, steps: usize) -> Vec<StepOutcome> {
     let mut rngs: Vec<StreamRng> = vec![stream(0, "agent", 0)];
     let mut out = Vec::new();
     for i in 0..steps {
-        t.observe(&mut obs[0]);
+        t.observe(&mut obs[0]).expect("observe");
         let privileged = vec![t.privileged_state()];
         let input = ActInput {
             observations: &obs,

@@ -132,7 +132,7 @@ fn state_mode_shows_relative_vectors_and_no_base_position() {
     let mut t = task("pos-ood", 1);
     t.reset(3).unwrap();
     let mut before = Observation::default();
-    t.observe(&mut before);
+    t.observe(&mut before).expect("observe");
     let state = before.state.clone().expect("state mode has a state vector");
     let (hand, object, goal) = (t.hand(), t.object(), t.goal_position());
     let want = [object - hand, goal - object].map(|v| v.to_array()).concat();
@@ -143,7 +143,7 @@ fn state_mode_shows_relative_vectors_and_no_base_position() {
     let o = t.step(&Action::Discrete(0)).unwrap();
     assert!(!o.failed_action);
     let mut after = Observation::default();
-    t.observe(&mut after);
+    t.observe(&mut after).expect("observe");
     assert_eq!(after.proprio, before.proprio);
     let moved = after.state.unwrap()[0] - state[0];
     assert!((moved + 0.05).abs() < 1e-4, "hand to object changed by {moved} in x");
@@ -210,7 +210,7 @@ fn rollout(obs_mode: ObsMode, steps: usize) -> (Vec<Observation>, Vec<f32>, Vec<
     let mut rewards = Vec::new();
     for _ in 0..steps {
         let mut o = Observation::default();
-        t.observe(&mut o);
+        t.observe(&mut o).expect("observe");
         obs.push(o);
         let out = t.step(&Action::Discrete(rng.random_range(0..10))).unwrap();
         rewards.push(out.reward);

@@ -86,8 +86,6 @@ pub struct SppTask {
     pub(super) prompt: Arc<str>,
     /// `Pick {obj}.`, the prompt while the hand is empty.
     pub(super) pick_prompt: Arc<str>,
-    /// A render failure of the last observation, returned by the next step.
-    pub(super) render_error: Option<String>,
 }
 
 impl SppTask {
@@ -130,7 +128,6 @@ impl SppTask {
             links,
             prompt: "".into(),
             pick_prompt: "".into(),
-            render_error: None,
         };
         task.pick_prompt = format!("Pick {}.", task.recipe.object.name).into();
         let goal = task.task_goal();

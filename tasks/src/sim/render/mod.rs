@@ -4,6 +4,7 @@
 mod atlas;
 pub mod gpu;
 pub mod mesh;
+mod observed;
 mod pipelines;
 pub mod png;
 pub mod pool;
@@ -12,6 +13,7 @@ pub mod scene;
 
 pub use gpu::{AdapterFacts, Gpu, RenderError, ADAPTER_ENV};
 pub use mesh::MeshKind;
+pub use observed::{observed_frame, observed_frames};
 pub use png::save_png;
 pub use pool::{render_pool, RenderPool, RENDERERS_ENV};
 pub use renderer::{Frame, Renderer};
