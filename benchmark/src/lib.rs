@@ -29,6 +29,7 @@ pub mod split;
 pub mod stats;
 pub mod task;
 pub mod task_factory;
+pub mod task_id;
 
 pub use agent::{ActInput, ActMode, Agent, AgentError, Transition};
 pub use checker::{check_task, CheckFailure, CheckReport};

@@ -8,7 +8,7 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::task::TaskId;
+use crate::task_id::TaskId;
 
 /// The generator behind every stream: ChaCha8, serialisable for checkpoints.
 pub type StreamRng = ChaCha8Rng;

@@ -1,7 +1,6 @@
 //! The `Task` trait: a simulated world with a goal space, driven by the harness.
 
 use std::collections::BTreeMap;
-use std::fmt;
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -11,28 +10,7 @@ use crate::measure_state::MeasureState;
 use crate::observation::{ObsMode, Observation, ObservationSpace};
 use crate::rng::StreamRng;
 use crate::space::{Action, ActionError, Space};
-
-/// A versioned task identifier such as `spp-v1` (Gymnasium's `name-vN`).
-#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct TaskId {
-    /// Stable task name (`spp`, `sawyer-peg`, ...).
-    pub name: String,
-    /// Version; bumped whenever a change could change a published number.
-    pub version: u32,
-}
-
-impl TaskId {
-    /// A task ID from its name and version.
-    pub fn new(name: &str, version: u32) -> Self {
-        Self { name: name.to_string(), version }
-    }
-}
-
-impl fmt::Display for TaskId {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}-v{}", self.name, self.version)
-    }
-}
+pub use crate::task_id::TaskId;
 
 /// Whether a task instance trains or is evaluated (ObjectNav's soft vs hard End, for example).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

@@ -6,7 +6,7 @@ use spp_benchmark::results::{MemoryOutput, RunOutput};
 use spp_benchmark::{Action, ObsMode, TaskFactory, TaskOptions, TaskSpec, Transition};
 
 use crate::obs::ObsLayout;
-use crate::run_folder::RunState;
+use crate::run_state::RunState;
 use crate::viewer::Viewer;
 
 /// When an ended phase is resolved (Gymnasium's autoreset modes).

@@ -20,6 +20,7 @@ use spp_runner::{limits, RecordStart, MAX_KEEP_CHECKPOINTS};
 use crate::env_state::{Autoreset, EnvState};
 use crate::errors;
 use crate::policy::EvalAgent;
+use crate::run_state::RunState;
 
 /// What `spp_bench.Run` asks for (JSON from Python; an unknown field is refused).
 #[derive(Debug, Deserialize)]
@@ -58,16 +59,6 @@ pub struct RunRequest {
 /// Reads a request sent by `spp_bench.Run` (a `ValueError` naming a bad or unknown field).
 pub fn parse_request(json: &str) -> PyResult<RunRequest> {
     serde_json::from_str(json).map_err(|e| errors::value(format!("run request: {e}")))
-}
-
-/// The run a vector env writes.
-pub struct RunState {
-    root: PathBuf,
-    record: RunRecord,
-    schedule: CheckpointSchedule,
-    pools: Vec<EvalPool>,
-    /// The agent's `save(dir)` callable (`None`: checkpoints hold no agent part).
-    save: Option<Py<PyAny>>,
 }
 
 /// The vector env's part of a checkpoint, beyond the harness's.

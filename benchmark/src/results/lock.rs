@@ -7,7 +7,7 @@ use std::fs::{self, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use super::run_dir::ResultsError;
+use super::error::ResultsError;
 
 /// Name of the lock file inside a run folder.
 pub const LOCK: &str = ".lock";

@@ -1,6 +1,7 @@
 //! Result records and the run folder they live in.
 
 pub mod atomic;
+pub mod error;
 pub mod lock;
 pub mod records;
 pub mod run_dir;

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
 use serde::Serialize;
-use thiserror::Error;
+
+pub use super::error::ResultsError;
 
 use super::atomic::sync_dir;
 use super::atomic::write_atomic;
@@ -23,55 +24,6 @@ pub mod names {
     pub const EVAL: &str = "eval.jsonl";
     /// Prefix of checkpoint folders `ckpt-<total steps>`.
     pub const CHECKPOINT_PREFIX: &str = "ckpt-";
-}
-
-/// Errors reading or writing result files.
-#[derive(Debug, Error)]
-pub enum ResultsError {
-    /// A file could not be read or written.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The OS error.
-        source: io::Error,
-    },
-    /// A record does not parse.
-    #[error("{path}:{line}: malformed record: {message}")]
-    Malformed {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line (1 for whole-file JSON).
-        line: usize,
-        /// The parser's message.
-        message: String,
-    },
-    /// Records of another format or crate version.
-    #[error("{path}: {message}")]
-    Version {
-        /// The file.
-        path: PathBuf,
-        /// What differs.
-        message: String,
-    },
-    /// A record holds a number JSON cannot hold (NaN or infinite): nothing was written.
-    #[error("{path}: refusing to write a record whose `{field}` is {value} (NaN or infinite numbers cannot be read back); the run stops at its last checkpoint")]
-    NonFinite {
-        /// The log.
-        path: PathBuf,
-        /// The field.
-        field: String,
-        /// Its value.
-        value: f64,
-    },
-    /// The folder is not usable (missing, not a run, would be overwritten, inconsistent).
-    #[error("{path}: {message}")]
-    Folder {
-        /// The folder.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
 }
 
 fn io_err(path: &Path) -> impl FnOnce(io::Error) -> ResultsError + '_ {

@@ -11,9 +11,9 @@ use super::category::{vary, Category, Support, CATEGORY_COUNT};
 use super::floorplan::{
     draw_floorplan, Floorplan, Rect, DOOR_HEIGHT, DOOR_WIDTH, WALL_HEIGHT, WALL_THICKNESS,
 };
-use super::furniture::{FurnitureKind, Surface};
 use super::navgrid::NavGrid;
 use super::parts::{frame, Aabb, Part};
+pub use super::placed::{Furniture, GoalObject, FURNITURE_ID, OBJECT_ID};
 use super::placement::{furnish, place_objects};
 use crate::sim::render::{Light, Material, Pattern, Scene};
 
@@ -30,40 +30,8 @@ pub const WALL_ID: u32 = 1;
 pub const FLOOR_ID: u32 = 2;
 /// Instance ID of the ceiling.
 pub const CEILING_ID: u32 = 3;
-/// Instance ID of furniture piece 0 (piece i is this + i).
-pub const FURNITURE_ID: u32 = 100;
-/// Instance ID of goal object 0 (object i is this + i).
-pub const OBJECT_ID: u32 = 1000;
 /// Furnishing attempts before generation gives up.
 const ATTEMPTS: u64 = 40;
-
-/// A piece of furniture placed in a room.
-#[derive(Clone, Debug)]
-pub struct Furniture {
-    /// What it is.
-    pub kind: FurnitureKind,
-    /// Its parts in the world.
-    pub parts: Vec<Part>,
-    /// Its footprint.
-    pub footprint: Rect,
-    /// Surfaces goal objects may stand on, in the world (with the piece's yaw).
-    pub surfaces: Vec<(Surface, f32)>,
-}
-
-/// One goal-object instance.
-#[derive(Clone, Debug)]
-pub struct GoalObject {
-    /// Its category.
-    pub category: Category,
-    /// Its parts in the world.
-    pub parts: Vec<Part>,
-    /// The box around it.
-    pub aabb: Aabb,
-    /// Its instance ID in renders.
-    pub id: u32,
-    /// Cells from which the camera sees it within [`VIEW_REACH`].
-    pub viewpoints: Vec<usize>,
-}
 
 /// A generated house.
 #[derive(Clone, Debug)]

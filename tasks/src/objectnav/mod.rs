@@ -22,6 +22,7 @@ mod navgrid;
 mod observe;
 mod oracle;
 mod parts;
+mod placed;
 mod placement;
 mod planner;
 mod spec;

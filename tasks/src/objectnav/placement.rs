@@ -11,8 +11,8 @@ use spp_benchmark::StreamRng;
 use super::category::{Category, Support};
 use super::floorplan::{Floorplan, Rect, RoomKind, DOOR_WIDTH};
 use super::furniture::{FurnitureKind, Surface};
-use super::house::{Furniture, GoalObject, OBJECT_ID};
 use super::parts::{bounds, frame, Part};
+use super::placed::{Furniture, GoalObject, OBJECT_ID};
 
 /// Floor rectangles kept free in front of and behind every doorway.
 fn door_zones(plan: &Floorplan) -> Vec<Rect> {

@@ -16,6 +16,7 @@
 //! fault, which the harness turns into a counted reset. docs/tasks/sawyer-peg.md lists every
 //! choice where the paper is silent.
 
+mod action_space;
 mod adversary;
 mod arm;
 mod config;
@@ -32,6 +33,7 @@ mod profile;
 mod recipe;
 mod scene;
 mod spec;
+mod step_times;
 mod task_impl;
 mod world;
 

@@ -11,6 +11,7 @@ use glam::Vec3;
 use rapier3d::math::Pose;
 use spp_benchmark::SimFault;
 
+pub use super::action_space::{ACTION_NAMES, BINS};
 use super::arm::{ARM_DOFS, DOFS};
 use super::fingers::{
     lag, ANGLE_LIMIT, FINGER_STEP, GRASP_GAP, GRASP_LIMITS, HOLD_SQUEEZE, LAG_LIMIT, PEG_LAG_LIMIT,
@@ -23,10 +24,6 @@ use crate::sim::BodyId;
 /// A body hanging on the hand before a step: its pose and linear and angular velocity.
 type Hung = (BodyId, Pose, Vec3, Vec3);
 
-/// Bins per action coordinate.
-pub const BINS: u32 = 7;
-/// Names of the four coordinates.
-pub const ACTION_NAMES: [&str; 4] = ["dx", "dy", "dz", "gripper"];
 /// Penetration of the peg into the table or the box beyond which it is invalid (rapier keeps
 /// resting contacts within about a millimetre).
 pub const PENETRATION_LIMIT: f32 = 0.005;

@@ -11,24 +11,10 @@ use spp_benchmark::{Action, ObsMode, Observation, StreamRng, Task, TaskError};
 
 use super::arm::Arm;
 use super::config::SawyerPegConfig;
+use super::step_times::{StepTimes, PHASES};
 use super::world::SawyerPegTask;
 use crate::sim::bench::Figure;
 use crate::sim::render::{render_pool, View};
-
-/// The phases of a step that [`StepTimes`] times.
-pub(super) const PHASES: [&str; 4] = [
-    "hand move (IK + collision checks)",
-    "fingers (grasp test)",
-    "physics step (2 substeps)",
-    "peg validity (penetration queries)",
-];
-
-/// Accumulated nanoseconds per step phase, while profiling.
-#[derive(Clone, Debug, Default)]
-pub(super) struct StepTimes {
-    /// Nanoseconds per phase of [`PHASES`].
-    pub ns: [u64; 4],
-}
 
 impl SawyerPegTask {
     /// Adds the time since `clock` to phase `phase` and restarts it (no-op unless profiling).

@@ -6,9 +6,9 @@ use spp_benchmark::{
     ObsMode, ObservationSpace, Space, TaskDefaults, TaskId, TaskSpec,
 };
 
+use super::action_space::{ACTION_NAMES, BINS};
 use super::frames::{FRAME_LEN, STACK};
 use super::layout::{ENTROPY_MAX, ENTROPY_MIN, FINGER_OPEN, FLOOR_Z, HAND_MAX, HAND_MIN};
-use super::motion::{ACTION_NAMES, BINS};
 
 /// The task ID; bump the version whenever a change could change a published number.
 pub fn sawyer_peg_id() -> TaskId {

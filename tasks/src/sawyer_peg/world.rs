@@ -13,10 +13,10 @@ use spp_benchmark::{Goal, GoalKind, ObsMode, StreamRng, TaskError, TaskSpec};
 use super::arm::{Arm, ARM_DOFS, DOFS};
 use super::config::SawyerPegConfig;
 use super::layout::{FINGER_OPEN, PEG_HALF};
-use super::profile::StepTimes;
 use super::recipe::{draw_recipe, Recipe};
 use super::scene::{peg_rest_pose, Bench};
 use super::spec::sawyer_peg_spec;
+use super::step_times::StepTimes;
 use crate::sim::render::RenderPool;
 use crate::sim::PhysicsState;
 

@@ -2,7 +2,8 @@
 
 use thiserror::Error;
 
-use super::physics::BodyId;
+// `Physics`'s `BodyId`, named from rapier so the guard and the world do not import each other.
+use rapier3d::prelude::RigidBodyHandle as BodyId;
 
 /// What the guard found after a step: an invalid state the task must turn into a counted fault.
 #[derive(Clone, Debug, PartialEq, Error)]

@@ -67,3 +67,7 @@ pub const PLACEMENT_TRIES: u32 = 1000;
 /// The occupancy grid of the entropy measure (40 x 20 x 20 cells): the random-goal box, as the
 /// reference's grid (states outside it fall into its border cells).
 pub const ENTROPY_GRID: Region = RANDOM_TARGET_BOX;
+
+/// Length of the state-mode vector: hand to object (3) and object to goal (3), in the robot's
+/// frame.
+pub const STATE_LEN: usize = 6;

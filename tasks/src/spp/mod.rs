@@ -13,6 +13,7 @@
 //! Choices where the paper is silent are documented on the items they concern (layout, goal
 //! vector, trigger box, blocked moves) and in docs/tasks/spp.md.
 
+mod action_space;
 pub mod bench_view;
 mod config;
 mod factory;

@@ -4,23 +4,10 @@
 use nalgebra::Isometry3;
 use rapier3d::math::Pose;
 
+pub use super::action_space::ACTION_NAMES;
 use super::world::SppTask;
 use crate::sim::robot::to_pose;
 use crate::sim::{BodyKind, GuardEvent};
-
-/// Action names, in action-index order (the paper's Table 7).
-pub const ACTION_NAMES: [&str; 10] = [
-    "MoveAhead",
-    "MoveBack",
-    "MoveArmHeightP",
-    "MoveArmHeightM",
-    "MoveArmP",
-    "MoveArmM",
-    "MoveWristP",
-    "MoveWristM",
-    "PickUp",
-    "Release",
-];
 
 /// Base and arm step (metres).
 pub const MOVE_STEP: f64 = 0.05;

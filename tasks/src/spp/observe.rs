@@ -7,6 +7,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use spp_benchmark::{ObsMode, Observation, TaskError};
 
+use super::layout::STATE_LEN;
 use super::spec::WRIST_CAMERA;
 use super::world::SppTask;
 use crate::sim::render::{Camera, View};
@@ -18,10 +19,6 @@ pub fn polar(base_x: f32, p: Vec3) -> [f32; 3] {
     let (dx, dy) = (p.x - base_x, p.y);
     [dx.hypot(dy), dy.atan2(dx), p.z]
 }
-
-/// Length of the state-mode vector: hand to object (3) and object to goal (3), in the robot's
-/// frame.
-pub const STATE_LEN: usize = 6;
 
 impl SppTask {
     /// The goal vector: the 4-d polar (hand, goal) vector of the paper, each point extended by

@@ -8,9 +8,8 @@ use spp_benchmark::{
     ObsMode, ObservationSpace, Space, TaskDefaults, TaskId, TaskSpec,
 };
 
-use super::layout::ENTROPY_GRID;
-use super::motion::ACTION_NAMES;
-use super::observe::STATE_LEN;
+use super::action_space::ACTION_NAMES;
+use super::layout::{ENTROPY_GRID, STATE_LEN};
 
 /// The task ID; bump the version whenever a change could change a published number.
 pub fn spp_id() -> TaskId {
