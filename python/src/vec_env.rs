@@ -332,7 +332,20 @@ impl NativeVecEnv {
     fn render<'py>(&self, py: Python<'py>, env: usize) -> PyResult<Bound<'py, PyAny>> {
         let mut guard = self.lock()?;
         let state: &mut EnvState = &mut guard;
-        let image = py.detach(|| crate::viewer::frame(state, env)).map_err(errors::harness)?;
+        let image = py
+            .detach(|| {
+                // The whole state crosses as one `&mut` (Send), not field by field.
+                let EnvState { core, factory, spec, settings, viewer, .. } = &mut *state;
+                let source = crate::viewer::FrameSource {
+                    core: core.as_ref(),
+                    factory: *factory,
+                    spec,
+                    obs_mode: settings.obs_mode,
+                    options: &settings.options,
+                };
+                crate::viewer::frame(viewer, &source, env)
+            })
+            .map_err(errors::harness)?;
         let (h, w) = (image.height as usize, image.width as usize);
         let array = image.rgb.into_pyarray(py);
         Ok(numpy::PyArrayMethods::reshape(&array, [h, w, 3])?.into_any())

@@ -7,10 +7,10 @@
 //! env's snapshot is restored before each frame. The twin never steps and shares no stream
 //! with the env, so rendering cannot change a number.
 
-use spp_benchmark::harness::HarnessError;
-use spp_benchmark::{Image, ObsMode, Observation, Task, TaskMode, TaskRequest};
-
-use crate::env_state::EnvState;
+use spp_benchmark::harness::{HarnessError, Lockstep};
+use spp_benchmark::{
+    Image, ObsMode, Observation, Task, TaskFactory, TaskMode, TaskOptions, TaskRequest, TaskSpec,
+};
 
 /// The `rgb`-mode twin that renders a `state`-mode env.
 pub struct Viewer {
@@ -23,9 +23,27 @@ fn first_camera(obs: &Observation, order: &[String]) -> Option<Image> {
     order.iter().find_map(|name| obs.images.get(name)).cloned()
 }
 
-/// A frame of env `env` (see the module docs).
-pub fn frame(state: &mut EnvState, env: usize) -> Result<Image, HarnessError> {
-    let core = state.core.as_ref().ok_or_else(|| {
+/// What a frame is rendered from: the env's envs and how they were built.
+pub struct FrameSource<'a> {
+    /// The envs (`None` before the first reset).
+    pub core: Option<&'a Lockstep>,
+    /// Their task's factory.
+    pub factory: &'a dyn TaskFactory,
+    /// Their spec.
+    pub spec: &'a TaskSpec,
+    /// Their observation mode.
+    pub obs_mode: ObsMode,
+    /// Their task options.
+    pub options: &'a TaskOptions,
+}
+
+/// A frame of env `env` of `source`; `viewer` is the env's twin slot (see the module docs).
+pub fn frame(
+    viewer: &mut Option<Viewer>,
+    source: &FrameSource<'_>,
+    env: usize,
+) -> Result<Image, HarnessError> {
+    let core = source.core.ok_or_else(|| {
         HarnessError::Config("call reset() before render(): there is no scene yet".into())
     })?;
     if env >= core.num_envs() {
@@ -34,27 +52,27 @@ pub fn frame(state: &mut EnvState, env: usize) -> Result<Image, HarnessError> {
             core.num_envs().saturating_sub(1)
         )));
     }
-    if state.settings.obs_mode == ObsMode::Rgb {
+    if source.obs_mode == ObsMode::Rgb {
         let order: Vec<String> =
-            state.spec.observation_space.cameras.iter().map(|c| c.name.clone()).collect();
+            source.spec.observation_space.cameras.iter().map(|c| c.name.clone()).collect();
         return first_camera(&core.observations()[env], &order)
             .ok_or_else(|| HarnessError::Config("this env's observation has no camera".into()));
     }
     let snapshot = core.snapshot_env(env)?;
-    if state.viewer.is_none() {
-        let task = state
+    if viewer.is_none() {
+        let task = source
             .factory
             .make(&TaskRequest {
-                split: state.factory.train_split(),
+                split: source.factory.train_split(),
                 mode: TaskMode::Train,
                 obs_mode: ObsMode::Rgb,
-                options: &state.settings.options,
+                options: source.options,
                 env,
             })
             .map_err(|e| HarnessError::task(env, e))?;
-        state.viewer = Some(Viewer { task, obs: Observation::default() });
+        *viewer = Some(Viewer { task, obs: Observation::default() });
     }
-    let viewer = state.viewer.as_mut().expect("built above");
+    let viewer = viewer.as_mut().expect("built above");
     viewer.task.restore(&snapshot).map_err(|e| HarnessError::task(env, e))?;
     viewer.task.observe(&mut viewer.obs).map_err(|e| HarnessError::task(env, e))?;
     let order: Vec<String> =

@@ -7,15 +7,8 @@
 //! evaluation episode depend on the one before; here a reset clears it.
 
 use super::layout::FINGER_OPEN;
+pub use super::layout::{FRAME_LEN, STACK, STATE_LEN};
 use super::world::SawyerPegTask;
-
-/// Values of one frame: tool centre (3), finger opening (1, 0 closed to 1 open), peg head
-/// (3), goal (3).
-pub const FRAME_LEN: usize = 10;
-/// Frames stacked in the state vector.
-pub const STACK: usize = 4;
-/// Length of the state-mode vector.
-pub const STATE_LEN: usize = FRAME_LEN * STACK;
 
 impl SawyerPegTask {
     /// This step's frame: tool centre, finger opening, peg head and goal, world frame (the

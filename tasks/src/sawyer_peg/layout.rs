@@ -61,3 +61,11 @@ pub const FINGER_OPEN: f64 = 0.04;
 pub const ENTROPY_MIN: [f32; 3] = [-0.6, 0.25, 0.0];
 /// See [`ENTROPY_MIN`].
 pub const ENTROPY_MAX: [f32; 3] = [0.6, 1.1, 0.3];
+
+/// Values of one frame: tool centre (3), finger opening (1, 0 closed to 1 open), peg head
+/// (3), goal (3).
+pub const FRAME_LEN: usize = 10;
+/// Frames stacked in the state vector.
+pub const STACK: usize = 4;
+/// Length of the state-mode vector.
+pub const STATE_LEN: usize = FRAME_LEN * STACK;

@@ -7,8 +7,9 @@ use spp_benchmark::{
 };
 
 use super::action_space::{ACTION_NAMES, BINS};
-use super::frames::{FRAME_LEN, STACK};
-use super::layout::{ENTROPY_MAX, ENTROPY_MIN, FINGER_OPEN, FLOOR_Z, HAND_MAX, HAND_MIN};
+use super::layout::{
+    ENTROPY_MAX, ENTROPY_MIN, FINGER_OPEN, FLOOR_Z, FRAME_LEN, HAND_MAX, HAND_MIN, STACK,
+};
 
 /// The task ID; bump the version whenever a change could change a published number.
 pub fn sawyer_peg_id() -> TaskId {

@@ -50,7 +50,7 @@ pub(super) struct State {
     pub invalid_steps: u32,
     /// The frames of the state vector seen before the last steps since the reset, newest
     /// first (at most `STACK - 1`; see `frames.rs`).
-    pub frames: Vec<[f32; super::frames::FRAME_LEN]>,
+    pub frames: Vec<[f32; super::layout::FRAME_LEN]>,
 }
 
 /// The Sawyer-Peg task of one env.
