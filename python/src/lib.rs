@@ -14,6 +14,7 @@ mod policy;
 mod registry;
 mod report;
 mod run_folder;
+mod run_resume;
 mod run_state;
 mod train;
 mod vec_env;

@@ -415,7 +415,7 @@ impl NativeVecEnv {
         let request = run_folder::parse_request(request_json)?;
         let mut guard = self.lock()?;
         let state: &mut EnvState = &mut guard;
-        let resumed = run_folder::resume(py, state, dir, request, seed, save, load)?;
+        let resumed = crate::run_resume::resume(py, state, dir, request, seed, save, load)?;
         let packed = pack_current(state);
         let all = vec![true; state.settings.num_envs];
         let obs = packed.into_dict(py, &state.layout, true)?;

@@ -48,33 +48,7 @@ def _checkpoints(root: Path) -> list[Path]:
 
 def _stop_at(out: Path, run_id: str, agent: str, steps: int) -> Path:
     """Drives the run to ``steps`` env steps and drops it without closing it (a crash)."""
-    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
-    a = driver.NumpyAgent(driver.SEED, 3)
-    io = {"save": a.save, "load": a.load} if agent == "numpy" else {}
-    run = spp_bench.Run(
-        out,
-        envs,
-        agent,
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        driver.TRAIN_STEPS,
-        run_id=run_id,
-        episodes=driver.EPISODES,
-        resume="auto",
-        **io,
-    )
-    obs, _ = run.reset(seed=driver.SEED)
-    while run.total_steps < steps:
-        if agent == "numpy":
-            obs, reward, *_ = envs.step(a.act(obs))
-            a.learn(reward)
-            run.after_step(a.policy)
-        else:
-            envs.step(envs.sample_agent_actions())
-            run.after_step("random")
-    envs.close()
-    assert run.path is not None
-    return run.path
+    return drive(out, run_id, agent, stop_at=steps)
 
 
 @pytest.mark.parametrize("agent", AGENTS)
@@ -91,16 +65,12 @@ def test_a_run_stopped_between_checkpoints_resumes_to_the_same_bytes(
 
 def test_resume_true_continues_and_reports_where(tmp_path: Path) -> None:
     newest = _checkpoints(_stop_at(tmp_path, "r", "rust-random", 5_000))[-1]
-    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
-    run = spp_bench.Run(
+    envs = driver.make_envs()
+    run = driver.make_run(
         tmp_path,
         envs,
         "rust-random",
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        driver.TRAIN_STEPS,
         run_id="r",
-        episodes=driver.EPISODES,
         resume=True,
     )
     obs, info = run.reset()
@@ -203,15 +173,12 @@ def test_a_resume_with_other_settings_is_refused_naming_the_field(
         obs_mode=change.get("obs_mode", "state"),
         seed=driver.SEED,
     )
-    run = spp_bench.Run(
+    run = driver.make_run(
         tmp_path,
         envs,
         change.get("agent_name", "rust-random"),
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        change.get("train_steps", driver.TRAIN_STEPS),
+        train_steps=change.get("train_steps", driver.TRAIN_STEPS),
         run_id="m",
-        episodes=driver.EPISODES,
         resume=True,
     )
     with pytest.raises(ValueError, match=f"`{field}`"):
@@ -245,16 +212,12 @@ def test_a_save_that_raises_leaves_the_previous_checkpoint_whole(
             raise Boom("disk full")
         (Path(folder) / "numpy_agent.json").write_text("{}")
 
-    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
-    run = spp_bench.Run(
+    envs = driver.make_envs()
+    run = driver.make_run(
         tmp_path,
         envs,
         "numpy",
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        driver.TRAIN_STEPS,
         run_id="s",
-        episodes=driver.EPISODES,
         save=save,
     )
     run.reset(seed=driver.SEED)
@@ -266,16 +229,12 @@ def test_a_save_that_raises_leaves_the_previous_checkpoint_whole(
     (kept,) = _checkpoints(tmp_path / "s")  # the first; the second's save raised
     # The sealed checkpoint is intact: a resume with a loader starts from it.
     seen = []
-    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
-    run = spp_bench.Run(
+    envs = driver.make_envs()
+    run = driver.make_run(
         tmp_path,
         envs,
         "numpy",
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        driver.TRAIN_STEPS,
         run_id="s",
-        episodes=driver.EPISODES,
         load=seen.append,
         resume=True,
     )
@@ -286,16 +245,12 @@ def test_a_save_that_raises_leaves_the_previous_checkpoint_whole(
 
 def test_a_checkpoint_with_an_agent_part_needs_load(tmp_path: Path) -> None:
     _stop_at(tmp_path, "a", "numpy", 3_000)
-    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
-    run = spp_bench.Run(
+    envs = driver.make_envs()
+    run = driver.make_run(
         tmp_path,
         envs,
         "numpy",
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        driver.TRAIN_STEPS,
         run_id="a",
-        episodes=driver.EPISODES,
         resume=True,
     )
     with pytest.raises(ValueError, match="give `load`"):
@@ -304,16 +259,12 @@ def test_a_checkpoint_with_an_agent_part_needs_load(tmp_path: Path) -> None:
 
 
 def test_a_second_writer_of_one_run_folder_is_refused(tmp_path: Path) -> None:
-    first = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
-    run = spp_bench.Run(
+    first = driver.make_envs()
+    run = driver.make_run(
         tmp_path,
         first,
         "rust-random",
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        driver.TRAIN_STEPS,
         run_id="w",
-        episodes=driver.EPISODES,
     )
     run.reset(seed=driver.SEED)
     for _ in range(600):
@@ -331,16 +282,12 @@ def test_a_second_writer_of_one_run_folder_is_refused(tmp_path: Path) -> None:
     assert other.returncode != 0
     assert str(os.getpid()) in other.stderr, other.stderr
     # A second env in this process: refused too.
-    second = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
-    again = spp_bench.Run(
+    second = driver.make_envs()
+    again = driver.make_run(
         tmp_path,
         second,
         "rust-random",
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        driver.TRAIN_STEPS,
         run_id="w",
-        episodes=driver.EPISODES,
         resume=True,
     )
     with pytest.raises(Exception, match=str(os.getpid())):
@@ -351,16 +298,12 @@ def test_a_second_writer_of_one_run_folder_is_refused(tmp_path: Path) -> None:
 
 def test_resume_refuses_a_complete_run_and_a_cli_run(tmp_path: Path, spp_bench_bin: Path) -> None:
     drive(tmp_path, "done", "rust-random", resume=False)
-    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
-    run = spp_bench.Run(
+    envs = driver.make_envs()
+    run = driver.make_run(
         tmp_path,
         envs,
         "rust-random",
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        driver.TRAIN_STEPS,
         run_id="done",
-        episodes=driver.EPISODES,
         resume=True,
     )
     with pytest.raises(ValueError, match="complete run"):
@@ -396,7 +339,18 @@ def test_resume_refuses_a_complete_run_and_a_cli_run(tmp_path: Path, spp_bench_b
         timeout=120,
     )
     assert (tmp_path / "cli" / "run.json").exists()
-    run = spp_bench.Run(tmp_path, envs, "random", ["train"], 2000, 4000, run_id="cli", resume=True)
+    # Whichever build wrote it: the refusal is about the driver.
+    run = spp_bench.Run(
+        tmp_path,
+        envs,
+        "random",
+        ["train"],
+        2000,
+        4000,
+        run_id="cli",
+        resume=True,
+        allow_commit_change=True,
+    )
     with pytest.raises(ValueError, match="spp-bench run --resume"):
         run.reset()
     envs.close()
@@ -419,16 +373,12 @@ def test_resume_needs_a_run_id_and_a_known_mode(tmp_path: Path) -> None:
 
 def test_keep_checkpoints_prunes_the_older_ones(tmp_path: Path) -> None:
     path = _stop_at(tmp_path, "p", "rust-random", 1)  # creates the folder with all kept
-    envs = spp_bench.VectorEnv("line", driver.NUM_ENVS, regime="ours-std", seed=driver.SEED)
-    run = spp_bench.Run(
+    envs = driver.make_envs()
+    run = driver.make_run(
         tmp_path,
         envs,
         "rust-random",
-        driver.SPLITS,
-        driver.EVAL_EVERY,
-        driver.TRAIN_STEPS,
         run_id="p",
-        episodes=driver.EPISODES,
         resume=True,
         keep_checkpoints=2,
     )

@@ -145,25 +145,9 @@ pub fn execute(
             resume_from_checkpoint(&dir, &mut trainer, agent.as_mut(), *record, invocation)?
         }
         Start::New(new) => {
-            let run_id = new.run_id.clone().unwrap_or_else(|| default_run_id(&settings));
-            let run_dir = RunDir::create(&new.out.join(&run_id))?;
-            let start = RecordStart {
-                run_id,
-                agent: ComponentRecord { name: agent.name(), params: agent.params() },
-                privileged_agent: agent.uses_privileged_state(),
-                regime: ComponentRecord {
-                    name: regime_probe.name(),
-                    params: regime_probe.params(),
-                },
-                simulator: trainer.simulator_provenance(),
-                threads: invocation.threads,
-                command_line: invocation.command_line,
-                counters: trainer.totals(),
-                driver: None,
-                keep_checkpoints: invocation.keep_checkpoints,
-                settings,
-            };
-            (run_dir, new_record(start, &spec))
+            let probe =
+                ComponentRecord { name: regime_probe.name(), params: regime_probe.params() };
+            start_new_record(new, settings, &spec, &trainer, agent.as_ref(), probe, invocation)?
         }
     };
     run_dir.set_keep_checkpoints(record.keep_checkpoints);
@@ -180,6 +164,34 @@ pub fn execute(
     finish_record(&mut record, summary.totals.clone());
     run_dir.write_run(&record)?;
     Ok(Finished { root, summary })
+}
+
+/// Creates a new run's folder and its first record (agent, regime, simulator, counters).
+fn start_new_record(
+    new: &NewRun,
+    settings: RunSettings,
+    spec: &TaskSpec,
+    trainer: &Trainer<'_>,
+    agent: &dyn spp_benchmark::Agent,
+    regime: ComponentRecord,
+    invocation: Invocation,
+) -> Result<(RunDir, RunRecord)> {
+    let run_id = new.run_id.clone().unwrap_or_else(|| default_run_id(&settings));
+    let run_dir = RunDir::create(&new.out.join(&run_id))?;
+    let start = RecordStart {
+        run_id,
+        agent: ComponentRecord { name: agent.name(), params: agent.params() },
+        privileged_agent: agent.uses_privileged_state(),
+        regime,
+        simulator: trainer.simulator_provenance(),
+        threads: invocation.threads,
+        command_line: invocation.command_line,
+        counters: trainer.totals(),
+        driver: None,
+        keep_checkpoints: invocation.keep_checkpoints,
+        settings,
+    };
+    Ok((run_dir, new_record(start, spec)))
 }
 
 /// Refuses an invocation's bad counts (threads, `keep_checkpoints`), naming the accepted range.

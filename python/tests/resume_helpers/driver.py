@@ -66,6 +66,20 @@ class NumpyAgent:
         self._last = None if state["last"] is None else np.array(state["last"])
 
 
+def make_envs() -> spp_bench.VectorEnv:
+    """The driver's vector env (line world, ``ours-std``, K envs, its seed)."""
+    return spp_bench.VectorEnv("line", NUM_ENVS, regime="ours-std", seed=SEED)
+
+
+def make_run(
+    out: Path, envs: Any, agent: str, *, train_steps: int = TRAIN_STEPS, **run_kwargs: Any
+) -> spp_bench.Run:
+    """The driver's ``Run`` of ``envs`` (its splits, interval and episodes)."""
+    return spp_bench.Run(
+        out, envs, agent, SPLITS, EVAL_EVERY, train_steps, episodes=EPISODES, **run_kwargs
+    )
+
+
 def drive(
     out: Path,
     run_id: str,
@@ -73,30 +87,23 @@ def drive(
     *,
     resume: Any = "auto",
     train_steps: int = TRAIN_STEPS,
+    stop_at: int | None = None,
     **run_kwargs: Any,
 ) -> Path:
-    """Trains ``out/run_id`` to its end (continuing what is there); returns the folder."""
-    envs = spp_bench.VectorEnv("line", NUM_ENVS, regime="ours-std", seed=SEED)
+    """Trains ``out/run_id`` to its end (continuing what is there); returns the folder. With
+    ``stop_at``, stops at that many env steps and drops the run unclosed (a crash)."""
+    envs = make_envs()
     numpy_agent = NumpyAgent(SEED, int(envs.single_action_space.n))
     io: dict[str, Any] = {}
     if agent == "numpy":
         io = {"save": numpy_agent.save, "load": numpy_agent.load}
-    run = spp_bench.Run(
-        out,
-        envs,
-        agent,
-        SPLITS,
-        EVAL_EVERY,
-        train_steps,
-        run_id=run_id,
-        episodes=EPISODES,
-        resume=resume,
-        **io,
-        **run_kwargs,
+    run = make_run(
+        out, envs, agent, train_steps=train_steps, run_id=run_id, resume=resume, **io, **run_kwargs
     )
+    end = train_steps if stop_at is None else stop_at
     try:
         obs, _ = run.reset(seed=SEED)
-        while not run.done:
+        while run.total_steps < end:
             if agent == "numpy":
                 obs, reward, *_ = envs.step(numpy_agent.act(obs))
                 numpy_agent.learn(reward)
@@ -104,7 +111,8 @@ def drive(
             else:
                 envs.step(envs.sample_agent_actions())
                 run.after_step("random")
-        assert run.close()
+        if stop_at is None:
+            assert run.close()
     finally:
         envs.close()  # releases the run folder's lock, also when interrupted
     assert run.path is not None
