@@ -29,7 +29,7 @@ fn run_input(dir: &Path) -> std::io::Result<Vec<u8>> {
     out.push(0);
     out.extend(std::fs::read(dir.join("eval.jsonl"))?);
     out.push(0);
-    // Committed run records keep their phase log gzipped.
+    // Committed run records keep their phase log packed (xz, or gzip for older ones).
     let train = spp_benchmark::results::read_record_bytes(&dir.join("train.jsonl"))
         .map_err(|e| std::io::Error::other(e.to_string()))?;
     let train = String::from_utf8_lossy(&train);

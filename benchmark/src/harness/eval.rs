@@ -13,14 +13,14 @@ use crate::harness::workers::Workers;
 use crate::harness::HarnessError;
 use crate::observation::Observation;
 use crate::record::{RecordError, RecordedStep, Recording};
+use crate::rng::{eval_task_seed, stream, StreamRng};
 use crate::scene::ScenePrimitive;
+use crate::space::{Action, Space};
+use crate::stats::wilson_interval;
+use crate::task::{Task, TaskId};
 
 /// One buffered step of a recorded episode: observation, scene, action, reward, success.
 type RecordedEntry = (Observation, Vec<ScenePrimitive>, Action, f32, bool);
-use crate::rng::{eval_task_seed, stream, StreamRng};
-use crate::space::Action;
-use crate::stats::wilson_interval;
-use crate::task::{Task, TaskId};
 
 /// How to evaluate one split.
 #[derive(Clone, Debug)]
@@ -232,7 +232,6 @@ pub fn evaluate(
         let n = (spec.episodes - start).min(pool.len() as u32) as usize;
         let tasks = &mut pool[..n];
         let (mut obs, mut rngs, mut running, seeds) = start_chunk(tasks, spec, start, workers)?;
-        let mut active: Vec<usize> = (0..n).collect();
         // Recorded episodes are buffered and handed over whole, in task order, at the chunk's
         // end, so a recorder sees one episode at a time.
         let recorded: Vec<bool> = running
@@ -240,79 +239,18 @@ pub fn evaluate(
             .map(|r| recording.as_ref().is_some_and(|rec| rec.episodes.contains(&r.index)))
             .collect();
         let mut buffers: Vec<Vec<RecordedEntry>> = vec![Vec::new(); n];
+        let mut active: Vec<usize> = (0..n).collect();
         while !active.is_empty() {
-            let act_obs: Vec<Observation> =
-                active.iter().map(|&j| std::mem::take(&mut obs[j])).collect();
-            let mut act_rngs: Vec<StreamRng> = active.iter().map(|&j| rngs[j].clone()).collect();
-            let phase_start: Vec<bool> = active.iter().map(|&j| running[j].first).collect();
-            let privileged: Vec<Vec<f32>> = if privileged_agent {
-                active.iter().map(|&j| tasks[j].privileged_state()).collect()
-            } else {
-                Vec::new()
+            let mut chunk = Chunk {
+                tasks: &mut *tasks,
+                obs: &mut obs,
+                rngs: &mut rngs,
+                running: &mut running,
+                recorded: &recorded,
+                buffers: &mut buffers,
             };
-            let actions = agent
-                .act(ActInput {
-                    observations: &act_obs,
-                    envs: &active,
-                    phase_start: &phase_start,
-                    rngs: &mut act_rngs,
-                    privileged: &privileged,
-                    mode: ActMode::Eval { greedy: spec.greedy },
-                })
-                .map_err(HarnessError::Agent)?;
-            if actions.len() != active.len() {
-                return Err(HarnessError::ActionCount {
-                    got: actions.len(),
-                    expected: active.len(),
-                });
-            }
-            for (k, (&j, o)) in active.iter().zip(act_obs).enumerate() {
-                obs[j] = o;
-                rngs[j] = act_rngs[k].clone();
-                running[j].first = false;
-            }
-            let mut per_slot: Vec<Option<crate::space::Action>> = vec![None; n];
-            for (&j, a) in active.iter().zip(actions) {
-                action_space
-                    .validate(&a)
-                    .map_err(|error| HarnessError::invalid_action(j, error, &action_space))?;
-                per_slot[j] = Some(a);
-            }
-            let before: Vec<Option<(Observation, Vec<ScenePrimitive>)>> = (0..n)
-                .map(|j| {
-                    (recorded[j] && per_slot[j].is_some()).then(|| {
-                        let mut scene = Vec::new();
-                        tasks[j].scene_primitives(&mut scene);
-                        (obs[j].clone(), scene)
-                    })
-                })
-                .collect();
-            let outcomes = workers.map3(tasks, &mut obs, &per_slot, |_, task, o, a| match a {
-                None => Ok(None),
-                Some(a) => {
-                    let out = task.step(a)?;
-                    task.observe(o)?;
-                    Ok(Some(out))
-                }
-            });
-            for (j, out) in outcomes.into_iter().enumerate() {
-                let Some(out) = out.map_err(|e| HarnessError::task(j, e))? else { continue };
-                if let (Some((o, scene)), Some(a)) = (&before[j], &per_slot[j]) {
-                    buffers[j].push((o.clone(), scene.clone(), a.clone(), out.reward, out.success));
-                }
-                let r = &mut running[j];
-                r.return_ += f64::from(out.reward);
-                r.length += 1;
-                if out.fault.is_some() {
-                    r.done = true;
-                    r.fault = true;
-                } else if out.success || out.terminated {
-                    r.done = true;
-                    r.success = out.success;
-                } else if r.length >= spec.episode_len {
-                    r.done = true;
-                }
-            }
+            let per_slot = chunk.actions(&active, agent, spec, &action_space, privileged_agent)?;
+            chunk.step(&per_slot, spec, workers)?;
             active.retain(|&j| !running[j].done);
         }
         if let Some(rec) = recording.as_mut() {
@@ -332,4 +270,114 @@ pub fn evaluate(
         events.eval_progress(start);
     }
     Ok(EvalSummary::from_episodes(results))
+}
+
+/// The episodes of one evaluation chunk while they run, one slot per task instance.
+struct Chunk<'a> {
+    tasks: &'a mut [Box<dyn Task>],
+    obs: &'a mut [Observation],
+    rngs: &'a mut [StreamRng],
+    running: &'a mut [Running],
+    recorded: &'a [bool],
+    buffers: &'a mut [Vec<RecordedEntry>],
+}
+
+impl Chunk<'_> {
+    /// The agent's validated actions for the `active` slots (`None` for the others).
+    fn actions(
+        &mut self,
+        active: &[usize],
+        agent: &mut dyn Agent,
+        spec: &EvalSpec,
+        action_space: &Space,
+        privileged_agent: bool,
+    ) -> Result<Vec<Option<Action>>, HarnessError> {
+        let act_obs: Vec<Observation> =
+            active.iter().map(|&j| std::mem::take(&mut self.obs[j])).collect();
+        let mut act_rngs: Vec<StreamRng> = active.iter().map(|&j| self.rngs[j].clone()).collect();
+        let phase_start: Vec<bool> = active.iter().map(|&j| self.running[j].first).collect();
+        let privileged: Vec<Vec<f32>> = if privileged_agent {
+            active.iter().map(|&j| self.tasks[j].privileged_state()).collect()
+        } else {
+            Vec::new()
+        };
+        let actions = agent
+            .act(ActInput {
+                observations: &act_obs,
+                envs: active,
+                phase_start: &phase_start,
+                rngs: &mut act_rngs,
+                privileged: &privileged,
+                mode: ActMode::Eval { greedy: spec.greedy },
+            })
+            .map_err(HarnessError::Agent)?;
+        if actions.len() != active.len() {
+            return Err(HarnessError::ActionCount { got: actions.len(), expected: active.len() });
+        }
+        for (k, (&j, o)) in active.iter().zip(act_obs).enumerate() {
+            self.obs[j] = o;
+            self.rngs[j] = act_rngs[k].clone();
+            self.running[j].first = false;
+        }
+        let mut per_slot: Vec<Option<Action>> = vec![None; self.tasks.len()];
+        for (&j, a) in active.iter().zip(actions) {
+            action_space
+                .validate(&a)
+                .map_err(|error| HarnessError::invalid_action(j, error, action_space))?;
+            per_slot[j] = Some(a);
+        }
+        Ok(per_slot)
+    }
+
+    /// Steps every slot with an action on the workers, buffers recorded steps and ends the
+    /// episodes that succeeded, terminated, faulted or ran out of steps.
+    fn step(
+        &mut self,
+        per_slot: &[Option<Action>],
+        spec: &EvalSpec,
+        workers: &Workers,
+    ) -> Result<(), HarnessError> {
+        let before: Vec<Option<(Observation, Vec<ScenePrimitive>)>> = (0..self.tasks.len())
+            .map(|j| {
+                (self.recorded[j] && per_slot[j].is_some()).then(|| {
+                    let mut scene = Vec::new();
+                    self.tasks[j].scene_primitives(&mut scene);
+                    (self.obs[j].clone(), scene)
+                })
+            })
+            .collect();
+        let outcomes = workers.map3(self.tasks, self.obs, per_slot, |_, task, o, a| match a {
+            None => Ok(None),
+            Some(a) => {
+                let out = task.step(a)?;
+                task.observe(o)?;
+                Ok(Some(out))
+            }
+        });
+        for (j, out) in outcomes.into_iter().enumerate() {
+            let Some(out) = out.map_err(|e| HarnessError::task(j, e))? else { continue };
+            if let (Some((o, scene)), Some(a)) = (&before[j], &per_slot[j]) {
+                self.buffers[j].push((
+                    o.clone(),
+                    scene.clone(),
+                    a.clone(),
+                    out.reward,
+                    out.success,
+                ));
+            }
+            let r = &mut self.running[j];
+            r.return_ += f64::from(out.reward);
+            r.length += 1;
+            if out.fault.is_some() {
+                r.done = true;
+                r.fault = true;
+            } else if out.success || out.terminated {
+                r.done = true;
+                r.success = out.success;
+            } else if r.length >= spec.episode_len {
+                r.done = true;
+            }
+        }
+        Ok(())
+    }
 }

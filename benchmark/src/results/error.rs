@@ -2,7 +2,7 @@
 //! the run folder both use them without importing each other).
 
 use std::io;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
@@ -53,4 +53,9 @@ pub enum ResultsError {
         /// What is wrong.
         message: String,
     },
+}
+
+/// Wraps an I/O error with the path it happened on.
+pub(crate) fn io_err(path: &Path) -> impl FnOnce(io::Error) -> ResultsError + '_ {
+    move |source| ResultsError::Io { path: path.to_path_buf(), source }
 }

@@ -1,7 +1,7 @@
 //! A run's folder `results/<run-id>/`: `run.json`, `train.jsonl`, `eval.jsonl`, `checkpoints/`.
 
 use std::fs::{self, File, OpenOptions};
-use std::io::{self, BufRead, BufReader, Write};
+use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
@@ -11,7 +11,9 @@ pub use super::error::ResultsError;
 
 use super::atomic::sync_dir;
 use super::atomic::write_atomic;
+use super::error::io_err;
 use super::lock::RunLock;
+use super::packed::open_record;
 use super::records::{EvalRecord, NonFinite, PhaseRecord, RunRecord, RESULTS_SCHEMA_VERSION};
 
 /// File names inside a run folder.
@@ -24,10 +26,6 @@ pub mod names {
     pub const EVAL: &str = "eval.jsonl";
     /// Prefix of checkpoint folders `ckpt-<total steps>`.
     pub const CHECKPOINT_PREFIX: &str = "ckpt-";
-}
-
-fn io_err(path: &Path) -> impl FnOnce(io::Error) -> ResultsError + '_ {
-    move |source| ResultsError::Io { path: path.to_path_buf(), source }
 }
 
 /// Where the harness writes its records.
@@ -283,38 +281,10 @@ pub fn read_run(root: &Path, crate_version: &str) -> Result<RunRecord, ResultsEr
     Ok(run)
 }
 
-/// The gzipped copy of `path` (`train.jsonl.gz`), as committed run records keep their phase log.
-pub fn gzipped(path: &Path) -> PathBuf {
-    let mut name = path.as_os_str().to_owned();
-    name.push(".gz");
-    PathBuf::from(name)
-}
-
-/// The bytes of a record file, or of its gzipped copy (`<path>.gz`, unpacked) when the file
-/// itself is absent: how committed records are read as text (the site's raw copies, fuzz seeds).
-pub fn read_record_bytes(path: &Path) -> Result<Vec<u8>, ResultsError> {
-    use std::io::Read;
-    let gz = gzipped(path);
-    if !path.exists() && gz.exists() {
-        let file = File::open(&gz).map_err(io_err(&gz))?;
-        let mut out = Vec::new();
-        flate2::read::GzDecoder::new(file).read_to_end(&mut out).map_err(io_err(&gz))?;
-        Ok(out)
-    } else {
-        fs::read(path).map_err(io_err(path))
-    }
-}
-
-/// Reads every line of a JSONL file, or of its gzipped copy (`<path>.gz`) when the file itself
-/// is absent; a bad line is an error with its number.
+/// Reads every line of a JSONL file, or of its packed copy (`<path>.xz` or `<path>.gz`,
+/// [`open_record`]) when the file itself is absent; a bad line is an error with its number.
 pub fn read_jsonl<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ResultsError> {
-    let gz = gzipped(path);
-    let reader: Box<dyn BufRead> = if !path.exists() && gz.exists() {
-        let file = File::open(&gz).map_err(io_err(&gz))?;
-        Box::new(BufReader::new(flate2::read::GzDecoder::new(file)))
-    } else {
-        Box::new(BufReader::new(File::open(path).map_err(io_err(path))?))
-    };
+    let reader = open_record(path)?;
     let mut out = Vec::new();
     for (i, line) in reader.lines().enumerate() {
         let line = line.map_err(io_err(path))?;
@@ -354,25 +324,6 @@ mod tests {
         drop(d);
         let err = RunDir::resume(dir.path(), 100, 0).err().unwrap();
         assert!(err.to_string().contains("corrupt"), "{err}");
-    }
-
-    #[test]
-    fn a_gzipped_log_is_read_when_the_plain_one_is_absent() {
-        use std::io::Write as _;
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join(names::TRAIN);
-        let mut gz = flate2::write::GzEncoder::new(
-            File::create(gzipped(&path)).unwrap(),
-            flate2::Compression::best(),
-        );
-        gz.write_all(b"{\"a\":1}\n{\"a\":2}\n").unwrap();
-        gz.finish().unwrap();
-        let rows: Vec<serde_json::Value> = read_jsonl(&path).unwrap();
-        assert_eq!(rows, vec![serde_json::json!({"a": 1}), serde_json::json!({"a": 2})]);
-        // The plain file wins when both exist.
-        fs::write(&path, "{\"a\":3}\n").unwrap();
-        let rows: Vec<serde_json::Value> = read_jsonl(&path).unwrap();
-        assert_eq!(rows, vec![serde_json::json!({"a": 3})]);
     }
 
     #[test]

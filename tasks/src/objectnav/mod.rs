@@ -11,11 +11,13 @@
 //! docs/tasks/objectnav.md lists every choice where the paper is silent.
 
 mod category;
+mod category_looks;
 mod config;
 mod factory;
 mod floorplan;
 mod frames;
 mod furniture;
+mod furniture_pieces;
 mod house;
 mod motion;
 mod navgrid;

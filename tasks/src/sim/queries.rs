@@ -7,6 +7,10 @@ use rapier3d::prelude::*;
 
 use super::physics::{BodyId, Physics};
 
+/// How far (m) bounding boxes are loosened before the near-pair test: far above their rounding
+/// error, so a pair whose shapes touch is never skipped.
+const NEAR_MARGIN: f32 = 1e-3;
+
 impl Physics {
     /// Bodies touching `body` with at least one active contact.
     pub fn touching(&self, body: BodyId) -> Vec<BodyId> {
@@ -87,7 +91,7 @@ impl Physics {
     /// Whether the solid shapes of `body`, were the body at `pose`, would overlap a solid shape
     /// of any of `others` at their current poses.
     pub fn would_overlap(&self, body: BodyId, pose: Pose, others: &[BodyId]) -> bool {
-        self.solid_pairs(body, pose, others).any(|(w, c, oc)| {
+        self.near_pairs(body, pose, others).any(|(w, c, oc)| {
             query::intersection_test(&w, c.shape(), oc.position(), oc.shape())
                 .is_ok_and(|r| r.intersecting)
         })
@@ -111,6 +115,21 @@ impl Physics {
         })
     }
 
+    /// The pairs of [`Physics::solid_pairs`] whose bounding boxes, loosened by
+    /// [`NEAR_MARGIN`], meet: the only ones that can overlap or touch. The overlap and contact
+    /// queries skip the others, which could only answer "apart" (the answers do not change).
+    fn near_pairs<'a>(
+        &'a self,
+        body: BodyId,
+        pose: Pose,
+        others: &'a [BodyId],
+    ) -> impl Iterator<Item = (Pose, &'a Collider, &'a Collider)> + 'a {
+        self.solid_pairs(body, pose, others).filter(|(w, c, oc)| {
+            let a = c.shape().compute_aabb(w).loosened(NEAR_MARGIN);
+            a.intersects(&oc.compute_aabb().loosened(NEAR_MARGIN))
+        })
+    }
+
     /// The deepest penetration (m) of a solid shape of `a` into one of `b`: 0 when they are
     /// apart or only touch.
     pub fn penetration(&self, a: BodyId, b: BodyId) -> f32 {
@@ -122,7 +141,7 @@ impl Physics {
     /// only touching): unlike [`Physics::would_overlap`] it tells a resting contact from a
     /// push into the surface.
     pub fn penetration_at(&self, body: BodyId, pose: Pose, others: &[BodyId]) -> f32 {
-        self.solid_pairs(body, pose, others)
+        self.near_pairs(body, pose, others)
             .filter_map(|(w, c, oc)| {
                 query::contact(&w, c.shape(), oc.position(), oc.shape(), 0.0).ok().flatten()
             })
@@ -141,7 +160,7 @@ impl Physics {
     /// `other`, were it at `pose`; `None` when they would not overlap. Its direction is where
     /// the contact would push `other`.
     pub fn push_normal(&self, body: BodyId, pose: Pose, other: BodyId) -> Option<Vec3> {
-        self.solid_pairs(body, pose, &[other])
+        self.near_pairs(body, pose, &[other])
             .filter_map(|(w, c, oc)| {
                 query::contact(&w, c.shape(), oc.position(), oc.shape(), 0.0).ok().flatten()
             })

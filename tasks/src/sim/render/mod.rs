@@ -2,6 +2,7 @@
 //! many cameras per submission, RGB8 and instance-ID readback, PNG output.
 
 mod atlas;
+mod batch;
 pub mod gpu;
 pub mod mesh;
 mod observed;

@@ -8,13 +8,13 @@
 
 use std::ops::Range;
 
-use glam::Vec4;
 use spp_benchmark::Image;
 use wgpu::util::DeviceExt;
 
 use super::atlas::{pack, padded_row, read_back, Atlas, Layout, Region};
+use super::batch::{batch_draws, Draw};
 use super::gpu::{Gpu, RenderError};
-use super::mesh::{MeshKind, MeshSet};
+use super::mesh::MeshSet;
 use super::pipelines::Pipelines;
 use super::scene::{InstanceRaw, Scene, View, ViewRaw};
 
@@ -32,13 +32,6 @@ impl Frame {
     pub fn pixels_of(&self, id: u32) -> usize {
         self.ids.as_ref().map_or(0, |ids| ids.iter().filter(|&&i| i == id).count())
     }
-}
-
-/// One instanced draw: a mesh, its pipeline (matte or shiny) and a run of instances.
-struct Draw {
-    mesh: usize,
-    shiny: bool,
-    instances: Range<u32>,
 }
 
 /// A batched renderer on one GPU device.
@@ -142,59 +135,58 @@ impl Renderer {
             )));
         }
         let Layout { offsets, width, height } = pack(views)?;
-        // Every view's instances, grouped by mesh kind and matte or shiny: one instanced draw
-        // per group for the whole batch. Instances wholly outside a view's frustum would draw
-        // no pixel: skipping them saves llvmpipe their vertex and clipping work and changes no
-        // pixel. The rest go nearest first (a stable sort, so each group keeps that order), so
-        // llvmpipe's early depth test skips most hidden fragments.
-        let group_of = |inst: &super::scene::Instance| {
-            inst.mesh.index() * 2 + usize::from(inst.material.is_shiny())
-        };
-        let mut groups: Vec<Vec<InstanceRaw>> = vec![Vec::new(); MeshKind::ALL.len() * 2];
-        for (i, v) in views.iter().enumerate() {
-            let planes = frustum_planes(&v.camera);
-            let eye = v.camera.position;
-            let mut visible: Vec<(f32, &super::scene::Instance)> = scenes[v.scene]
-                .instances
-                .iter()
-                .filter(|inst| may_be_visible(inst, &planes))
-                .map(|inst| (inst.transform.w_axis.truncate().distance_squared(eye), inst))
-                .collect();
-            visible.sort_by(|a, b| a.0.total_cmp(&b.0));
-            for (_, inst) in visible {
-                groups[group_of(inst)].push(InstanceRaw::new(inst, i as u32));
-            }
-        }
-        let mut raw: Vec<InstanceRaw> = Vec::with_capacity(groups.iter().map(Vec::len).sum());
-        let mut draws: Vec<Draw> = Vec::new();
-        for (g, group) in groups.iter().enumerate() {
-            if !group.is_empty() {
-                let start = raw.len() as u32;
-                raw.extend_from_slice(group);
-                draws.push(Draw {
-                    mesh: g / 2,
-                    shiny: g % 2 == 1,
-                    instances: start..raw.len() as u32,
-                });
-            }
-        }
+        let (raw, draws) = batch_draws(scenes, views);
         self.ensure_buffers(views.len(), raw.len(), width, height);
-        let (ubuf, bind, _) = self.uniforms.as_ref().expect("allocated above");
-        let (ibuf, _) = self.instances.as_ref().expect("allocated above");
-        let atlas = self.atlas.as_ref().expect("allocated above");
-        let queue = &self.gpu.queue;
+        self.upload(scenes, views, &offsets, (width, height), &raw);
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        self.encode_pass(&mut encoder, scenes, views, &draws, ids);
+        let atlas = self.atlas.as_ref().expect("allocated by ensure_buffers");
+        copy_to_readback(&mut encoder, &atlas.color, &atlas.color_read, width, height);
+        if ids {
+            copy_to_readback(&mut encoder, &atlas.ids, &atlas.ids_read, width, height);
+        }
+        self.gpu.queue.submit([encoder.finish()]);
+        self.read_frames(views, &offsets, width, ids)
+    }
+
+    /// Writes the views' uniforms and the batch's instances to their buffers.
+    fn upload(
+        &self,
+        scenes: &[Scene],
+        views: &[View],
+        offsets: &[(u32, u32)],
+        atlas_size: (u32, u32),
+        raw: &[InstanceRaw],
+    ) {
+        let (ubuf, _, _) = self.uniforms.as_ref().expect("allocated by ensure_buffers");
+        let (ibuf, _) = self.instances.as_ref().expect("allocated by ensure_buffers");
         let view_data: Vec<ViewRaw> = views
             .iter()
-            .zip(&offsets)
+            .zip(offsets)
             .map(|(v, &(x, y))| {
                 let rect = [x, y, v.camera.width, v.camera.height];
-                ViewRaw::new(&v.camera, &scenes[v.scene], rect, (width, height))
+                ViewRaw::new(&v.camera, &scenes[v.scene], rect, atlas_size)
             })
             .collect();
-        queue.write_buffer(ubuf, 0, bytemuck::cast_slice(&view_data));
+        self.gpu.queue.write_buffer(ubuf, 0, bytemuck::cast_slice(&view_data));
         if !raw.is_empty() {
-            queue.write_buffer(ibuf, 0, bytemuck::cast_slice(&raw));
+            self.gpu.queue.write_buffer(ibuf, 0, bytemuck::cast_slice(raw));
         }
+    }
+
+    /// The one render pass: clear, the backgrounds that differ from the first view's, then one
+    /// instanced draw per group.
+    fn encode_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scenes: &[Scene],
+        views: &[View],
+        draws: &[Draw],
+        ids: bool,
+    ) {
+        let (_, bind, _) = self.uniforms.as_ref().expect("allocated by ensure_buffers");
+        let (ibuf, _) = self.instances.as_ref().expect("allocated by ensure_buffers");
+        let atlas = self.atlas.as_ref().expect("allocated by ensure_buffers");
         // The pass clears to the first view's background; only views with another background
         // draw their own (a full-viewport triangle costs a shading pass on lavapipe).
         let clear = scenes[views[0].scene].background;
@@ -204,87 +196,71 @@ impl Renderer {
             b: f64::from(clear[2]),
             a: 1.0,
         };
-        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        {
-            let color = wgpu::RenderPassColorAttachment {
-                view: &atlas.color_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(clear_color),
-                    store: wgpu::StoreOp::Store,
-                },
-            };
-            let id = wgpu::RenderPassColorAttachment {
-                view: &atlas.ids_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            };
-            let with_ids = [Some(color.clone()), Some(id)];
-            let rgb_only = [Some(color)];
-            let pipelines = self.pipelines.pair(ids);
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("views"),
-                color_attachments: if ids { &with_ids } else { &rgb_only },
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &atlas.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.set_vertex_buffer(1, ibuf.slice(..));
-            pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.set_bind_group(0, bind, &[]);
-            pass.set_pipeline(&pipelines.background);
-            for (i, v) in views.iter().enumerate() {
-                if scenes[v.scene].background != clear {
-                    pass.draw(0..3, i as u32..i as u32 + 1);
-                }
-            }
-            for d in &draws {
-                pass.set_pipeline(if d.shiny { &pipelines.primitives } else { &pipelines.matte });
-                pass.draw_indexed(self.ranges[d.mesh].clone(), 0, d.instances.clone());
-            }
-        }
-        let copy = |enc: &mut wgpu::CommandEncoder, tex: &wgpu::Texture, buf: &wgpu::Buffer| {
-            enc.copy_texture_to_buffer(
-                wgpu::TexelCopyTextureInfo {
-                    texture: tex,
-                    mip_level: 0,
-                    origin: wgpu::Origin3d::ZERO,
-                    aspect: wgpu::TextureAspect::All,
-                },
-                wgpu::TexelCopyBufferInfo {
-                    buffer: buf,
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(padded_row(width)),
-                        rows_per_image: Some(height),
-                    },
-                },
-                wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-            );
+        let color = wgpu::RenderPassColorAttachment {
+            view: &atlas.color_view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(clear_color),
+                store: wgpu::StoreOp::Store,
+            },
         };
-        copy(&mut encoder, &atlas.color, &atlas.color_read);
-        if ids {
-            copy(&mut encoder, &atlas.ids, &atlas.ids_read);
+        let id = wgpu::RenderPassColorAttachment {
+            view: &atlas.ids_view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                store: wgpu::StoreOp::Store,
+            },
+        };
+        let with_ids = [Some(color.clone()), Some(id)];
+        let rgb_only = [Some(color)];
+        let pipelines = self.pipelines.pair(ids);
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("views"),
+            color_attachments: if ids { &with_ids } else { &rgb_only },
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &atlas.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_vertex_buffer(1, ibuf.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.set_bind_group(0, bind, &[]);
+        pass.set_pipeline(&pipelines.background);
+        for (i, v) in views.iter().enumerate() {
+            if scenes[v.scene].background != clear {
+                pass.draw(0..3, i as u32..i as u32 + 1);
+            }
         }
-        self.gpu.queue.submit([encoder.finish()]);
+        for d in draws {
+            pass.set_pipeline(if d.shiny { &pipelines.primitives } else { &pipelines.matte });
+            pass.draw_indexed(self.ranges[d.mesh].clone(), 0, d.instances.clone());
+        }
+    }
+
+    /// Maps the submitted copies back and cuts each view's region out (RGB, and IDs when asked).
+    fn read_frames(
+        &self,
+        views: &[View],
+        offsets: &[(u32, u32)],
+        width: u32,
+        ids: bool,
+    ) -> Result<Vec<Frame>, RenderError> {
+        let atlas = self.atlas.as_ref().expect("allocated by ensure_buffers");
         let row = padded_row(width) as usize;
         let regions: Vec<Region> = views
             .iter()
-            .zip(&offsets)
+            .zip(offsets)
             .map(|(v, &(x, y))| Region {
                 start: y as usize * row + x as usize * 4,
                 row,
@@ -317,17 +293,29 @@ impl Renderer {
     }
 }
 
-/// The six planes (normal xyz, offset w; inside where `dot >= 0`) of a camera's frustum, from
-/// its view-projection matrix (depth 0..1), normalised.
-fn frustum_planes(camera: &super::scene::Camera) -> [Vec4; 6] {
-    let m = camera.view_proj();
-    let (r0, r1, r2, r3) = (m.row(0), m.row(1), m.row(2), m.row(3));
-    [r3 + r0, r3 - r0, r3 + r1, r3 - r1, r2, r3 - r2].map(|p| p / p.truncate().length())
-}
-
-/// Whether an instance's bounding sphere reaches into the frustum (conservative).
-fn may_be_visible(inst: &super::scene::Instance, planes: &[Vec4; 6]) -> bool {
-    let centre = inst.transform.w_axis.truncate();
-    let radius = inst.scale.length();
-    planes.iter().all(|p| p.truncate().dot(centre) + p.w >= -radius)
+/// Copies the atlas texture `tex` into its readback buffer `buf`.
+fn copy_to_readback(
+    encoder: &mut wgpu::CommandEncoder,
+    tex: &wgpu::Texture,
+    buf: &wgpu::Buffer,
+    width: u32,
+    height: u32,
+) {
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture: tex,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: buf,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded_row(width)),
+                rows_per_image: Some(height),
+            },
+        },
+        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+    );
 }
