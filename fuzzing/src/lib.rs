@@ -6,8 +6,9 @@
 //! through the same code the CLI runs. An entry point may return early on an error (that is
 //! the point: bad input is an error) but must never panic, abort or exhaust memory.
 //!
-//! `fuzz/` (cargo-fuzz, nightly) drives them with libFuzzer; `tests/regressions.rs` runs every
-//! committed seed and every input a fuzzer ever crashed on through them on stable, in CI.
+//! `fuzz/` (cargo-fuzz, nightly; a crate of its own inside this one) drives them with
+//! libFuzzer; `tests/regressions.rs` runs every committed seed and every input a fuzzer ever
+//! crashed on through them on stable, in CI.
 
 mod checkpoint;
 mod files;

@@ -1,5 +1,5 @@
 //! Every committed seed of every fuzz target, and every input a fuzzer crashed on
-//! (`fuzz/regressions/<target>/`), runs through its entry point without a panic.
+//! (`fuzzing/fuzz/regressions/<target>/`), runs through its entry point without a panic.
 
 use std::path::Path;
 
@@ -18,7 +18,7 @@ fn inputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn every_seed_and_regression_input_runs_without_a_panic() {
-    let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz");
+    let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz");
     let mut seeds = 0;
     for (target, entry) in TARGETS {
         let corpus = inputs(&fuzz.join("corpus").join(target));

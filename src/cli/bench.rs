@@ -136,16 +136,14 @@ fn sawyer_peg(args: &BenchArgs) -> Result<()> {
 }
 
 fn sim(args: &BenchArgs) -> Result<()> {
-    let (figures, adapter) = spp_tasks::sim::bench::run(args.repeat.max(1))?;
+    let (figures, adapter) = spp_tools::sim_bench::run(args.repeat.max(1))?;
     println!("simulation layer: 60-body table scene; adapter {adapter}");
     for f in figures {
         println!("  {:<62} {:>12.1} {}", f.name, f.value, f.unit);
     }
     for split in ["train", "all-ood"] {
-        let rate = spp_tasks::spp::bench_view::wrist_view_frames_per_second(
-            split,
-            100 * args.repeat.max(1),
-        )?;
+        let rate =
+            spp_tools::spp_view::wrist_view_frames_per_second(split, 100 * args.repeat.max(1))?;
         let name = format!("one SPP 224x224 wrist view + readback ({split})");
         println!("  {name:<62} {rate:>12.1} frames/s");
     }

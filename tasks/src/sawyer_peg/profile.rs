@@ -13,7 +13,7 @@ use super::arm::Arm;
 use super::config::SawyerPegConfig;
 use super::step_times::{StepTimes, PHASES};
 use super::world::SawyerPegTask;
-use crate::sim::bench::Figure;
+use crate::sim::figure::Figure;
 use crate::sim::render::{render_pool, View};
 
 impl SawyerPegTask {

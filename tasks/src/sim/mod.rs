@@ -2,9 +2,9 @@
 //! the asset catalogue.
 
 pub mod assets;
-pub mod bench;
 pub mod body_spec;
 pub mod drive;
+pub mod figure;
 pub mod guard;
 pub mod physics;
 mod primitives;

@@ -14,7 +14,6 @@
 //! vector, trigger box, blocked moves) and in docs/tasks/spp.md.
 
 mod action_space;
-pub mod bench_view;
 mod config;
 mod factory;
 mod goals;

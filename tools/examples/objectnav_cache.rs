@@ -1,6 +1,6 @@
 //! The frame cache's hit rate under a random agent (rgb mode, one env, hard-coded seed).
 //!
-//! `cargo run --release -p spp-tasks --example objectnav_cache -- 3000`
+//! `cargo run --release -p spp-tools --example objectnav_cache -- 3000`
 
 use rand::{Rng, SeedableRng};
 use spp_benchmark::{

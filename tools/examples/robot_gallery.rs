@@ -1,7 +1,7 @@
 //! Renders each shipped robot in a small scene of its task to `docs/robots/<robot>.png`,
 //! and the Stretch wrist camera's view to `docs/robots/stretch_wrist_camera.png`.
 //!
-//! `cargo run -p spp-tasks --release --example robot_gallery`
+//! `cargo run -p spp-tools --release --example robot_gallery`
 
 use std::path::Path;
 

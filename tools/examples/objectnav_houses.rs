@@ -1,6 +1,6 @@
 //! Generates every split house and prints its size, attempts and generation time.
 //!
-//! `cargo run --release -p spp-tasks --example objectnav_houses`
+//! `cargo run --release -p spp-tools --example objectnav_houses`
 
 use std::time::Instant;
 

@@ -6,9 +6,9 @@ use std::time::Instant;
 
 use spp_benchmark::{eval_task_seed, ObsMode, Task, TaskError, TaskFactory};
 
-use super::{SppConfig, SppFactory, SppTask};
-use crate::sim::assets::Catalogue;
-use crate::sim::render::{Renderer, Scene, View};
+use spp_tasks::sim::assets::Catalogue;
+use spp_tasks::sim::render::{Renderer, Scene, View};
+use spp_tasks::spp::{SppConfig, SppFactory, SppTask};
 
 /// Frames per second of SPP's wrist view over the starts of the first 8 evaluation tasks of
 /// `split` (each view in turn), `frames` frames timed after one warm-up round.

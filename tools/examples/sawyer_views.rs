@@ -2,7 +2,7 @@
 //! a novel-box task, with the peg grasped and with it inserted, to `docs/sawyer-peg/`, plus a
 //! 480x360 overview of each split.
 //!
-//! `cargo run --release -p spp-tasks --example sawyer_views`
+//! `cargo run --release -p spp-tools --example sawyer_views`
 
 use std::path::Path;
 use std::sync::Arc;

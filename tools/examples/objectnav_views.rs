@@ -2,7 +2,7 @@
 //! top-down view (ceiling removed), the robot's 224x224 view at an evaluation start, and its
 //! view at the oracle's End (facing the goal), into `docs/objectnav/`.
 //!
-//! `cargo run --release -p spp-tasks --example objectnav_views`
+//! `cargo run --release -p spp-tools --example objectnav_views`
 
 use std::time::Instant;
 

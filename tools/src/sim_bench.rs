@@ -4,21 +4,12 @@ use std::time::Instant;
 
 use glam::Vec3;
 use rapier3d::math::Pose;
-
-use super::physics::{BodyKind, BodySpec, Physics, PhysicsConfig};
-use super::render::{Camera, Light, Material, Pattern, RenderError, Renderer, Scene, View};
-use super::shapes::Shape;
-
-/// One measured figure.
-#[derive(Clone, Debug)]
-pub struct Figure {
-    /// What was measured.
-    pub name: String,
-    /// The value.
-    pub value: f64,
-    /// Its unit.
-    pub unit: &'static str,
-}
+use spp_tasks::sim::figure::Figure;
+use spp_tasks::sim::physics::{BodyKind, BodySpec, Physics, PhysicsConfig};
+use spp_tasks::sim::render::{
+    Camera, Light, Material, Pattern, RenderError, Renderer, Scene, View,
+};
+use spp_tasks::sim::shapes::Shape;
 
 /// The 60-body scene: floor, table and 58 loose objects on the table.
 pub fn table_scene() -> Physics {

@@ -1,5 +1,5 @@
 //! Renders SPP's wrist camera at the start of evaluation task 0 of every split, and a
-//! third-person view of the room, into `docs/spp/` (run: `cargo run --release -p spp-tasks
+//! third-person view of the room, into `docs/spp/` (run: `cargo run --release -p spp-tools
 //! --example spp_views`).
 
 use std::path::Path;

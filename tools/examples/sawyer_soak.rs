@@ -2,7 +2,7 @@
 //! 300 steps; counts in-place repairs and faults (by kind, with their details) and how often
 //! the peg ended off the table.
 //!
-//! `cargo run --release -p spp-tasks --example sawyer_soak -- [steps] [seed]`
+//! `cargo run --release -p spp-tools --example sawyer_soak -- [steps] [seed]`
 
 use std::collections::BTreeMap;
 use std::time::Instant;
