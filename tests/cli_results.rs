@@ -137,6 +137,36 @@ fn report_writes_plots_tables_and_an_index_and_refuses_corrupt_folders() {
 }
 
 #[test]
+fn report_never_averages_runs_of_different_training_lengths() {
+    let tmp = tempfile::tempdir().unwrap();
+    let runs = tmp.path().join("runs");
+    for (id, steps) in [("short-1", "400"), ("short-2", "400"), ("long-1", "1000")] {
+        let o = common::line_run(&runs, id, steps, "4", &[]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let out = tmp.path().join("report");
+    let o = bench(&["report", runs.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = fs::read_to_string(out.join("table.md")).unwrap();
+    let row = |label: &str| table.lines().find(|l| l.contains(label)).map(str::to_string);
+    let (short, long) = (row("| episodic [400 steps] |"), row("| episodic [1k steps] |"));
+    assert!(short.is_some_and(|r| r.contains("| 2 |")), "two seeds at 400 steps:\n{table}");
+    assert!(long.is_some_and(|r| r.contains("| 1 |")), "one seed at 1k steps:\n{table}");
+    // One length only: no label.
+    let same = tmp.path().join("same");
+    let o = bench(&[
+        "report",
+        runs.join("short-1").to_str().unwrap(),
+        runs.join("short-2").to_str().unwrap(),
+        "--out",
+        same.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = fs::read_to_string(same.join("table.md")).unwrap();
+    assert!(table.contains("| line-v1 | far | episodic |") && !table.contains("steps]"), "{table}");
+}
+
+#[test]
 fn run_records_evaluation_episodes_to_mcap() {
     let tmp = tempfile::tempdir().unwrap();
     let file = tmp.path().join("eval.mcap");

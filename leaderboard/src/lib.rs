@@ -13,7 +13,7 @@ pub mod report_files;
 pub mod site;
 pub mod stats;
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use spp_benchmark::results::{names, read_jsonl, read_run, EvalRecord, ResultsError, RunRecord};
@@ -44,6 +44,12 @@ pub struct GroupKey {
     /// Whether the runs are unfinished (`run.json` status `running`): they are shown apart
     /// from complete runs of the same configuration and marked.
     pub unfinished: bool,
+    /// Training env steps of the runs (`settings.train_steps`): runs trained for different
+    /// lengths are never averaged into one curve.
+    pub train_steps: u64,
+    /// Whether the label names the training length: set when the runs given together hold
+    /// this configuration at more than one length (`episodic [3M steps]`).
+    pub steps_in_label: bool,
 }
 
 impl GroupKey {
@@ -54,10 +60,31 @@ impl GroupKey {
         if self.semantics != spp_benchmark::results::SEMANTICS_VERSION {
             label.push_str(&format!(" [semantics v{}]", self.semantics));
         }
+        if self.steps_in_label {
+            label.push_str(&format!(" [{} steps]", steps_short(self.train_steps)));
+        }
         if self.unfinished {
             label.push_str(" [unfinished]");
         }
         label
+    }
+
+    /// The configuration without the training length: the groups that may need it named.
+    fn configuration(&self) -> Configuration {
+        let k = self.clone();
+        (k.task, k.split, k.regime, k.agent, k.semantics, k.unfinished)
+    }
+}
+
+/// A group's key without its training length.
+type Configuration = (String, String, String, String, u32, bool);
+
+/// A step count as labels write it: `3M`, `200k`, or the number.
+fn steps_short(steps: u64) -> String {
+    match steps {
+        s if s >= 1_000_000 && s % 1_000_000 == 0 => format!("{}M", s / 1_000_000),
+        s if s >= 1_000 && s % 1_000 == 0 => format!("{}k", s / 1_000),
+        s => s.to_string(),
     }
 }
 
@@ -68,8 +95,8 @@ pub fn load_run(dir: &Path, crate_version: &str) -> Result<LoadedRun, ResultsErr
     Ok(LoadedRun { run, evals })
 }
 
-/// Evaluation records of many runs grouped by (task, split, regime, agent); within a group,
-/// one list per run, in the order the runs were given.
+/// Evaluation records of many runs grouped by (task, split, regime, agent, semantics, status,
+/// training length); within a group, one list per run, in the order the runs were given.
 pub fn group_evals(runs: &[LoadedRun]) -> BTreeMap<GroupKey, Vec<Vec<EvalRecord>>> {
     let mut groups: BTreeMap<GroupKey, Vec<Vec<EvalRecord>>> = BTreeMap::new();
     for r in runs {
@@ -85,11 +112,30 @@ pub fn group_evals(runs: &[LoadedRun]) -> BTreeMap<GroupKey, Vec<Vec<EvalRecord>
                 agent: r.run.agent.name.clone(),
                 semantics: r.run.semantics_version,
                 unfinished: r.run.status != spp_benchmark::results::RunStatus::Complete,
+                train_steps: r.run.settings.train_steps,
+                steps_in_label: false,
             };
             groups.entry(key).or_default().push(evals);
         }
     }
+    name_lengths_that_differ(groups)
+}
+
+/// Marks the groups whose configuration appears at more than one training length.
+fn name_lengths_that_differ(
+    groups: BTreeMap<GroupKey, Vec<Vec<EvalRecord>>>,
+) -> BTreeMap<GroupKey, Vec<Vec<EvalRecord>>> {
+    let mut lengths: BTreeMap<Configuration, BTreeSet<u64>> = BTreeMap::new();
+    for key in groups.keys() {
+        lengths.entry(key.configuration()).or_default().insert(key.train_steps);
+    }
     groups
+        .into_iter()
+        .map(|(mut key, per_run)| {
+            key.steps_in_label = lengths[&key.configuration()].len() > 1;
+            (key, per_run)
+        })
+        .collect()
 }
 
 /// An evaluation record with only the fields the report and board read (unit tests).
