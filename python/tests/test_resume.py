@@ -132,6 +132,20 @@ def test_twenty_kill_9s_at_random_moments_leave_the_records_of_an_unbroken_run(
 def test_ctrl_c_at_random_moments_leaves_a_resumable_folder(
     tmp_path: Path, reference: dict[str, tuple[bytes, bytes]]
 ) -> None:
+    # Ctrl-C as a plain interpreter takes it: pytest-xdist's workers ignore SIGINT (their
+    # controller handles it), and `interrupt_main` does nothing while SIGINT is ignored.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        interrupted = _interrupt_runs(tmp_path)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert interrupted >= 1
+    done = drive(tmp_path, "c", "numpy")
+    assert _records(done) == reference["numpy"]
+
+
+def _interrupt_runs(tmp_path: Path) -> int:
+    """Interrupts the run at random moments until one completes; returns how many were cut."""
     rng = random.Random(3)
     interrupted = 0
     for _ in range(6):
@@ -145,9 +159,7 @@ def test_ctrl_c_at_random_moments_leaves_a_resumable_folder(
             interrupted += 1
         finally:
             timer.join()
-    assert interrupted >= 1
-    done = drive(tmp_path, "c", "numpy")
-    assert _records(done) == reference["numpy"]
+    return interrupted
 
 
 @pytest.mark.parametrize(

@@ -18,6 +18,10 @@ import spp_bench
 
 RLLIB = Path(sys.prefix) / "rllib"
 
+# pytest-xdist (scripts/test-all runs `-n auto --dist loadgroup`): every test that starts a Ray
+# cluster runs on one worker, one after another, never two clusters at once.
+pytestmark = pytest.mark.xdist_group("ray")
+
 SCRIPT = """
 import json, gymnasium as gym, ray, spp_bench
 from ray.rllib.algorithms.ppo import PPOConfig

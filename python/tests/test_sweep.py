@@ -12,6 +12,10 @@ import pytest
 
 ray = pytest.importorskip("ray", reason="the sweep tests need ray[tune] (scripts/python-venv)")
 
+# pytest-xdist (scripts/test-all runs `-n auto --dist loadgroup`): every test that starts a Ray
+# cluster runs on one worker, one after another, never two clusters at once.
+pytestmark = pytest.mark.xdist_group("ray")
+
 from spp_bench import sweep  # noqa: E402
 from spp_bench.sweep.__main__ import main as sweep_main  # noqa: E402
 

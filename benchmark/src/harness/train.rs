@@ -199,7 +199,7 @@ impl<'f> Trainer<'f> {
         while self.total_steps() < self.config.train_steps {
             self.lockstep_once(agent, out)?;
             let steps = self.total_steps();
-            if self.core.locksteps() % 64 == 0 {
+            if self.core.locksteps().is_multiple_of(64) {
                 events.train_progress(&self.totals());
             }
             if let Some(stop) = self.config.interrupt_at_step {

@@ -53,7 +53,7 @@ pub fn decode(a: u32) -> Act {
         9 => Act::Release,
         _ => {
             let (dof, step) = moves[(a / 2) as usize];
-            Act::Move { dof, delta: if a % 2 == 0 { step } else { -step } }
+            Act::Move { dof, delta: if a.is_multiple_of(2) { step } else { -step } }
         }
     }
 }

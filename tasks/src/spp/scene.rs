@@ -225,7 +225,7 @@ impl Room {
         if tag >= tags::ROBOT0 {
             let dark = [0.12, 0.12, 0.13];
             let grey = [0.6, 0.6, 0.62];
-            return Material::plain(if tag % 2 == 0 { dark } else { grey });
+            return Material::plain(if tag.is_multiple_of(2) { dark } else { grey });
         }
         self.materials.iter().find(|(t, _)| *t == tag).map_or(Material::plain([0.5; 3]), |m| m.1)
     }

@@ -83,7 +83,7 @@ impl State {
         self.norm.check(shape.inputs)?;
         let r = &self.rollout;
         let n = r.logp.len();
-        if (n == 0) != (r.steps == 0) || (r.steps > 0 && n % r.steps != 0) {
+        if (n == 0) != (r.steps == 0) || (r.steps > 0 && !n.is_multiple_of(r.steps)) {
             return Err(format!("the rollout has {n} entries in {} locksteps", r.steps));
         }
         for (name, got) in [

@@ -1,7 +1,7 @@
 //! Bit-identical results for any thread count, and evaluation tasks that depend on nothing but
 //! (task, split, index).
 
-mod common;
+use crate::common;
 
 use common::{config, line, trainer, Constant, EvalStarts, Tally};
 use spp_baselines::RandomAgent;

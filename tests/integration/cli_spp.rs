@@ -1,7 +1,7 @@
 //! `spp-bench run` on SPP end to end: the README's main command (default agent: the scripted
 //! oracle), a short training run of a learning-free agent under a regime, and SPP's bad input.
 
-mod common;
+use crate::common;
 
 use std::fs;
 

@@ -1,6 +1,6 @@
 //! End-to-end tests of the `spp-bench` command line: list, run, evaluation, resuming and bad input.
 
-mod common;
+use crate::common;
 
 use std::fs;
 

@@ -2,7 +2,7 @@
 //! rendering of both views, a short reset-free training run, the
 //! profile benchmark, the physics adversary, and bad input.
 
-mod common;
+use crate::common;
 
 use std::fs;
 

@@ -6,15 +6,21 @@ use spp_benchmark::check_task;
 fn every_registered_task_passes_the_checker() {
     let factories = spp_tasks::task_factories().unwrap();
     assert!(!factories.is_empty());
-    for f in &factories {
-        let report = check_task(f.as_ref(), &Default::default()).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(report.combinations, f.splits().len() * f.obs_modes().len() * 2);
-        assert!(
-            f.splits().iter().any(|s| s.role == spp_benchmark::SplitRole::Train),
-            "{} has no train split",
-            f.id()
-        );
-    }
+    // One thread per task: the checks are independent and the slowest task sets the time.
+    std::thread::scope(|scope| {
+        for f in &factories {
+            scope.spawn(move || {
+                let report =
+                    check_task(f.as_ref(), &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+                assert_eq!(report.combinations, f.splits().len() * f.obs_modes().len() * 2);
+                assert!(
+                    f.splits().iter().any(|s| s.role == spp_benchmark::SplitRole::Train),
+                    "{} has no train split",
+                    f.id()
+                );
+            });
+        }
+    });
 }
 
 #[test]

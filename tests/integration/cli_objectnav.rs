@@ -2,7 +2,7 @@
 //! `cli_oracles.rs`): an rgb evaluation, soft-End training under
 //! `ours-std` (the measure's resets) and the episodic regime's hard End, and bad input.
 
-mod common;
+use crate::common;
 
 use common::{assert_each_fails, bench, stderr, stdout};
 use spp_benchmark::results::{read_jsonl, PhaseRecord};

@@ -2,7 +2,7 @@
 //! committed entries, no table of it mixes semantics versions, and entries of older semantics
 //! are labelled.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -1,7 +1,7 @@
 //! Resuming a stopped run from its last checkpoint: no record lost or duplicated, bit-identical
 //! to an uninterrupted run, and nothing overwritten when the folder is unusable.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;

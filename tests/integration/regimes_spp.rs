@@ -2,7 +2,7 @@
 //! `fb-rl-gt` reset the step the object falls, and an `ours-std` reset after n_tol = 2 low
 //! phases (its hand then sits still against the wall).
 
-mod common;
+use crate::common;
 
 use common::{config, trainer};
 use spp_benchmark::harness::ResetCause;

@@ -2,7 +2,7 @@
 //! random agent within a small budget; a run cut at a checkpoint and resumed repeats the
 //! uninterrupted run's records exactly.
 
-mod common;
+use crate::common;
 
 use common::{config, line, trainer};
 use spp_baselines::{PpoAgent, PpoConfig, RandomAgent};
@@ -54,13 +54,17 @@ fn an_interrupted_ppo_run_resumes_bit_identically() {
 }
 
 #[test]
-fn a_recurrent_policy_learns_and_resumes_bit_identically() {
+fn a_recurrent_policy_learns_the_line_world() {
     let f = line();
     let spec = common::spec_of(f.as_ref());
     let mut ppo = PpoAgent::new(&spec, PpoConfig { recurrent: 16, ..small() }).unwrap();
     let learned = final_success(&mut ppo, 24_000);
     eprintln!("line world: recurrent ppo {learned} after 24k steps");
     assert!(learned >= 0.8, "recurrent ppo {learned}");
+}
+
+#[test]
+fn a_recurrent_policy_resumes_bit_identically() {
     // ours-std resets envs mid-rollout: the GRU state is zeroed and replayed alike.
     assert_resumes_bit_identically(|| PpoConfig {
         rollout: 32,

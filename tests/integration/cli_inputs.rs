@@ -4,7 +4,7 @@
 //! a damaged newest checkpoint, pruned checkpoints, a resume from another commit, unfinished
 //! runs in a report, submissions mixing protocols.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! decoder reads back (camera images, the 3-D scene, scalar series, training curves), and
 //! `--record-mcap` writes `/poses` and Foxglove `/scene` messages beside every step.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::io::BufReader;

@@ -3,7 +3,7 @@
 //! `run.json` or being written by another process, and submissions that would overwrite an
 //! entry or count a run twice.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! default agent: one table-driven test over the registry (a task or split added later is
 //! covered without a new test). Each run checks what `run.json` records of the protocol.
 
-mod common;
+use crate::common;
 
 use std::fs;
 

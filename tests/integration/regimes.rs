@@ -1,7 +1,7 @@
 //! The measure-triggered regimes on the line world with real dynamics: walking into the pit is
 //! detected, staying free is not.
 
-mod common;
+use crate::common;
 
 use common::{config, line, trainer, Constant};
 use spp_benchmark::harness::ResetCause;

@@ -1,7 +1,7 @@
 //! MCAP recording of evaluation episodes: the file reads back with the `mcap` crate's own
 //! reader, message for message (the line world's images; SPP's `/poses` and `/scene`).
 
-mod common;
+use crate::common;
 
 use spp_benchmark::harness::{evaluate, EvalSpec, Workers};
 use spp_benchmark::record::mcap::McapRecorder;

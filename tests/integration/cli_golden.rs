@@ -3,7 +3,7 @@
 //! `eval.jsonl` byte for byte, and `run.json` except its time stamps, command lines and git
 //! commit. The records were made by the trainer before its lockstep core was factored out.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;

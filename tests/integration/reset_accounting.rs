@@ -1,6 +1,6 @@
 //! Exact step, reset and phase accounting of the phase loop, with real line-world dynamics.
 
-mod common;
+use crate::common;
 
 use common::{config, line, trainer, AlwaysReset, Constant};
 use spp_benchmark::harness::ResetCause;

@@ -1,6 +1,6 @@
 //! End-to-end tests of the `spp-bench` command line: calibrate, measure, MCAP, report, submit and leaderboard.
 
-mod common;
+use crate::common;
 
 use std::fs;
 
