@@ -27,6 +27,7 @@ pub mod scene;
 pub mod space;
 pub mod split;
 pub mod stats;
+pub mod step_count;
 pub mod task;
 pub mod task_factory;
 pub mod task_id;
@@ -48,6 +49,7 @@ pub use rng::{derive_seed, eval_task_seed, stream, SeedPart, StreamRng};
 pub use scene::{PrimitiveShape, ScenePrimitive};
 pub use space::{Action, ActionError, BoxSpace, Space};
 pub use split::{SplitDef, SplitError, SplitRole};
+pub use step_count::format_steps;
 pub use task::{
     LearnerDefaults, MeasureKey, SimFault, StepOutcome, Task, TaskDefaults, TaskError, TaskId,
     TaskMode, TaskSnapshot, TaskSpec,

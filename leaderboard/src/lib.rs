@@ -48,7 +48,7 @@ pub struct GroupKey {
     /// lengths are never averaged into one curve.
     pub train_steps: u64,
     /// Whether the label names the training length: set when the runs given together hold
-    /// this configuration at more than one length (`episodic [3M steps]`).
+    /// this configuration at more than one length (`episodic [3m steps]`).
     pub steps_in_label: bool,
 }
 
@@ -61,7 +61,7 @@ impl GroupKey {
             label.push_str(&format!(" [semantics v{}]", self.semantics));
         }
         if self.steps_in_label {
-            label.push_str(&format!(" [{} steps]", steps_short(self.train_steps)));
+            label.push_str(&format!(" [{} steps]", spp_benchmark::format_steps(self.train_steps)));
         }
         if self.unfinished {
             label.push_str(" [unfinished]");
@@ -78,15 +78,6 @@ impl GroupKey {
 
 /// A group's key without its training length.
 type Configuration = (String, String, String, String, u32, bool);
-
-/// A step count as labels write it: `3M`, `200k`, or the number.
-fn steps_short(steps: u64) -> String {
-    match steps {
-        s if s >= 1_000_000 && s % 1_000_000 == 0 => format!("{}M", s / 1_000_000),
-        s if s >= 1_000 && s % 1_000 == 0 => format!("{}k", s / 1_000),
-        s => s.to_string(),
-    }
-}
 
 /// Reads a run folder written by spp-bench `crate_version`, refusing other versions.
 pub fn load_run(dir: &Path, crate_version: &str) -> Result<LoadedRun, ResultsError> {

@@ -1,17 +1,7 @@
-//! Step counts in regime names: `10k`, `2m`, `1500`.
+//! Step counts in regime names: `10k`, `2m`, `1500` (formatting is `spp_benchmark::format_steps`,
+//! shared with the report's labels; parsing is here).
 
-/// Formats a step count the way regime names spell it (`10000` -> `10k`, `u64::MAX` -> `inf`).
-pub fn format_steps(n: u64) -> String {
-    if n == u64::MAX {
-        "inf".into()
-    } else if n >= 1_000_000 && n.is_multiple_of(1_000_000) {
-        format!("{}m", n / 1_000_000)
-    } else if n >= 1000 && n.is_multiple_of(1000) {
-        format!("{}k", n / 1000)
-    } else {
-        n.to_string()
-    }
-}
+pub use spp_benchmark::format_steps;
 
 /// Parses `10k`, `2.5k`, `1m`, `1500` and `inf` (never: `u64::MAX`); `None` for anything
 /// else or for zero.
