@@ -89,9 +89,10 @@ def _child_env() -> dict[str, str]:
     return dict(os.environ, PYTHONPATH=package if not path else f"{package}{os.pathsep}{path}")
 
 
-# Long enough that 20 kills land before the run ends (the NumPy agent steps at about 16k env
-# steps/s here, the Rust random agent's actions at 37k).
-KILL_RUN_STEPS = {"rust-random": 400_000, "numpy": 240_000}
+# Long enough that 20 kills land before the run ends, with room for a fast machine: at 400k
+# steps the Rust random agent's run once completed after 17 kills on a quiet machine (its
+# actions step at 37k-50k env steps/s, the NumPy agent at 16k-25k).
+KILL_RUN_STEPS = {"rust-random": 800_000, "numpy": 480_000}
 
 
 def _kill_loop(out: Path, run_id: str, agent: str, kills: int, seed: int) -> int:
