@@ -4,6 +4,7 @@ mod bench;
 mod bench_ppo;
 mod board;
 mod calibrate;
+mod learner_threads;
 mod list;
 mod measure;
 mod report;

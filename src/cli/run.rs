@@ -83,9 +83,11 @@ pub fn run(args: RunArgs) -> Result<()> {
     if args.allow_commit_change && args.resume.is_none() {
         anyhow::bail!("--allow-commit-change continues a stopped run: it needs --resume DIR");
     }
+    let threads = args.threads.map(|t| t as usize).unwrap_or_else(default_threads);
+    super::learner_threads::give_learner_threads(threads);
     let registry = Registry::load()?;
     let invocation = Invocation {
-        threads: args.threads.map(|t| t as usize).unwrap_or_else(default_threads),
+        threads,
         command_line: std::env::args().collect(),
         interrupt_at_step: args.interrupt_at_step,
         keep_checkpoints: args.keep_checkpoints,

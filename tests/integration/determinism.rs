@@ -1,5 +1,5 @@
-//! Bit-identical results for any thread count, and evaluation tasks that depend on nothing but
-//! (task, split, index).
+//! Bit-identical results for any thread count (the harness's and the learner's), and evaluation
+//! tasks that depend on nothing but (task, split, index).
 
 use crate::common;
 
@@ -7,6 +7,7 @@ use common::{config, line, trainer, Constant, EvalStarts, Tally};
 use spp_baselines::RandomAgent;
 use spp_benchmark::results::MemoryOutput;
 use spp_benchmark::Space;
+use std::process::Command;
 
 fn run(
     threads: usize,
@@ -74,4 +75,42 @@ fn evaluation_tasks_do_not_depend_on_agent_regime_seed_or_training() {
     }
     // The tasks differ from each other (the seed hash is used).
     assert!(base.windows(2).any(|w| !w[0].bit_eq(&w[1])));
+}
+
+/// A short Sawyer-Peg PPO run whose learner (candle) uses `candle_threads` threads in each pool: two rollouts
+/// of K = 8 x 1024 steps, so each update multiplies 8,192-row batches (large enough for candle's
+/// kernels to split across threads).
+fn sawyer_ppo_files(out: &std::path::Path, candle_threads: &str) -> Vec<(String, Vec<u8>)> {
+    let o = Command::new(env!("CARGO_BIN_EXE_spp-bench"))
+        .env("RAYON_NUM_THREADS", candle_threads)
+        .env("CANDLE_NUM_THREADS", candle_threads)
+        .args(["run", "--task", "sawyer-peg", "--split", "in-domain", "--agent", "ppo"])
+        .args(["--regime", "ours-std", "--agent-option", "epochs=2", "--train-steps", "16384"])
+        .args(["--eval-every", "16384", "--episodes", "2", "--seed", "3", "--threads", "1"])
+        .args(["--run-id", "r", "--quiet", "--out"])
+        .arg(out)
+        .output()
+        .expect("spp-bench runs");
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let root = out.join("r");
+    // run.json records the invocation (time, command line): compare what the run computed.
+    common::read_all(&root)
+        .into_iter()
+        .filter(|(path, _)| !path.ends_with("run.json"))
+        .map(|(path, bytes)| (path.strip_prefix(root.to_str().unwrap()).unwrap().to_owned(), bytes))
+        .collect()
+}
+
+#[test]
+fn the_learners_thread_count_does_not_change_a_ppo_run() {
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let one = sawyer_ppo_files(a.path(), "1");
+    let three = sawyer_ppo_files(b.path(), "3");
+    let names: Vec<&str> = one.iter().map(|(p, _)| p.as_str()).collect();
+    assert!(names.iter().any(|p| p.ends_with("train.jsonl")), "{names:?}");
+    assert!(names.iter().any(|p| p.contains("ckpt-16384")), "{names:?}");
+    assert_eq!(names, three.iter().map(|(p, _)| p.as_str()).collect::<Vec<_>>());
+    for ((path, x), (_, y)) in one.iter().zip(&three) {
+        assert!(x == y, "{path} differs between 1 and 3 candle threads");
+    }
 }

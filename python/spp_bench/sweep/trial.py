@@ -17,6 +17,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import json
+import os
 import shutil
 import sys
 from collections.abc import Callable
@@ -256,6 +257,10 @@ def run_point(
             return "new"
         return "restarted" if trial.run.resumed_at_step is None else "resumed"
     grouper = CheckpointGrouper(len(point.splits), point.run_id, report)
+    # The Rust learner (candle) keeps its own thread pools, every physical core unless told: give
+    # them the trial's threads, as `spp-bench run` does (its results do not depend on the count).
+    for name in ("RAYON_NUM_THREADS", "CANDLE_NUM_THREADS"):
+        os.environ.setdefault(name, str(point.threads))
 
     def on_eval(line: str) -> None:
         grouper(json.loads(line))
