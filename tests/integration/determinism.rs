@@ -77,9 +77,9 @@ fn evaluation_tasks_do_not_depend_on_agent_regime_seed_or_training() {
     assert!(base.windows(2).any(|w| !w[0].bit_eq(&w[1])));
 }
 
-/// A short Sawyer-Peg PPO run whose learner (candle) uses `candle_threads` threads in each pool: two rollouts
-/// of K = 8 x 1024 steps, so each update multiplies 8,192-row batches (large enough for candle's
-/// kernels to split across threads).
+/// A short Sawyer-Peg PPO run whose learner (candle) uses `candle_threads` threads in each of
+/// its pools: two rollouts of K = 8 x 1024 steps, so each update multiplies 8,192-row batches
+/// (large enough for candle's kernels to split across threads).
 fn sawyer_ppo_files(out: &std::path::Path, candle_threads: &str) -> Vec<(String, Vec<u8>)> {
     let o = Command::new(env!("CARGO_BIN_EXE_spp-bench"))
         .env("RAYON_NUM_THREADS", candle_threads)
