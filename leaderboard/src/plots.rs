@@ -4,6 +4,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Once;
 
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+use image::ImageEncoder;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use spp_benchmark::results::{write_atomic, EvalRecord};
@@ -205,8 +207,10 @@ fn write_figure(stem: &Path, figure: &impl Figure) -> Result<(), String> {
         let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
         figure.draw_on(&root)?;
     }
+    // Best deflate with adaptive filters: a figure is a quarter of the size of the fast
+    // default's (committed reports are part of every clone), for a few milliseconds more.
     let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png)
+    PngEncoder::new_with_quality(&mut png, CompressionType::Best, FilterType::Adaptive)
         .write_image(&rgb, SIZE.0, SIZE.1, image::ExtendedColorType::Rgb8)
         .map_err(|e| e.to_string())?;
     write_atomic(&stem.with_extension("png"), &png).map_err(|e| e.to_string())
@@ -231,8 +235,6 @@ impl Figure for Curves<'_> {
 pub fn write_plot(stem: &Path, title: &str, series: &[Series], axis: Axis) -> Result<(), String> {
     write_figure(stem, &Curves { title, series, axis })
 }
-
-use image::ImageEncoder;
 
 /// A measure trace: each measure's value at the failed phase ends of one env over training,
 /// with the env's resets as vertical lines (the paper's figure of measures during training).

@@ -5,7 +5,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use spp_benchmark::results::{names, read_jsonl, write_atomic, PhaseRecord, ResultsError};
+use serde::Deserialize;
+use spp_benchmark::results::{
+    names, packed_copy, read_json, read_jsonl, write_atomic, PhaseRecord, ResultsError,
+};
 use thiserror::Error;
 
 use crate::plots::{series, trace_of, write_plot, write_trace, Axis};
@@ -102,6 +105,29 @@ fn diagnostics(runs: &[LoadedRun]) -> String {
         ));
     }
     s
+}
+
+/// The part of `train-summary.json` a report reads: whether any interval logged measures.
+#[derive(Deserialize)]
+struct SummaryIntervals {
+    intervals: Vec<SummaryInterval>,
+}
+
+#[derive(Deserialize)]
+struct SummaryInterval {
+    measures: BTreeMap<String, serde_json::Value>,
+}
+
+/// For a run folder that keeps its phase log's summary in place of the log (plain or packed):
+/// whether the summary has measure values; `None` when the log is there or no summary is.
+fn summary_in_place_of_log(dir: &Path) -> Result<Option<bool>, ResultsError> {
+    let log = dir.join(names::TRAIN);
+    let summary = dir.join(names::TRAIN_SUMMARY);
+    if log.exists() || packed_copy(&log).is_some() || !summary.exists() {
+        return Ok(None);
+    }
+    let read: SummaryIntervals = read_json(&summary)?;
+    Ok(Some(read.intervals.iter().any(|i| !i.measures.is_empty())))
 }
 
 /// The runs, each with its status and the commit(s) of the builds that wrote it; a warning
@@ -204,7 +230,14 @@ pub fn write_report(
         ));
     }
     let mut traces = String::new();
+    let mut summarized = Vec::new();
     for (dir, run) in dirs.iter().zip(&runs) {
+        if let Some(measured) = summary_in_place_of_log(dir)? {
+            if measured {
+                summarized.push(format!("`{}`", run.run.run_id));
+            }
+            continue;
+        }
         let phases: Vec<PhaseRecord> = read_jsonl(&dir.join(names::TRAIN))?;
         let trace = trace_of(&phases);
         if trace.measures.is_empty() {
@@ -216,8 +249,15 @@ pub fn write_report(
         write_trace(&path, &title, &trace).map_err(plot_err(path.clone()))?;
         traces.push_str(&format!("### {}\n\n![measure trace]({stem}.png)\n\n", run.run.run_id));
     }
-    if traces.is_empty() {
+    if traces.is_empty() && summarized.is_empty() {
         traces = "No run logged measure values (only ours-* and probe-N regimes do).\n".into();
+    }
+    if !summarized.is_empty() {
+        traces.push_str(&format!(
+            "Not traced: {} (each keeps `{}`, its phase log summed up per checkpoint with the log's SHA-256, in place of the log).\n",
+            summarized.join(", "),
+            names::TRAIN_SUMMARY
+        ));
     }
     let index = format!(
         "# spp-bench report\n\n{} runs in {} groups (task, split, regime, agent); spp-bench {crate_version}.\n\n\

@@ -18,6 +18,7 @@ mod committed_board;
 mod determinism;
 mod determinism_rgb;
 mod docs_links;
+mod log_summary;
 mod ppo;
 mod record;
 // The recording test reads .rrd files back: it needs the recorder (cargo feature `rerun`).

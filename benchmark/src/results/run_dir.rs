@@ -24,6 +24,9 @@ pub mod names {
     pub const TRAIN: &str = "train.jsonl";
     /// One line per checkpoint and split.
     pub const EVAL: &str = "eval.jsonl";
+    /// The phase log summed up per checkpoint, with its SHA-256: a claim record of seed 2 or 3
+    /// keeps it in place of the log (`scripts/summarize-log`, docs/claims.md).
+    pub const TRAIN_SUMMARY: &str = "train-summary.json";
     /// Prefix of checkpoint folders `ckpt-<total steps>`.
     pub const CHECKPOINT_PREFIX: &str = "ckpt-";
 }
