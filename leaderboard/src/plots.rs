@@ -68,8 +68,9 @@ pub fn series(groups: &BTreeMap<GroupKey, Vec<Vec<EvalRecord>>>, axis: Axis) -> 
         .collect()
 }
 
-/// Line colours (matplotlib's tab10), cycled.
-const PALETTE: [RGBColor; 10] = [
+/// Line colours: matplotlib's tab10, then the dark row of tab20b, so that a figure of up to 20
+/// groups (the v3 claim reports have 11) never draws two groups in one colour.
+const PALETTE: [RGBColor; 20] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -80,7 +81,22 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(127, 127, 127),
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
+    RGBColor(57, 59, 121),
+    RGBColor(99, 121, 57),
+    RGBColor(140, 109, 49),
+    RGBColor(132, 60, 57),
+    RGBColor(123, 65, 115),
+    RGBColor(82, 84, 163),
+    RGBColor(140, 162, 82),
+    RGBColor(189, 158, 57),
+    RGBColor(173, 73, 74),
+    RGBColor(165, 81, 148),
 ];
+
+/// The colour of the `i`-th group of a figure (cycled after 20).
+fn colour(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
 
 /// Height of the legend band under a figure with `n` entries (two per row).
 fn legend_height(n: usize) -> u32 {
@@ -124,11 +140,8 @@ where
         Axis::Steps => crate::axis_ticks::step_ticks(&xs),
     };
     let (plot, legend) = root.split_vertically(SIZE.1 - legend_height(series.len()));
-    let entries: Vec<(String, RGBColor)> = series
-        .iter()
-        .enumerate()
-        .map(|(i, s)| (s.label.clone(), PALETTE[i % PALETTE.len()]))
-        .collect();
+    let entries: Vec<(String, RGBColor)> =
+        series.iter().enumerate().map(|(i, s)| (s.label.clone(), colour(i))).collect();
     draw_legend(&legend, &entries)?;
     let mut chart = ChartBuilder::on(&plot);
     chart
@@ -137,7 +150,6 @@ where
         .margin_right(44)
         .x_label_area_size(44)
         .y_label_area_size(56);
-    let palette = PALETTE;
     let label_of = |x: &f64| {
         ticks.iter().find(|(t, _)| (t - x).abs() <= 1e-9 * t.abs().max(1.0)).map_or_else(
             || match axis {
@@ -159,7 +171,7 @@ where
                 .draw()
                 .map_err(err)?;
             for (i, s) in series.iter().enumerate() {
-                let color = palette[i % palette.len()];
+                let color = colour(i);
                 let band: Vec<(f64, f64)> = s
                     .points
                     .iter()
@@ -340,4 +352,17 @@ pub fn trace_of(phases: &[spp_benchmark::results::PhaseRecord]) -> Trace {
         }
     }
     Trace { measures, resets }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn twenty_groups_get_twenty_colours() {
+        let colours: std::collections::BTreeSet<(u8, u8, u8)> =
+            (0..20).map(|i| colour(i).rgb()).collect();
+        assert_eq!(colours.len(), 20);
+        assert_eq!(colour(20).rgb(), colour(0).rgb());
+    }
 }
