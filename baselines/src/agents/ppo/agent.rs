@@ -258,7 +258,7 @@ impl PpoAgent {
         if train {
             self.state.norm.update(&feats);
         }
-        self.state.norm.apply(&mut feats);
+        self.state.norm.apply(&mut feats, self.state.config.input_min_spread);
         let mut inputs = self.inputs(&feats, &images, &tokens)?;
         let hidden = self.hidden_before(&input, train);
         inputs.hidden = self.hidden_tensor(&hidden)?;
@@ -345,7 +345,7 @@ impl PpoAgent {
         }
         let mut trunc = vec![0f32; transitions.len()];
         if !which.is_empty() {
-            self.state.norm.apply(&mut final_feats);
+            self.state.norm.apply(&mut final_feats, self.state.config.input_min_spread);
             let finals = || which.iter().filter_map(|&i| transitions[i].final_observation.as_ref());
             let final_images = self.images_of(finals());
             let final_tokens = self.tokens_of(finals());

@@ -53,6 +53,10 @@ pub struct PpoConfig {
     /// One actor-critic per goal kind, as the paper trains FB-RL: backward goals get their own
     /// network (`pi1.`), task and random goals share the first.
     pub two_policy: bool,
+    /// The smallest spread the input normaliser divides a feature by (`features::MIN_SPREAD`,
+    /// 0.05, since semantics v3; 0 gives semantics v2's `sqrt(var + 1e-8)` alone: an ablation
+    /// setting, docs/claims.md "What the SPP jump is due to").
+    pub input_min_spread: f64,
 }
 
 impl Default for PpoConfig {
@@ -86,6 +90,7 @@ impl PpoConfig {
             prompt_dim: 16,
             prompt_vocab: 256,
             recurrent: 0,
+            input_min_spread: super::features::MIN_SPREAD,
         }
     }
 
@@ -155,6 +160,9 @@ impl PpoConfig {
         let (clip, norm) = (f64::from(self.clip), f64::from(self.max_grad_norm));
         if !(positive(self.lr) && positive(self.lr_end) && positive(clip) && positive(norm)) {
             return Err("lr, lr_end, clip and max_grad_norm must be positive and finite".into());
+        }
+        if !(0.0..=10.0).contains(&self.input_min_spread) {
+            return Err(format!("input_min_spread {} must lie in [0, 10]", self.input_min_spread));
         }
         if !(self.value_coef.is_finite() && self.entropy_coef.is_finite()) {
             return Err("value_coef and entropy_coef must be finite".into());

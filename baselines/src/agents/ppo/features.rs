@@ -37,7 +37,8 @@ pub fn push_features(obs: &Observation, out: &mut Vec<f32>) {
 pub const MIN_SPREAD: f64 = 0.05;
 
 /// Running mean and variance per feature (Welford, merged per batch), applied as
-/// `(x - mean) / max(sqrt(var + 1e-8), MIN_SPREAD)` clipped to +/- 10; frozen in evaluation.
+/// `(x - mean) / max(sqrt(var + 1e-8), min_spread)` clipped to +/- 10 (`min_spread` is
+/// [`MIN_SPREAD`] unless the PPO setting `input_min_spread` says otherwise); frozen in evaluation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunningNorm {
     mean: Vec<f64>,
@@ -92,12 +93,12 @@ impl RunningNorm {
         self.count += n;
     }
 
-    /// Normalises rows in place.
-    pub fn apply(&self, rows: &mut [f32]) {
+    /// Normalises rows in place, dividing by at least `min_spread`.
+    pub fn apply(&self, rows: &mut [f32], min_spread: f64) {
         let dim = self.mean.len();
         for (i, x) in rows.iter_mut().enumerate() {
             let d = i % dim;
-            let spread = (self.var[d] + 1e-8).sqrt().max(MIN_SPREAD);
+            let spread = (self.var[d] + 1e-8).sqrt().max(min_spread);
             let z = (f64::from(*x) - self.mean[d]) / spread;
             *x = z.clamp(-10.0, 10.0) as f32;
         }
@@ -116,13 +117,25 @@ mod tests {
         norm.update(&rows);
         let mut at = [0.6, 0.5];
         let mut shifted = [0.61, 0.51];
-        norm.apply(&mut at);
-        norm.apply(&mut shifted);
+        norm.apply(&mut at, MIN_SPREAD);
+        norm.apply(&mut shifted, MIN_SPREAD);
         let moved = (shifted[0] - at[0]).abs();
         assert!(moved < 1.0, "1 cm moved the constant feature's input by {moved}");
         assert!(moved > 0.05, "the constant feature no longer reacts at all: {moved}");
         // A feature with a real spread is normalised by it, as before.
         let spread = (shifted[1] - at[1]).abs();
         assert!((spread - 0.01 / 0.2887).abs() < 2e-3, "{spread}");
+    }
+
+    #[test]
+    fn without_the_floor_a_centimetre_saturates_a_constant_feature_as_in_semantics_v2() {
+        let mut norm = RunningNorm::new(1);
+        norm.update(&[0.6; 1000]);
+        let mut at = [0.6];
+        let mut shifted = [0.61];
+        norm.apply(&mut at, 0.0);
+        norm.apply(&mut shifted, 0.0);
+        assert!(at[0].abs() < 0.01, "{}", at[0]);
+        assert_eq!(shifted[0], 10.0, "the ablation setting lost v2's clip");
     }
 }
