@@ -8,40 +8,16 @@ use std::process::Command;
 
 use sha2::{Digest, Sha256};
 
-use crate::common::{bench, stderr};
-
-/// A short ours-std run on the line world (its phase log has measure values).
-fn run_ours_std(runs: &Path) {
-    let o = bench(&[
-        "run",
-        "--agent",
-        "random",
-        "--split",
-        "far",
-        "--regime",
-        "ours-std",
-        "--train-steps",
-        "1200",
-        "--eval-every",
-        "400",
-        "--episodes",
-        "4",
-        "--seed",
-        "1",
-        "--out",
-        runs.to_str().unwrap(),
-        "--run-id",
-        "ours-std-1",
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-}
+use crate::common::{bench, line_run, stderr};
 
 #[test]
 fn a_record_with_a_log_summary_in_place_of_its_log_reports_without_its_trace() {
     let tmp = tempfile::tempdir().unwrap();
     let runs = tmp.path().join("runs");
-    run_ours_std(&runs);
+    // ours-std on the line world: its phase log has measure values.
+    let args = ["--agent", "random", "--regime", "ours-std", "--seed", "1"];
+    let o = line_run(&runs, "ours-std-1", "600", "4", &args);
+    assert!(o.status.success(), "{}", stderr(&o));
     let dir = runs.join("ours-std-1");
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/summarize-log");
     let o = Command::new("python3").arg(&script).arg(&dir).output().expect("python3 runs");
@@ -56,7 +32,7 @@ fn a_record_with_a_log_summary_in_place_of_its_log_reports_without_its_trace() {
     assert_eq!(summary["log"]["lines"], lines);
     let intervals = summary["intervals"].as_array().unwrap();
     assert_eq!(intervals.len(), 3, "one per checkpoint after the start: {summary}");
-    assert_eq!(intervals[2]["steps_to"], 1200);
+    assert_eq!(intervals[2]["steps_to"], 600);
     let sum = |field: &str| -> u64 {
         let kinds = intervals.iter().flat_map(|i| i["phases"].as_object().unwrap().values());
         kinds.map(|k| k[field].as_u64().unwrap()).sum()

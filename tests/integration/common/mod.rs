@@ -192,8 +192,6 @@ pub fn spec_of(factory: &dyn TaskFactory) -> spp_benchmark::TaskSpec {
     spp_runner::training_spec(factory, spp_benchmark::ObsMode::State, &options).unwrap()
 }
 
-/// Runs each `spp-bench` command line, which must fail with a message containing its text and
-/// leave nothing in `out`.
 /// A short line-world run into `out/<id>`: `train_steps` steps with a checkpoint every 200, K = 2,
 /// `episodes` evaluation episodes (`extra` appended).
 pub fn line_run(out: &Path, id: &str, train_steps: &str, episodes: &str, extra: &[&str]) -> Output {
@@ -219,6 +217,8 @@ pub fn line_run(out: &Path, id: &str, train_steps: &str, episodes: &str, extra: 
     bench(&[&base[..], extra].concat())
 }
 
+/// Runs each `spp-bench` command line, which must fail with a message containing its text and
+/// leave nothing in `out`.
 pub fn assert_each_fails(cases: &[(&[&str], &str)], out: &Path) {
     for (args, expected) in cases {
         let o = bench(args);
