@@ -77,12 +77,25 @@ def hyper_parameters(
         raise ValueError(
             f"encoder {values['encoder']!r}; accepted: {', '.join(torch_nets.ENCODERS)}"
         )
-    if values["encoder"] == "clip-rn50" and not values["encoder_weights"]:
-        raise ValueError("encoder clip-rn50 is a frozen pretrained trunk: give encoder_weights")
+    if values["encoder"] in torch_nets.NEEDS_WEIGHTS and not values["encoder_weights"]:
+        raise ValueError(
+            f"encoder {values['encoder']} is a frozen pretrained trunk: give encoder_weights "
+            "(pretrain_encoder.py writes one for the pretrained encoder)"
+        )
+    if values["encoder"] == "pretrained" and "image_size" not in options:
+        # The size the trunk was pretrained at, as its bundle says.
+        meta = torch_nets.read_bundle_meta(values["encoder_weights"]) or {}
+        values["image_size"] = int(meta.get("image_size", values["image_size"]))
     if not 0 <= values["shift"] <= values["image_size"] // 4:
         raise ValueError(f"shift {values['shift']}; accepted: 0..={values['image_size'] // 4}")
     if not 16 <= values["image_size"] <= 512:
         raise ValueError(f"image_size {values['image_size']}; accepted: 16..=512")
+    low = torch_nets.PRETRAINED_MIN_SIDE
+    if values["encoder"] == "pretrained" and values["image_size"] < low:
+        raise ValueError(
+            f"image_size {values['image_size']}: the pretrained encoder reads at least {low} px; "
+            f"accepted: {low}..=512"
+        )
     if values["device"] not in ("auto", "cpu", "cuda"):
         raise ValueError(f"device {values['device']!r}; accepted: auto, cpu, cuda")
     if values["amp"] not in ("auto", "on", "off"):

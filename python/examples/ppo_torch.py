@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import hashlib
 import json
 import sys
 import time
@@ -63,11 +64,15 @@ GYM_IDS = {
 
 class Observations:
     """A batch of observations on the device: camera frames (uint8 ``(N, 3, S, S)`` at the
-    encoder's side ``S``, ``torch_nets.resize_frames``), the vector part (``proprio``,
-    ``goal``, ``state``, one-hot goal kind) and the prompt's word buckets."""
+    encoder's side ``S``, ``torch_nets.resize_frames``; a frozen encoder's output instead
+    once ``net`` is set), the vector part (``proprio``, ``goal``, ``state``, one-hot goal
+    kind) and the prompt's word buckets."""
 
     def __init__(self, cameras: list[str], device: torch.device, side: int) -> None:
         self.cameras, self.device, self.side = cameras, device, side
+        #: The network whose frozen encoders' outputs replace their cameras' frames (set once
+        #: weights are loaded); None: frames as they are.
+        self.net: ActorCritic | None = None
 
     def vector(self, obs: dict[str, np.ndarray]) -> torch.Tensor:
         kind = np.eye(3, dtype=np.float32)[obs["goal_kind"]]
@@ -75,7 +80,7 @@ class Observations:
         return torch.from_numpy(np.concatenate(parts, axis=1)).to(self.device)
 
     def __call__(self, obs: dict[str, np.ndarray], prompts: list[str]) -> dict[str, torch.Tensor]:
-        out = {
+        out: dict[str, torch.Tensor] = {
             c: torch_nets.resize_frames(
                 torch.from_numpy(obs[c]).to(self.device, non_blocking=True), self.side
             )
@@ -83,7 +88,7 @@ class Observations:
         }
         out["vector"] = self.vector(obs)
         out["tokens"] = torch.from_numpy(torch_nets.prompt_tokens(prompts)).to(self.device)
-        return out
+        return out if self.net is None else self.net.encoder.features(out)
 
 
 class ActorCritic(nn.Module):
@@ -109,7 +114,8 @@ class ActorCritic(nn.Module):
             self.critic = _mlp(vector_dim, hp.hidden, 1, 1.0)
 
     def forward(self, x: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
-        """Logits (all action dimensions side by side) and values."""
+        """Logits (all action dimensions side by side) and values; a camera whose encoder is
+        frozen enters as its cached features (``Observations`` computes them)."""
         if self.visual:
             h = self.trunk(self.encoder(x, x["vector"], x["tokens"]))
             return self.actor(h), self.critic(h).squeeze(-1)
@@ -152,15 +158,16 @@ class Rollout:
 
 
 class Timer:
-    """Seconds per part of the loop (``env``: the Rust step, render included; ``act``: the
-    rollout's forward passes and sampling; ``forward`` and ``backward``: the PPO epochs'
+    """Seconds per part of the loop (``env``: the Rust step, render included; ``encode``:
+    frames to the device, resized, and through a frozen encoder (once per frame); ``act``:
+    the rollout's forward passes and sampling; ``forward`` and ``backward``: the PPO epochs'
     forward passes with the losses, and their backward passes with the optimiser steps (GAE
     counts as forward); ``eval``: checkpoint evaluations)."""
 
     def __init__(self, device: torch.device) -> None:
         self.device = device
         self.seconds: dict[str, float] = dict.fromkeys(
-            ["env", "act", "forward", "backward", "eval"], 0.0
+            ["env", "encode", "act", "forward", "backward", "eval"], 0.0
         )
 
     @contextlib.contextmanager
@@ -205,8 +212,12 @@ def train(trial: Trial, timer: Timer | None = None) -> None:
             raise ValueError(
                 "encoder_weights: state mode has no image encoder (use --obs-mode rgb)"
             )
-        for encoder in net.encoder.images.values():
-            torch_nets.load_frozen(encoder, hp.encoder_weights)
+        expect = {"task": point.task, "image_size": hp.image_size, "encoder": hp.encoder}
+        net.encoder.freeze(hp.encoder_weights, expect)
+        to_device.net = net
+        # The weights are part of the configuration: their digest goes into run.json.
+        digest = hashlib.sha256(Path(hp.encoder_weights).read_bytes()).hexdigest()
+        hp.encoder_sha256 = digest
     params = [p for p in net.parameters() if p.requires_grad]
     opt = torch.optim.Adam(params, lr=hp.lr, eps=1e-5)
     # The agent's part of each checkpoint: weights, Adam, torch's RNG, and the rollout so far
@@ -290,7 +301,8 @@ def train(trial: Trial, timer: Timer | None = None) -> None:
             if "_prompt" in info:
                 for i in np.flatnonzero(info["_prompt"]):
                     prompts[i] = info["prompt"][i]
-            x = to_device(obs, prompts)
+            with timer.part("encode"):
+                x = to_device(obs, prompts)
             at["t"] = t + 1
             with timer.part("eval"):
                 run.after_step(policy)  # evaluates and checkpoints when due

@@ -9,15 +9,23 @@ Encoders (``--encoder``):
   strides) up to its last width.
 - ``impala``: the IMPALA ResNet (three stacks of 16, 32, 32 channels, each a 3x3 conv, a 3x3/2
   max pool and two residual blocks; a 256 linear).
+- ``pretrained``: the reference's Sawyer-Peg CNN (32 8x8/4, 64 4x4/2, 32 3x3/1: a 32 x 4 x 4
+  map at 64 px), frozen, pretrained on the task's training split by
+  ``pretrain_encoder.py`` (regressing what the simulator knows the frame shows), and a
+  trainable 256 ReLU linear over its flattened map: the CPU visual track's encoder. It needs
+  ``--encoder-weights`` (a file ``pretrain_encoder.py`` wrote, for the same task and size).
 - ``clip-rn50``: CLIP's ResNet-50 image trunk (the ``ModifiedResNet`` of the ``clip``
   package: a 3-conv stem, anti-aliased strided bottlenecks), frozen, read at its last feature
   map (2048 x 7 x 7 at 224 px) and compressed by a trainable 1x1 conv stack (2048 -> 128 ->
   32), as AllenAct's CLIP ResNet baselines: the paper's SPP encoder. It needs
   ``--encoder-weights`` (the trunk is useless untrained).
 
-``--encoder-weights PATH`` loads a state dict (``torch.save(module.state_dict(), PATH)``)
-into the image encoder and freezes it; a dict whose keys or shapes do not match is refused
-naming the first difference (:func:`load_frozen`).
+``--encoder-weights PATH`` loads a state dict (``torch.save(module.state_dict(), PATH)``),
+or an encoder bundle (:func:`save_bundle`: the state dict with the task and camera size it
+was trained for), into the image encoder's pretrained part and freezes it; a dict whose keys
+or shapes do not match, or a bundle of another task or size, is refused naming the first
+difference (:func:`load_frozen`). A frozen part's output is computed once per frame and
+cached in the rollout (:meth:`ObsEncoder.features`): updates train only what follows it.
 """
 
 from __future__ import annotations
@@ -31,7 +39,13 @@ import torch.nn.functional as F
 from torch import nn
 
 #: The image encoders ``--encoder`` accepts.
-ENCODERS = ("nature", "impala", "clip-rn50")
+ENCODERS = ("nature", "impala", "pretrained", "clip-rn50")
+#: Encoders that are useless without pretrained weights (``--encoder-weights``).
+NEEDS_WEIGHTS = ("pretrained", "clip-rn50")
+#: The smallest image side the pretrained encoder's trunk reads (its three convs need it).
+PRETRAINED_MIN_SIDE = 36
+#: The ``format`` of an encoder bundle (:func:`save_bundle`).
+BUNDLE_FORMAT = "spp-bench-encoder/1"
 #: Hash buckets of the prompt's words (the Rust PPO's ``prompt_vocab``).
 PROMPT_VOCAB = 256
 #: Width of the prompt's word embedding (the Rust PPO's ``prompt_dim``).
@@ -97,6 +111,51 @@ class ImpalaCnn(nn.Module):
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return self.out(self.convs(x))
+
+
+class SmallTrunk(nn.Module):
+    """The pretrained encoder's frozen part: the reference's Sawyer-Peg visual CNN
+    (``layer_channels [32, 64, 32]``, kernels 8, 4, 3, strides 4, 2, 1, ReLU), flattened:
+    32 x 4 x 4 = 512 features at 64 px (2.9 M multiply-adds a frame), 32 x 7 x 7 at 84."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.convs = nn.Sequential(
+            nn.Conv2d(3, 32, 8, stride=4),
+            nn.ReLU(),
+            nn.Conv2d(32, 64, 4, stride=2),
+            nn.ReLU(),
+            nn.Conv2d(64, 32, 3, stride=1),
+            nn.ReLU(),
+            nn.Flatten(),
+        )
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.convs(x)
+
+
+class PretrainedCnn(nn.Module):
+    """:class:`SmallTrunk` (frozen once weights are loaded) and a trainable compressor, a
+    256-wide ReLU linear over the flattened map."""
+
+    def __init__(self, side: int) -> None:
+        super().__init__()
+        self.trunk = SmallTrunk()
+        with torch.no_grad():
+            flat = self.trunk(torch.zeros(1, 3, side, side)).shape[1]
+        self.compress = nn.Sequential(nn.Linear(flat, 256), nn.ReLU())
+        self.dim = 256
+
+    def frozen_part(self) -> nn.Module:
+        """The part pretrained weights go into (the trunk)."""
+        return self.trunk
+
+    def head(self, features: torch.Tensor) -> torch.Tensor:
+        """The trainable part, on the frozen part's output."""
+        return self.compress(features)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.head(self.trunk(x))
 
 
 class _Bottleneck(nn.Module):
@@ -195,6 +254,10 @@ class ClipEncoder(nn.Module):
         """The part pretrained weights go into (the trunk)."""
         return self.trunk
 
+    def head(self, features: torch.Tensor) -> torch.Tensor:
+        """The trainable part (compressor and linear), on the trunk's feature map."""
+        return self.out(self.compress(features))
+
     def train(self, mode: bool = True) -> ClipEncoder:
         """Trains the compressor; the frozen trunk's batch norms stay in eval mode."""
         super().train(mode)
@@ -204,7 +267,7 @@ class ClipEncoder(nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         with torch.no_grad():
             features = self.trunk(x)
-        return self.out(self.compress(features))
+        return self.head(features)
 
 
 def make_image_encoder(name: str, side: int) -> nn.Module:
@@ -213,6 +276,8 @@ def make_image_encoder(name: str, side: int) -> nn.Module:
         return NatureCnn(side)
     if name == "impala":
         return ImpalaCnn(side)
+    if name == "pretrained":
+        return PretrainedCnn(side)
     if name == "clip-rn50":
         return ClipEncoder(side)
     raise ValueError(f"unknown encoder {name!r}; accepted: {', '.join(ENCODERS)}")
@@ -227,19 +292,68 @@ def clip_trunk_state(state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     return {k: v for k, v in state.items() if not k.startswith("attnpool.")}
 
 
-def load_frozen(encoder: nn.Module, path: str | Path) -> None:
-    """Loads the state dict at ``path`` into ``encoder``'s pretrained part (the CLIP trunk, or
-    the whole encoder) and freezes that part (no gradients, batch norm in eval mode).
+def save_bundle(path: str | Path, trunk: nn.Module, meta: dict[str, object]) -> None:
+    """Writes ``trunk``'s state dict with ``meta`` (``task``, ``camera_px``, ``encoder``, how
+    it was made) to ``path`` (a temporary file, then renamed): what ``pretrain_encoder.py``
+    writes and :func:`load_frozen` checks."""
+    path = Path(path)
+    bundle = {
+        "format": BUNDLE_FORMAT,
+        "meta": dict(meta),
+        "state_dict": {k: v.detach().clone() for k, v in trunk.state_dict().items()},
+    }
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save(bundle, tmp)
+    tmp.replace(path)
+
+
+def read_bundle_meta(path: str | Path) -> dict[str, object] | None:
+    """The ``meta`` of the encoder bundle at ``path``, or None for a plain state dict.
 
     Raises:
-        ValueError: the file is not a state dict, or a key is missing, unexpected or of
-            another shape (the message names it, with both shapes).
+        ValueError: the file cannot be read.
     """
-    target = encoder.frozen_part() if hasattr(encoder, "frozen_part") else encoder
+    state = _read_weights(path)
+    return dict(state["meta"]) if _is_bundle(state) else None
+
+
+def _read_weights(path: str | Path) -> object:
     try:
-        state = torch.load(Path(path), map_location="cpu", weights_only=True)
+        return torch.load(Path(path), map_location="cpu", weights_only=True)
     except Exception as e:  # noqa: BLE001  (any unreadable file: OSError, UnpicklingError, ...)
         raise ValueError(f"encoder weights {path}: cannot be read as a state dict ({e})") from e
+
+
+def _is_bundle(state: object) -> bool:
+    return isinstance(state, dict) and state.get("format") == BUNDLE_FORMAT
+
+
+def load_frozen(
+    encoder: nn.Module, path: str | Path, expect: dict[str, object] | None = None
+) -> None:
+    """Loads the state dict at ``path`` into ``encoder``'s pretrained part (the CLIP or
+    small trunk, or the whole encoder) and freezes that part (no gradients, batch norm in eval
+    mode). An encoder bundle (:func:`save_bundle`) must agree with ``expect`` on every key it
+    names (``task``, ``camera_px``, ``encoder``).
+
+    Raises:
+        ValueError: the file is not a state dict, a key is missing, unexpected or of another
+            shape (the message names it, with both shapes), or the bundle was made for
+            another task, camera size or encoder (the message names both values).
+    """
+    target = encoder.frozen_part() if hasattr(encoder, "frozen_part") else encoder
+    state = _read_weights(path)
+    if _is_bundle(state):
+        assert isinstance(state, dict)
+        meta = state["meta"]
+        for key, wanted in (expect or {}).items():
+            if key in meta and meta[key] != wanted:
+                raise ValueError(
+                    f"encoder weights {path}: made for {key} {meta[key]!r}, this run has "
+                    f"{key} {wanted!r}; accepted: a file pretrain_encoder.py wrote for "
+                    f"{key} {wanted!r}"
+                )
+        state = state["state_dict"]
     if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor) for v in state.values()):
         raise ValueError(f"encoder weights {path}: not a state dict of tensors")
     if isinstance(target, ClipResNetTrunk):
@@ -338,11 +452,32 @@ class ObsEncoder(nn.Module):
         )
         self.use_prompt = use_prompt
         self.shift = shift
+        #: Cameras whose encoder has a frozen pretrained part: their frames enter as that
+        #: part's output (:meth:`features`), computed once per frame.
+        self.cached: set[str] = set()
         self.dim = (
             sum(e.dim for e in self.images.values())
             + vector_dim
             + (PROMPT_DIM if use_prompt else 0)
         )
+
+    def freeze(self, path: str | Path, expect: dict[str, object] | None = None) -> None:
+        """Loads the pretrained weights at ``path`` into every camera's encoder
+        (:func:`load_frozen`) and caches their frozen part's output from then on."""
+        for camera, encoder in self.images.items():
+            load_frozen(encoder, path, expect)
+            self.cached.add(camera)
+
+    @torch.no_grad()
+    def features(self, x: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        """``x`` with each cached camera's frames replaced by its frozen part's output (float
+        ``(N, D)``): what the rollout keeps, so updates never run the frozen part again."""
+        out = dict(x)
+        for camera in self.cached:
+            encoder = self.images[camera]
+            trunk = encoder.frozen_part() if hasattr(encoder, "frozen_part") else encoder
+            out[camera] = trunk(self.frame(x[camera]))
+        return out
 
     def frame(self, pixels: torch.Tensor) -> torch.Tensor:
         """A batch of frames as :func:`resize_frames` keeps them (uint8 ``(N, 3, S, S)``) to
@@ -355,10 +490,15 @@ class ObsEncoder(nn.Module):
         vector: torch.Tensor,
         tokens: torch.Tensor | None,
     ) -> torch.Tensor:
-        frames = [self.frame(pixels[c]) for c in self.cameras]
-        if self.training and self.shift > 0:
+        live = [c for c in self.cameras if c not in self.cached]
+        frames = [self.frame(pixels[c]) for c in live]
+        if self.training and self.shift > 0 and frames:
             frames = random_shift(frames, self.shift)
-        parts = [self.images[c](f) for c, f in zip(self.cameras, frames, strict=True)]
+        encoded = {c: self.images[c](f) for c, f in zip(live, frames, strict=True)}
+        for c in self.cached:
+            encoder = self.images[c]
+            encoded[c] = encoder.head(pixels[c]) if hasattr(encoder, "head") else pixels[c]
+        parts = [encoded[c] for c in self.cameras]
         parts.append(vector)
         if self.use_prompt:
             assert tokens is not None

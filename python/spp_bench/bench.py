@@ -19,11 +19,25 @@ from spp_bench.vector import VectorEnv
 
 
 def measure(
-    task: str, num_envs: int, obs_mode: str, steps: int, threads: int, regime: str, autoreset: str
+    task: str,
+    num_envs: int,
+    obs_mode: str,
+    steps: int,
+    threads: int,
+    regime: str,
+    autoreset: str,
+    options: dict[str, str] | None = None,
 ) -> float:
-    """Env steps per second over ``steps`` env steps (after one warm-up lockstep)."""
+    """Env steps per second over ``steps`` env steps (after one warm-up lockstep);
+    ``options`` are task options (``{"camera_px": "64"}``)."""
     envs = VectorEnv(
-        task, num_envs, obs_mode=obs_mode, threads=threads, regime=regime, autoreset_mode=autoreset
+        task,
+        num_envs,
+        obs_mode=obs_mode,
+        threads=threads,
+        regime=regime,
+        autoreset_mode=autoreset,
+        options=options,
     )
     rng = np.random.default_rng(0)
     space = envs.single_action_space
@@ -58,14 +72,25 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--regime", default="ours-std")
     p.add_argument("--autoreset", default="same-step", choices=["same-step", "next-step"])
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE", help="task option")
     a = p.parse_args(argv)
+    bad = [o for o in a.option if "=" not in o]
+    if bad:
+        p.error(f"--option {bad[0]!r}; accepted: KEY=VALUE (e.g. camera_px=64)")
+    options = dict(o.split("=", 1) for o in a.option)
     rates = []
     for r in range(a.repeats):
-        rate = measure(a.task, a.envs, a.obs_mode, a.steps, a.threads, a.regime, a.autoreset)
+        rate = measure(
+            a.task, a.envs, a.obs_mode, a.steps, a.threads, a.regime, a.autoreset, options
+        )
         rates.append(rate)
         print(f"repeat {r + 1}: {rate:,.0f} env steps/s")
     median = statistics.median(rates)
-    print(f"{a.task} {a.obs_mode} K={a.envs} threads={a.threads}: median {median:,.0f} env steps/s")
+    shown = "".join(f" {k}={v}" for k, v in options.items())
+    print(
+        f"{a.task} {a.obs_mode}{shown} K={a.envs} threads={a.threads}: "
+        f"median {median:,.0f} env steps/s"
+    )
     print(
         json.dumps(
             {
@@ -73,6 +98,7 @@ def main(argv: list[str] | None = None) -> None:
                 "obs_mode": a.obs_mode,
                 "envs": a.envs,
                 "threads": a.threads,
+                "options": options,
                 "steps_per_s": rates,
                 "median": median,
             }

@@ -414,6 +414,22 @@ class VectorEnv(gym.vector.VectorEnv):
         self._check_open()
         return self._native.privileged_states()
 
+    def oracle_actions(self) -> np.ndarray:
+        """The task's scripted oracle's actions for the current observations, one row per env
+        (as :meth:`step` takes them). The oracle reads the privileged state; its draws come
+        from per-env ``oracle`` streams of the run seed, so calling it moves no other stream.
+        For demonstrations and encoder pretraining data: an agent that steps with these is
+        not a camera agent (``spp_bench.Run(..., privileged_agent=True)``).
+
+        Raises:
+            RuntimeError: before :meth:`reset`.
+            ValueError: the task has no scripted oracle.
+        """
+        self._check_open()
+        if not self._started:
+            raise RuntimeError("call reset() first")
+        return self._native.oracle_actions()
+
     def close_extras(self, **kwargs: Any) -> None:
         """Releases the envs; later calls raise ``ClosedEnvironmentError``."""
         if not self._closed:

@@ -3,7 +3,9 @@
 
 use spp_benchmark::harness::{Lockstep, LockstepConfig, ResolvedEnd, Workers};
 use spp_benchmark::results::{MemoryOutput, RunOutput};
-use spp_benchmark::{Action, ObsMode, TaskFactory, TaskOptions, TaskSpec, Transition};
+use spp_benchmark::{
+    Action, Agent, ObsMode, StreamRng, TaskFactory, TaskOptions, TaskSpec, Transition,
+};
 
 use crate::obs::ObsLayout;
 use crate::run_state::RunState;
@@ -30,6 +32,13 @@ pub struct EnvSettings {
     pub autoreset: Autoreset,
 }
 
+/// The task's scripted oracle with one seeded stream per env (named `oracle`, so drawing from
+/// it never moves the agent's or the regime's streams).
+pub struct Oracle {
+    pub agent: Box<dyn Agent>,
+    pub rngs: Vec<StreamRng>,
+}
+
 /// What one call of `step` produced.
 pub struct StepOutput {
     pub transitions: Vec<Transition>,
@@ -48,6 +57,9 @@ pub struct EnvState {
     pub run: Option<RunState>,
     /// The twin that renders `render()` frames in state mode (built at the first call).
     pub viewer: Option<Viewer>,
+    /// The task's scripted oracle and its per-env `oracle` streams (built at the first
+    /// `oracle_actions` call, dropped at the next start).
+    pub oracle: Option<Oracle>,
     pub closed: bool,
 }
 
@@ -69,6 +81,7 @@ impl EnvState {
         })?;
         self.settings.seed = seed;
         self.core = Some(core);
+        self.oracle = None;
         self.requests = vec![false; self.settings.num_envs];
         if self.run.is_none() {
             self.out = Box::new(MemoryOutput::default());

@@ -4,15 +4,16 @@ use std::sync::Arc;
 
 use spp_benchmark::{
     check_option_names, Agent, ObsMode, SplitDef, SplitError, Task, TaskError, TaskFactory, TaskId,
-    TaskRequest, TaskSpec,
+    TaskOptionSpec, TaskRequest, TaskSpec,
 };
 
 use super::adversary::SawyerPegAdversary;
 use super::arm::Arm;
 use super::config::SawyerPegConfig;
 use super::oracle::SawyerPegOracle;
-use super::spec::sawyer_peg_id;
+use super::spec::{sawyer_peg_id, CAMERA_SIDE};
 use super::world::SawyerPegTask;
+use crate::sim::camera_px::{camera_px_option, parse_camera_px, CAMERA_PX};
 use crate::sim::render::render_pool;
 
 const SPLIT_FILES: [(&str, &str); 3] = [
@@ -62,6 +63,10 @@ impl TaskFactory for SawyerPegFactory {
         &self.splits
     }
 
+    fn options(&self) -> Vec<TaskOptionSpec> {
+        vec![camera_px_option(CAMERA_SIDE)]
+    }
+
     fn oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
         Some(Box::new(SawyerPegOracle::new()))
     }
@@ -71,7 +76,8 @@ impl TaskFactory for SawyerPegFactory {
     }
 
     fn make(&self, request: &TaskRequest<'_>) -> Result<Box<dyn Task>, TaskError> {
-        check_option_names(request.options, &[])?;
+        check_option_names(request.options, &self.options())?;
+        let camera_px = parse_camera_px(request.options.get(CAMERA_PX), CAMERA_SIDE)?;
         let config = request
             .split
             .config::<SawyerPegConfig>()
@@ -80,6 +86,8 @@ impl TaskFactory for SawyerPegFactory {
             ObsMode::Rgb => Some(render_pool().map_err(|e| TaskError::Other(e.to_string()))?),
             ObsMode::State => None,
         };
-        Ok(Box::new(SawyerPegTask::new(config, self.arm.clone(), request.obs_mode, renderer)?))
+        let mut task = SawyerPegTask::new(config, self.arm.clone(), request.obs_mode, renderer)?;
+        task.set_camera_px(camera_px);
+        Ok(Box::new(task))
     }
 }

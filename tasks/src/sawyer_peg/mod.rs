@@ -52,7 +52,7 @@ pub use privileged::{Privileged, PRIVILEGED_LEN};
 pub use profile::profile;
 pub use recipe::{clearance, draw_recipe, BoxLayout, Recipe};
 pub use scene::tags;
-pub use spec::{sawyer_peg_id, sawyer_peg_spec, CAMERAS};
+pub use spec::{sawyer_peg_id, sawyer_peg_spec, CAMERAS, CAMERA_SIDE};
 pub use task_impl::reward;
 pub use world::SawyerPegTask;
 

@@ -20,7 +20,8 @@ pub const THIRD_PERSON_TARGET: [f32; 3] = [-0.12, 0.62, 0.02];
 impl SawyerPegTask {
     /// The fixed third-person camera.
     pub fn third_person_camera(&self) -> Camera {
-        let (_, side, fov) = CAMERAS[0];
+        let (_, _, fov) = CAMERAS[0];
+        let side = self.camera_px;
         Camera::look_at(
             Vec3::from(THIRD_PERSON_EYE),
             Vec3::from(THIRD_PERSON_TARGET),
@@ -32,7 +33,8 @@ impl SawyerPegTask {
 
     /// The wrist camera: the hand's camera frame, looking down along the fingers.
     pub fn wrist_camera(&self) -> Camera {
-        let (_, side, fov) = CAMERAS[1];
+        let (_, _, fov) = CAMERAS[1];
+        let side = self.camera_px;
         let frame = to_pose(&self.poses[self.arm.camera]);
         // The URDF frame looks along its +x with +z up: the renderer's convention.
         Camera {

@@ -71,12 +71,16 @@ fn goal_bounds() -> BoxSpace {
     BoxSpace { low: vec![-1.0, 0.0, -0.2], high: vec![1.0, 1.3, 0.5] }
 }
 
-/// The spec of a Sawyer-Peg instance in `obs_mode`.
-pub fn sawyer_peg_spec(obs_mode: ObsMode) -> TaskSpec {
+/// The side, in pixels, both cameras render at in the paper's protocol.
+pub const CAMERA_SIDE: u32 = CAMERAS[0].1;
+
+/// The spec of a Sawyer-Peg instance in `obs_mode` whose cameras render `side` x `side`
+/// pixels (the paper's: [`CAMERA_SIDE`], 84).
+pub fn sawyer_peg_spec(obs_mode: ObsMode, side: u32) -> TaskSpec {
     let cameras = match obs_mode {
         ObsMode::Rgb => CAMERAS
             .iter()
-            .map(|(name, side, _)| CameraSpec { name: (*name).into(), width: *side, height: *side })
+            .map(|(name, _, _)| CameraSpec { name: (*name).into(), width: side, height: side })
             .collect(),
         ObsMode::State => Vec::new(),
     };

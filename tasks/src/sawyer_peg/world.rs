@@ -15,7 +15,7 @@ use super::config::SawyerPegConfig;
 use super::layout::{FINGER_OPEN, PEG_HALF};
 use super::recipe::{draw_recipe, Recipe};
 use super::scene::{peg_rest_pose, Bench};
-use super::spec::sawyer_peg_spec;
+use super::spec::{sawyer_peg_spec, CAMERA_SIDE};
 use super::step_times::StepTimes;
 use crate::sim::render::RenderPool;
 use crate::sim::PhysicsState;
@@ -58,6 +58,8 @@ pub struct SawyerPegTask {
     pub(super) spec: TaskSpec,
     pub(super) config: SawyerPegConfig,
     pub(super) arm: Arc<Arm>,
+    /// Both cameras' side in pixels (the `camera_px` option; the paper's 84).
+    pub(super) camera_px: u32,
     pub(super) renderer: Option<&'static RenderPool>,
     pub(super) recipe: Recipe,
     pub(super) bench: Bench,
@@ -96,7 +98,8 @@ impl SawyerPegTask {
         };
         let poses = arm.poses(&arm.start);
         let mut task = Self {
-            spec: sawyer_peg_spec(obs_mode),
+            spec: sawyer_peg_spec(obs_mode, CAMERA_SIDE),
+            camera_px: CAMERA_SIDE,
             config,
             arm,
             renderer,
@@ -111,6 +114,18 @@ impl SawyerPegTask {
         let goal = task.task_goal();
         task.install_goal(goal);
         Ok(task)
+    }
+
+    /// Renders both cameras at `side` x `side` pixels instead of the paper's 84 (the
+    /// `camera_px` option); the spec's cameras follow.
+    pub fn set_camera_px(&mut self, side: u32) {
+        self.spec = sawyer_peg_spec(self.spec.obs_mode, side);
+        self.camera_px = side;
+    }
+
+    /// Both cameras' side in pixels.
+    pub fn camera_px(&self) -> u32 {
+        self.camera_px
     }
 
     /// Draws a recipe from `seed` and resets to it: the built world of its box layout is

@@ -3,6 +3,7 @@
 
 pub mod assets;
 pub mod body_spec;
+pub mod camera_px;
 pub mod drive;
 pub mod figure;
 pub mod guard;

@@ -9,9 +9,10 @@ use spp_benchmark::{
 
 use super::config::{parse_budget, SppConfig};
 use super::oracle::SppOracle;
-use super::spec::spp_id;
+use super::spec::{spp_id, WRIST_CAMERA};
 use super::world::SppTask;
 use crate::sim::assets::Catalogue;
+use crate::sim::camera_px::{camera_px_option, parse_camera_px, CAMERA_PX};
 use crate::sim::render::render_pool;
 
 const SPLIT_FILES: [(&str, &str); 6] = [
@@ -51,7 +52,7 @@ impl TaskFactory for SppFactory {
 
     fn description(&self) -> String {
         "Stretch RE1 pick-and-place at a table (the paper's SPP): 10 discrete actions, \
-         224x224 wrist camera"
+         224x224 wrist camera (`camera_px` renders another size)"
             .into()
     }
 
@@ -60,12 +61,15 @@ impl TaskFactory for SppFactory {
     }
 
     fn options(&self) -> Vec<TaskOptionSpec> {
-        vec![TaskOptionSpec {
-            name: "budget".into(),
-            description: "object budget: how many objects and containers training sees".into(),
-            accepted: "1, 2, 4".into(),
-            default: "1".into(),
-        }]
+        vec![
+            TaskOptionSpec {
+                name: "budget".into(),
+                description: "object budget: how many objects and containers training sees".into(),
+                accepted: "1, 2, 4".into(),
+                default: "1".into(),
+            },
+            camera_px_option(WRIST_CAMERA.1),
+        ]
     }
 
     fn oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
@@ -75,18 +79,16 @@ impl TaskFactory for SppFactory {
     fn make(&self, request: &TaskRequest<'_>) -> Result<Box<dyn Task>, TaskError> {
         check_option_names(request.options, &self.options())?;
         let budget = parse_budget(request.options.get("budget"))?;
+        let camera_px = parse_camera_px(request.options.get(CAMERA_PX), WRIST_CAMERA.1)?;
         let config =
             request.split.config::<SppConfig>().map_err(|e| TaskError::Config(e.to_string()))?;
         let renderer = match request.obs_mode {
             ObsMode::Rgb => Some(render_pool().map_err(|e| TaskError::Other(e.to_string()))?),
             ObsMode::State => None,
         };
-        Ok(Box::new(SppTask::new(
-            config,
-            budget,
-            self.catalogue.clone(),
-            request.obs_mode,
-            renderer,
-        )?))
+        let mut task =
+            SppTask::new(config, budget, self.catalogue.clone(), request.obs_mode, renderer)?;
+        task.set_camera_px(camera_px);
+        Ok(Box::new(task))
     }
 }

@@ -54,7 +54,8 @@ impl SppTask {
 
     /// The wrist camera of the current configuration.
     pub fn wrist_camera(&self) -> Camera {
-        let (_, side, fov) = WRIST_CAMERA;
+        let (_, _, fov) = WRIST_CAMERA;
+        let side = self.camera_px;
         let pose = to_pose(&self.links[self.kin.camera]);
         Camera {
             position: pose.translation,

@@ -53,9 +53,10 @@ pub const DTW_WINDOW_HAND: f64 = 0.2;
 /// `dtw-window` threshold of the object key (calibrated as [`DTW_WINDOW_HAND`]).
 pub const DTW_WINDOW_OBJ: f64 = 0.015;
 
-/// The spec of an SPP instance in `obs_mode`.
-pub fn spp_spec(obs_mode: ObsMode) -> TaskSpec {
-    let (camera, side, _) = WRIST_CAMERA;
+/// The spec of an SPP instance in `obs_mode` whose wrist camera renders `side` x `side`
+/// pixels (the paper's: [`WRIST_CAMERA`]'s 224).
+pub fn spp_spec(obs_mode: ObsMode, side: u32) -> TaskSpec {
+    let (camera, _, _) = WRIST_CAMERA;
     let cameras = match obs_mode {
         ObsMode::Rgb => vec![CameraSpec { name: camera.into(), width: side, height: side }],
         ObsMode::State => Vec::new(),

@@ -246,3 +246,66 @@ fn the_same_seed_gives_bit_identical_rollouts_in_rgb_mode() {
         "one simulation for both modes"
     );
 }
+
+/// The first observation of an rgb SPP env of the train split with task `options`.
+fn first_rgb_frame(options: &TaskOptions) -> (spp_benchmark::TaskSpec, Observation) {
+    let f = factory();
+    let split = f.split("train").unwrap();
+    let request =
+        TaskRequest { split, mode: TaskMode::Train, obs_mode: ObsMode::Rgb, options, env: 0 };
+    let mut t = f.make(&request).unwrap();
+    t.reset(7).unwrap();
+    let mut o = Observation::default();
+    t.observe(&mut o).expect("observe");
+    (t.spec().clone(), o)
+}
+
+#[test]
+fn camera_px_renders_the_wrist_view_natively_at_that_size() {
+    let mut options = TaskOptions::new();
+    let (spec, paper) = first_rgb_frame(&options);
+    assert_eq!(spec.observation_space.cameras[0].width, 224);
+    options.insert("camera_px".into(), "56".into());
+    let (spec, small) = first_rgb_frame(&options);
+    let cam = &spec.observation_space.cameras[0];
+    assert_eq!((cam.name.as_str(), cam.width, cam.height), ("wrist", 56, 56));
+    let img = &small.images["wrist"];
+    assert_eq!((img.width, img.height, img.rgb.len()), (56, 56, 56 * 56 * 3));
+    // The same view: each 4 x 4 block of the 224 px frame averages to about the 56 px pixel.
+    let big = &paper.images["wrist"];
+    let mut diff = 0.0f64;
+    for y in 0..56 {
+        for x in 0..56 {
+            for c in 0..3 {
+                let mut sum = 0.0f64;
+                for dy in 0..4 {
+                    for dx in 0..4 {
+                        sum += f64::from(big.rgb[((y * 4 + dy) * 224 + x * 4 + dx) * 3 + c]);
+                    }
+                }
+                diff += (sum / 16.0 - f64::from(img.rgb[(y * 56 + x) * 3 + c])).abs();
+            }
+        }
+    }
+    let mean = diff / (56.0 * 56.0 * 3.0);
+    assert!(mean < 12.0, "mean absolute difference {mean} from the shrunk 224 px frame");
+    // Proprioception and goal do not depend on the camera.
+    assert_eq!((paper.proprio.clone(), paper.goal.clone()), (small.proprio, small.goal));
+}
+
+#[test]
+fn a_bad_camera_px_is_a_config_error_naming_it() {
+    let f = factory();
+    let split = f.split("train").unwrap();
+    let mut options = TaskOptions::new();
+    options.insert("camera_px".into(), "4096".into());
+    let request = TaskRequest {
+        split,
+        mode: TaskMode::Train,
+        obs_mode: ObsMode::Rgb,
+        options: &options,
+        env: 0,
+    };
+    let e = f.make(&request).err().expect("refused").to_string();
+    assert!(e.contains("`4096`") && e.contains("16..=512"), "{e}");
+}

@@ -12,7 +12,7 @@ use spp_benchmark::{Goal, GoalKind, StreamRng, TaskError, TaskSpec};
 use super::config::SppConfig;
 use super::placement::{draw_recipe, START};
 use super::scene::{Recipe, Room};
-use super::spec::spp_spec;
+use super::spec::{spp_spec, WRIST_CAMERA};
 use crate::sim::assets::Catalogue;
 use crate::sim::render::RenderPool;
 use crate::sim::robot::{robot, RobotModel};
@@ -73,6 +73,8 @@ pub(super) struct State {
 /// The Stretch pick-and-place task of one env.
 pub struct SppTask {
     pub(super) spec: TaskSpec,
+    /// The wrist camera's side in pixels (the `camera_px` option; the paper's 224).
+    pub(super) camera_px: u32,
     pub(super) config: SppConfig,
     pub(super) budget: usize,
     pub(super) catalogue: Arc<Catalogue>,
@@ -116,7 +118,8 @@ impl SppTask {
         };
         let links = kin.model.link_poses(&room.robot.base, &START);
         let mut task = Self {
-            spec: spp_spec(obs_mode),
+            spec: spp_spec(obs_mode, WRIST_CAMERA.1),
+            camera_px: WRIST_CAMERA.1,
             config,
             budget,
             catalogue,
@@ -133,6 +136,18 @@ impl SppTask {
         let goal = task.task_goal();
         task.install_goal(goal);
         Ok(task)
+    }
+
+    /// Renders the wrist camera at `side` x `side` pixels instead of the paper's 224 (the
+    /// `camera_px` option); the spec's camera follows.
+    pub fn set_camera_px(&mut self, side: u32) {
+        self.spec = spp_spec(self.spec.obs_mode, side);
+        self.camera_px = side;
+    }
+
+    /// The wrist camera's side in pixels.
+    pub fn camera_px(&self) -> u32 {
+        self.camera_px
     }
 
     /// Draws a new recipe from `seed` and rebuilds the room.
