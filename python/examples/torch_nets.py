@@ -54,20 +54,26 @@ PROMPT_DIM = 16
 PROMPT_WORDS = 12
 
 
+def dqn_convs(last: int) -> nn.Sequential:
+    """The Nature-DQN conv stack (32 8x8/4, 64 4x4/2, ``last`` 3x3/1, ReLU after each),
+    flattened: ``last`` = 64 is Nature's, 32 the reference's Sawyer-Peg CNN."""
+    return nn.Sequential(
+        nn.Conv2d(3, 32, 8, stride=4),
+        nn.ReLU(),
+        nn.Conv2d(32, 64, 4, stride=2),
+        nn.ReLU(),
+        nn.Conv2d(64, last, 3, stride=1),
+        nn.ReLU(),
+        nn.Flatten(),
+    )
+
+
 class NatureCnn(nn.Module):
     """The Nature-DQN encoder: three ReLU convs and a 512-wide ReLU linear."""
 
     def __init__(self, side: int) -> None:
         super().__init__()
-        self.convs = nn.Sequential(
-            nn.Conv2d(3, 32, 8, stride=4),
-            nn.ReLU(),
-            nn.Conv2d(32, 64, 4, stride=2),
-            nn.ReLU(),
-            nn.Conv2d(64, 64, 3, stride=1),
-            nn.ReLU(),
-            nn.Flatten(),
-        )
+        self.convs = dqn_convs(64)
         with torch.no_grad():
             flat = self.convs(torch.zeros(1, 3, side, side)).shape[1]
         self.out = nn.Sequential(nn.Linear(flat, 512), nn.ReLU())
@@ -120,15 +126,7 @@ class SmallTrunk(nn.Module):
 
     def __init__(self) -> None:
         super().__init__()
-        self.convs = nn.Sequential(
-            nn.Conv2d(3, 32, 8, stride=4),
-            nn.ReLU(),
-            nn.Conv2d(32, 64, 4, stride=2),
-            nn.ReLU(),
-            nn.Conv2d(64, 32, 3, stride=1),
-            nn.ReLU(),
-            nn.Flatten(),
-        )
+        self.convs = dqn_convs(32)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return self.convs(x)

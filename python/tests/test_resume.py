@@ -91,18 +91,34 @@ def _child_env() -> dict[str, str]:
 
 # Long enough that 20 kills land before the run ends, with room for a fast machine: at 400k
 # steps the Rust random agent's run once completed after 17 kills on a quiet machine (its
-# actions step at 37k-50k env steps/s, the NumPy agent at 16k-25k).
+# actions step at 37k-50k env steps/s, the NumPy agent at 16k-25k). On a faster machine the
+# run is made longer (:func:`_kill_run_steps`).
 KILL_RUN_STEPS = {"rust-random": 800_000, "numpy": 480_000}
+# The most stepping 20 lives of at most 1.2 s each can do, with a margin: a run that needs
+# this many seconds of stepping outlasts every kill whatever the machine's speed.
+KILL_RUN_SECONDS = 30.0
 
 
-def _kill_loop(out: Path, run_id: str, agent: str, kills: int, seed: int) -> int:
-    """Starts the driver script again and again, killing it (SIGKILL) after a random delay
-    (import, reset, stepping, evaluating or checkpointing), until ``kills`` kills have landed
-    or the run completed; returns how many landed."""
+def _kill_run_steps(tmp: Path, agent: str) -> int:
+    """The kill test's run length: :data:`KILL_RUN_STEPS`, or more where this machine steps
+    ``agent``'s run fast enough to finish it within 20 kills (measured on a short run)."""
+    probe = 20_000
+    start = time.perf_counter()
+    drive(tmp, f"probe-{agent}", agent, resume=False, train_steps=probe)
+    rate = probe / (time.perf_counter() - start)
+    needed = int(rate * KILL_RUN_SECONDS)
+    every = driver.EVAL_EVERY
+    return max(KILL_RUN_STEPS[agent], (needed + every - 1) // every * every)
+
+
+def _kill_loop(out: Path, run_id: str, agent: str, kills: int, seed: int, steps: int) -> int:
+    """Starts the driver script (a run of ``steps``) again and again, killing it (SIGKILL)
+    after a random delay (import, reset, stepping, evaluating or checkpointing), until
+    ``kills`` kills have landed or the run completed; returns how many landed."""
     rng = random.Random(seed)
     env = _child_env()
     landed = 0
-    command = [sys.executable, str(DRIVER), str(out), run_id, agent, str(KILL_RUN_STEPS[agent])]
+    command = [sys.executable, str(DRIVER), str(out), run_id, agent, str(steps)]
     while landed < kills:
         proc = subprocess.Popen(command, env=env, stderr=subprocess.PIPE)
         time.sleep(rng.uniform(0.3, 1.2))
@@ -120,11 +136,11 @@ def _kill_loop(out: Path, run_id: str, agent: str, kills: int, seed: int) -> int
 def test_twenty_kill_9s_at_random_moments_leave_the_records_of_an_unbroken_run(
     tmp_path: Path, agent: str
 ) -> None:
-    landed = _kill_loop(tmp_path, "k", agent, kills=20, seed=11 + AGENTS.index(agent))
-    assert landed == 20, f"only {landed} kills landed before the run completed"
+    steps = _kill_run_steps(tmp_path, agent)
+    landed = _kill_loop(tmp_path, "k", agent, kills=20, seed=11 + AGENTS.index(agent), steps=steps)
+    assert landed == 20, f"only {landed} kills landed before the run of {steps} steps completed"
     record = json.loads((tmp_path / "k" / "run.json").read_text())
     assert record["status"] == "running" and len(record["command_lines"]) > 1
-    steps = KILL_RUN_STEPS[agent]
     done = drive(tmp_path, "k", agent, train_steps=steps)
     unbroken = drive(tmp_path, "unbroken", agent, resume=False, train_steps=steps)
     assert _records(done) == _records(unbroken)
@@ -141,7 +157,9 @@ def test_ctrl_c_at_random_moments_leaves_a_resumable_folder(
     finally:
         signal.signal(signal.SIGINT, previous)
     assert interrupted >= 1
-    done = drive(tmp_path, "c", "numpy")
+    record = tmp_path / "c" / "run.json"
+    complete = record.exists() and json.loads(record.read_text())["status"] == "complete"
+    done = tmp_path / "c" if complete else drive(tmp_path, "c", "numpy")
     assert _records(done) == reference["numpy"]
 
 
@@ -149,8 +167,13 @@ def _interrupt_runs(tmp_path: Path) -> int:
     """Interrupts the run at random moments until one completes; returns how many were cut."""
     rng = random.Random(3)
     interrupted = 0
+    # Early moments (within the first tenth of a second: the start, the reset, the first
+    # checkpoints): a fast machine finishes the whole 40k-step run in well under half a second.
+    record = tmp_path / "c" / "run.json"
     for _ in range(6):
-        timer = threading.Timer(rng.uniform(0.05, 0.4), _thread.interrupt_main)
+        if record.exists() and json.loads(record.read_text())["status"] == "complete":
+            break  # an interrupt that came just after the run completed
+        timer = threading.Timer(rng.uniform(0.005, 0.1), _thread.interrupt_main)
         timer.start()
         try:
             drive(tmp_path, "c", "numpy")
