@@ -136,10 +136,18 @@ def _random_actions(envs: spp_bench.VectorEnv, rng: np.random.Generator) -> np.n
     return rng.integers(0, nvec, size=(envs.num_envs, len(nvec)))
 
 
-def augment(x: torch.Tensor, shift: int, jitter: float, gen: torch.Generator) -> torch.Tensor:
+def augment(
+    x: torch.Tensor, shift: int, jitter: float, gen: torch.Generator, shuffle: bool = False
+) -> torch.Tensor:
     """Random shift by up to ``shift`` pixels (edge-padded) and a photometric jitter:
-    brightness, contrast and per-channel gains in ``1 +/- jitter``, on floats in [0, 1]."""
+    brightness, contrast and per-channel gains in ``1 +/- jitter``, on floats in [0, 1]. With
+    ``shuffle``, each frame's colour channels are also permuted at random (one of six orders),
+    so no surface's hue can be a feature."""
     n, _, h, w = x.shape
+    if shuffle:
+        orders = torch.tensor([[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]])
+        pick = orders[torch.randint(0, 6, (n,), generator=gen)]
+        x = torch.gather(x, 1, pick[:, :, None, None].expand(n, 3, h, w))
     if shift > 0:
         padded = F.pad(x, (shift, shift, shift, shift), mode="replicate")
         dx = torch.randint(0, 2 * shift + 1, (n,), generator=gen)
@@ -166,6 +174,7 @@ def fit(
     jitter: float,
     seed: int,
     log: bool = True,
+    shuffle: bool = False,
 ) -> tuple[torch_nets.SmallTrunk, nn.Linear, np.ndarray, np.ndarray]:
     """Trains the trunk and a linear head on standardised labels (step 2): the trunk, the
     head, and the labels' mean and std."""
@@ -189,7 +198,7 @@ def fit(
         total = 0.0
         for i in range(0, n, batch):
             j = perm[i : i + batch]
-            x = augment(x_all[j].float().div_(255.0), shift, jitter, gen)
+            x = augment(x_all[j].float().div_(255.0), shift, jitter, gen, shuffle)
             loss = F.mse_loss(head(trunk(x)), y_all[j])
             opt.zero_grad()
             loss.backward()
@@ -234,6 +243,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--lr", type=float, default=1e-3)
     p.add_argument("--shift", type=int, default=4)
     p.add_argument("--jitter", type=float, default=0.3)
+    p.add_argument(
+        "--channel-shuffle",
+        action="store_true",
+        help="also permute each frame's colour channels at random (off for the committed ones)",
+    )
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--out", required=True, help="the bundle to write (.pt)")
@@ -274,7 +288,17 @@ def main(argv: list[str] | None = None) -> None:
     )
     collected = time.time() - start
     print(f"collected {len(images):,} + {len(held_images):,} frames in {collected:.0f} s")
-    trunk, head, mean, std = fit(images, labels, a.epochs, a.batch, a.lr, a.shift, a.jitter, a.seed)
+    trunk, head, mean, std = fit(
+        images,
+        labels,
+        a.epochs,
+        a.batch,
+        a.lr,
+        a.shift,
+        a.jitter,
+        a.seed,
+        shuffle=a.channel_shuffle,
+    )
     r2 = r_squared(trunk, head, mean, std, held_images, held_labels)
     fit_r2 = r_squared(trunk, head, mean, std, images[: a.heldout], labels[: a.heldout])
     names = LABELS[a.task]
@@ -286,7 +310,11 @@ def main(argv: list[str] | None = None) -> None:
         "labels": names,
         "heldout_r2": [round(float(v), 4) for v in r2],
         "train_r2": [round(float(v), 4) for v in fit_r2],
-        "settings": {k: v for k, v in vars(a).items() if k != "out"},
+        # `channel_shuffle` only where it is on: the committed bundles predate the flag and
+        # their command regenerates them byte for byte.
+        "settings": {
+            k: v for k, v in vars(a).items() if k != "out" and (k != "channel_shuffle" or v)
+        },
         "torch": str(torch.__version__),
     }
     torch_nets.save_bundle(a.out, trunk, meta)

@@ -171,3 +171,17 @@ def test_gpu_check_runs_the_visual_track_on_the_cpu(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr[-3000:]
     assert "spp rgb, encoder pretrained at 40 px: 64 env steps" in done.stdout, done.stdout
     assert "  encode " in done.stdout
+
+
+def test_channel_shuffle_permutes_each_frames_colours_and_nothing_else() -> None:
+    gen = torch.Generator().manual_seed(0)
+    x = torch.rand(64, 3, 8, 8)
+    y = pretrain_encoder.augment(x, 0, 0.0, gen, shuffle=True)
+    orders = set()
+    for a, b in zip(x, y, strict=True):
+        match = [next(i for i in range(3) if torch.equal(b[c], a[i])) for c in range(3)]
+        assert sorted(match) == [0, 1, 2]
+        orders.add(tuple(match))
+    assert len(orders) == 6, "all six channel orders are drawn"
+    plain = pretrain_encoder.augment(x, 0, 0.0, torch.Generator().manual_seed(0))
+    assert torch.equal(plain, x.clamp(0, 1)), "no shuffle, no shift, no jitter: the frames"
