@@ -149,13 +149,7 @@ def augment(
         pick = orders[torch.randint(0, 6, (n,), generator=gen)]
         x = torch.gather(x, 1, pick[:, :, None, None].expand(n, 3, h, w))
     if shift > 0:
-        padded = F.pad(x, (shift, shift, shift, shift), mode="replicate")
-        dx = torch.randint(0, 2 * shift + 1, (n,), generator=gen)
-        dy = torch.randint(0, 2 * shift + 1, (n,), generator=gen)
-        rows = torch.arange(h)[None, :] + dy[:, None]
-        cols = torch.arange(w)[None, :] + dx[:, None]
-        x = padded[torch.arange(n)[:, None, None], :, rows[:, :, None], cols[:, None, :]]
-        x = x.permute(0, 3, 1, 2)
+        x = torch_nets.random_shift([x], shift, gen)[0]
     if jitter > 0:
         u = lambda *shape: 1.0 + jitter * (2 * torch.rand(*shape, generator=gen) - 1)  # noqa: E731
         mean = x.mean(dim=(1, 2, 3), keepdim=True)

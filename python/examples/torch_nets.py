@@ -36,6 +36,12 @@ from pathlib import Path
 import numpy as np
 import torch
 import torch.nn.functional as F
+from encoder_weights import (  # noqa: F401  (re-exported: the weights files' API)
+    BUNDLE_FORMAT,
+    load_frozen,
+    read_bundle_meta,
+    save_bundle,
+)
 from torch import nn
 
 #: The image encoders ``--encoder`` accepts.
@@ -44,8 +50,6 @@ ENCODERS = ("nature", "impala", "pretrained", "clip-rn50")
 NEEDS_WEIGHTS = ("pretrained", "clip-rn50")
 #: The smallest image side the pretrained encoder's trunk reads (its three convs need it).
 PRETRAINED_MIN_SIDE = 36
-#: The ``format`` of an encoder bundle (:func:`save_bundle`).
-BUNDLE_FORMAT = "spp-bench-encoder/1"
 #: Hash buckets of the prompt's words (the Rust PPO's ``prompt_vocab``).
 PROMPT_VOCAB = 256
 #: Width of the prompt's word embedding (the Rust PPO's ``prompt_dim``).
@@ -221,6 +225,11 @@ class ClipResNetTrunk(nn.Module):
         self.register_buffer("mean", torch.tensor(mean), persistent=False)
         self.register_buffer("std", torch.tensor(std), persistent=False)
 
+    def adapt_state(self, state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        """A CLIP state dict as this trunk holds it (:func:`clip_trunk_state`): what
+        :func:`encoder_weights.load_frozen` loads."""
+        return clip_trunk_state(state)
+
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         x = (x - self.mean[:, None, None]) / self.std[:, None, None]
         x = F.relu(self.bn1(self.conv1(x)))
@@ -290,92 +299,6 @@ def clip_trunk_state(state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     return {k: v for k, v in state.items() if not k.startswith("attnpool.")}
 
 
-def save_bundle(path: str | Path, trunk: nn.Module, meta: dict[str, object]) -> None:
-    """Writes ``trunk``'s state dict with ``meta`` (``task``, ``camera_px``, ``encoder``, how
-    it was made) to ``path`` (a temporary file, then renamed): what ``pretrain_encoder.py``
-    writes and :func:`load_frozen` checks."""
-    path = Path(path)
-    bundle = {
-        "format": BUNDLE_FORMAT,
-        "meta": dict(meta),
-        "state_dict": {k: v.detach().clone() for k, v in trunk.state_dict().items()},
-    }
-    tmp = path.with_name(path.name + ".tmp")
-    torch.save(bundle, tmp)
-    tmp.replace(path)
-
-
-def read_bundle_meta(path: str | Path) -> dict[str, object] | None:
-    """The ``meta`` of the encoder bundle at ``path``, or None for a plain state dict.
-
-    Raises:
-        ValueError: the file cannot be read.
-    """
-    state = _read_weights(path)
-    return dict(state["meta"]) if _is_bundle(state) else None
-
-
-def _read_weights(path: str | Path) -> object:
-    try:
-        return torch.load(Path(path), map_location="cpu", weights_only=True)
-    except Exception as e:  # noqa: BLE001  (any unreadable file: OSError, UnpicklingError, ...)
-        raise ValueError(f"encoder weights {path}: cannot be read as a state dict ({e})") from e
-
-
-def _is_bundle(state: object) -> bool:
-    return isinstance(state, dict) and state.get("format") == BUNDLE_FORMAT
-
-
-def load_frozen(
-    encoder: nn.Module, path: str | Path, expect: dict[str, object] | None = None
-) -> None:
-    """Loads the state dict at ``path`` into ``encoder``'s pretrained part (the CLIP or
-    small trunk, or the whole encoder) and freezes that part (no gradients, batch norm in eval
-    mode). An encoder bundle (:func:`save_bundle`) must agree with ``expect`` on every key it
-    names (``task``, ``camera_px``, ``encoder``).
-
-    Raises:
-        ValueError: the file is not a state dict, a key is missing, unexpected or of another
-            shape (the message names it, with both shapes), or the bundle was made for
-            another task, camera size or encoder (the message names both values).
-    """
-    target = encoder.frozen_part() if hasattr(encoder, "frozen_part") else encoder
-    state = _read_weights(path)
-    if _is_bundle(state):
-        assert isinstance(state, dict)
-        meta = state["meta"]
-        for key, wanted in (expect or {}).items():
-            if key in meta and meta[key] != wanted:
-                raise ValueError(
-                    f"encoder weights {path}: made for {key} {meta[key]!r}, this run has "
-                    f"{key} {wanted!r}; accepted: a file pretrain_encoder.py wrote for "
-                    f"{key} {wanted!r}"
-                )
-        state = state["state_dict"]
-    if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor) for v in state.values()):
-        raise ValueError(f"encoder weights {path}: not a state dict of tensors")
-    if isinstance(target, ClipResNetTrunk):
-        state = clip_trunk_state(state)
-    own = target.state_dict()
-    for key, value in own.items():
-        if key not in state:
-            raise ValueError(f"encoder weights {path}: key `{key}` missing")
-        if state[key].shape != value.shape:
-            raise ValueError(
-                f"encoder weights {path}: `{key}` has shape {tuple(state[key].shape)}; "
-                f"this encoder needs {tuple(value.shape)}"
-            )
-    unexpected = sorted(set(state) - set(own))
-    if unexpected:
-        raise ValueError(
-            f"encoder weights {path}: unexpected key `{unexpected[0]}` "
-            f"({len(unexpected)} in all); is it the state dict of another encoder?"
-        )
-    target.load_state_dict(state)
-    target.requires_grad_(False)
-    target.eval()
-
-
 def _fnv1a64(word: str) -> int:
     h = 0xCBF29CE484222325
     for b in word.encode():
@@ -397,13 +320,18 @@ def prompt_tokens(prompts: list[str]) -> np.ndarray:
     return out
 
 
-def random_shift(frames: list[torch.Tensor], pad: int) -> list[torch.Tensor]:
+def random_shift(
+    frames: list[torch.Tensor], pad: int, generator: torch.Generator | None = None
+) -> list[torch.Tensor]:
     """DrQ's random shift (the reference's ``random_shift`` augmentation, ``pad: 4``): each
     sample's frames edge-padded by ``pad`` pixels and cropped back at one random offset, the
     same offset for every camera of a sample (its ``shift_together_if_cat``); draws from
-    torch's seeded generator."""
+    ``generator``, else torch's seeded default one."""
     n, _, h, w = frames[0].shape
-    dx, dy = (torch.randint(0, 2 * pad + 1, (n,), device=frames[0].device) for _ in range(2))
+    dev = frames[0].device
+    dx, dy = (
+        torch.randint(0, 2 * pad + 1, (n,), device=dev, generator=generator) for _ in range(2)
+    )
     rows = torch.arange(h, device=frames[0].device)[None, :] + dy[:, None]
     cols = torch.arange(w, device=frames[0].device)[None, :] + dx[:, None]
     out = []

@@ -4,7 +4,8 @@
 use spp_benchmark::harness::{Lockstep, LockstepConfig, ResolvedEnd, Workers};
 use spp_benchmark::results::{MemoryOutput, RunOutput};
 use spp_benchmark::{
-    Action, Agent, ObsMode, StreamRng, TaskFactory, TaskOptions, TaskSpec, Transition,
+    ActInput, ActMode, Action, Agent, ObsMode, StreamRng, TaskFactory, TaskOptions, TaskSpec,
+    Transition,
 };
 
 use crate::obs::ObsLayout;
@@ -87,6 +88,38 @@ impl EnvState {
             self.out = Box::new(MemoryOutput::default());
         }
         Ok(())
+    }
+
+    /// The task's scripted oracle's actions for the current observations (built at the first
+    /// call with per-env `oracle` streams of the run seed). A scripted oracle takes
+    /// microseconds per env, so callers need not release the GIL for it (the lockstep core is
+    /// not `Sync`, so it could not be lent to a GIL-free closure anyway).
+    pub fn oracle_actions(&mut self) -> Result<Vec<Action>, String> {
+        if self.oracle.is_none() {
+            let agent = self
+                .factory
+                .oracle(&self.spec)
+                .ok_or_else(|| format!("task `{}` has no scripted oracle", self.spec.id))?;
+            let seed = self.settings.seed;
+            let rngs = (0..self.settings.num_envs)
+                .map(|i| spp_benchmark::stream(seed, "oracle", i as u64))
+                .collect();
+            self.oracle = Some(Oracle { agent, rngs });
+        }
+        let oracle = self.oracle.as_mut().expect("built above");
+        let core = self.core.as_mut().ok_or("call reset() first")?;
+        let privileged = core.privileged_states();
+        oracle
+            .agent
+            .act(ActInput {
+                observations: core.observations(),
+                envs: core.env_ids(),
+                phase_start: core.phase_start(),
+                rngs: &mut oracle.rngs,
+                privileged: &privileged,
+                mode: ActMode::Train,
+            })
+            .map_err(|e| format!("oracle: {e}"))
     }
 
     /// One call of the vector env's `step` (with the GIL released): resolves and steps per

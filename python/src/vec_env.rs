@@ -13,10 +13,9 @@ use pyo3::types::{PyDict, PyTuple};
 use spp_benchmark::harness::ResetCause;
 use spp_benchmark::harness::ResolvedEnd;
 use spp_benchmark::results::MemoryOutput;
-use spp_benchmark::{ActInput, ActMode};
 use spp_runner::limits;
 
-use crate::env_state::{Autoreset, EnvSettings, EnvState, Oracle};
+use crate::env_state::{Autoreset, EnvSettings, EnvState};
 use crate::obs::{ObsLayout, PackedObs};
 use crate::{actions, errors, registry, run_folder};
 
@@ -336,34 +335,8 @@ impl NativeVecEnv {
         let mut guard = self.lock()?;
         Self::started(&guard)?;
         let state: &mut EnvState = &mut guard;
-        let space = state.spec.action_space.clone();
-        if state.oracle.is_none() {
-            let agent = state.factory.oracle(&state.spec).ok_or_else(|| {
-                errors::value(format!("task `{}` has no scripted oracle", state.spec.id))
-            })?;
-            let seed = state.settings.seed;
-            let rngs = (0..state.settings.num_envs)
-                .map(|i| spp_benchmark::stream(seed, "oracle", i as u64))
-                .collect();
-            state.oracle = Some(Oracle { agent, rngs });
-        }
-        let oracle = state.oracle.as_mut().expect("built above");
-        let core = state.core.as_mut().expect("started");
-        let privileged = core.privileged_states();
-        // A scripted oracle takes microseconds per env: it runs with the GIL held (the
-        // lockstep core is not `Sync`, so it cannot be lent to a GIL-free closure).
-        let actions = oracle
-            .agent
-            .act(ActInput {
-                observations: core.observations(),
-                envs: core.env_ids(),
-                phase_start: core.phase_start(),
-                rngs: &mut oracle.rngs,
-                privileged: &privileged,
-                mode: ActMode::Train,
-            })
-            .map_err(|e| errors::value(format!("oracle: {e}")))?;
-        actions::write(py, &actions, &space)
+        let actions = state.oracle_actions().map_err(errors::value)?;
+        actions::write(py, &actions, &state.spec.action_space)
     }
 
     /// A frame of env `env`'s scene, `uint8 (H, W, 3)` (`render_mode="rgb_array"`; see
