@@ -387,6 +387,14 @@ def ppo_loss(
     return pg + hp.vf_coef * vl - hp.ent_coef * ent.mean()
 
 
+def split_steps(text: str) -> tuple[str, int]:
+    """``SPLIT=STEPS`` as a pair (an ``argparse`` error naming the bad value otherwise)."""
+    split, _, steps = text.partition("=")
+    if not split or not steps.isdigit() or int(steps) == 0:
+        raise SystemExit(f"--split-eval-every `{text}`; accepted: SPLIT=STEPS, STEPS a positive integer")
+    return split, int(steps)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The command line (settings left out take the task's protocol values)."""
     p = argparse.ArgumentParser(description="PPO (PyTorch) on an spp_bench task")
@@ -396,6 +404,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--splits", default=None, help="comma-separated eval splits")
     p.add_argument("--train-steps", type=int, default=500_000)
     p.add_argument("--eval-every", type=int, default=50_000)
+    p.add_argument(
+        "--split-eval-every",
+        action="append",
+        default=[],
+        metavar="SPLIT=STEPS",
+        help="evaluate SPLIT only every STEPS env steps (a multiple of --eval-every) and at the end",
+    )
     p.add_argument("--episodes", type=int, default=None)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--num-envs", type=int, default=None)
@@ -439,6 +454,7 @@ def main() -> None:
         obs_mode=a.obs_mode,
         train_steps=a.train_steps,
         eval_every=a.eval_every,
+        split_eval_every=tuple(sorted(split_steps(s) for s in a.split_eval_every)),
         episodes=a.episodes,
         envs=a.num_envs,
         threads=a.threads,

@@ -15,7 +15,7 @@ from __future__ import annotations
 import json
 import sys
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from types import TracebackType
 from typing import Any, Literal
@@ -58,7 +58,8 @@ class Run:
 
     Checkpoints fall as in the CLI: at the first step at or past each multiple of
     ``eval_every`` env steps, and when ``train_steps`` is reached; each evaluates ``policy``
-    on every split (``evaluate``'s protocol), appends to ``eval.jsonl`` and writes
+    on every split (``evaluate``'s protocol; a split in ``split_eval_every`` only on its own
+    interval and at the end), appends to ``eval.jsonl`` and writes
     ``ckpt-<steps>/`` (the harness's state and, with ``save``, the agent's).
 
     Example (a run that continues where a killed one stopped)::
@@ -79,6 +80,10 @@ class Run:
         agent_name: the agent's name in results and the leaderboard.
         splits: evaluation splits of the task.
         eval_every: checkpoint interval in env steps.
+        split_eval_every: splits evaluated on a longer interval of their own, e.g.
+            ``{"vis-ood": 500_000}``: each a multiple of ``eval_every``; such a split is
+            evaluated only at the checkpoints on its interval and at the last (dense curves
+            on some splits, the others for less). Recorded in ``run.json``.
         train_steps: training env steps.
         run_id: folder name (default: task, splits, agent, regime, seed and a UTC time stamp,
             as the CLI's; give one to resume).
@@ -115,6 +120,7 @@ class Run:
         train_steps: int,
         *,
         run_id: str | None = None,
+        split_eval_every: Mapping[str, int] | None = None,
         episodes: int | None = None,
         greedy: bool = False,
         agent_params: dict[str, Any] | None = None,
@@ -145,6 +151,7 @@ class Run:
             splits=list(splits),
             train_steps=int(train_steps),
             eval_every=int(eval_every),
+            split_eval_every={str(k): int(v) for k, v in (split_eval_every or {}).items()},
             episodes=None if episodes is None else int(episodes),
             greedy=bool(greedy),
             privileged_agent=bool(privileged_agent),

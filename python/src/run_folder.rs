@@ -3,14 +3,15 @@
 //! record lifecycle and the harness's evaluation and checkpoints, so a stopped run resumes bit
 //! for bit as a CLI run does.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use serde::{Deserialize, Serialize};
 use spp_benchmark::harness::{
-    evaluate_at_checkpoint, save_run_checkpoint, CheckpointEval, CheckpointSchedule, EvalPool,
-    HarnessError,
+    check_split_eval_every, evaluate_at_checkpoint, save_run_checkpoint, CheckpointEval,
+    CheckpointSchedule, EvalPool, HarnessError,
 };
 use spp_benchmark::results::{ComponentRecord, RunDir, RunSettings};
 use spp_benchmark::{ObsMode, TaskFactory, TaskOptions};
@@ -40,6 +41,9 @@ pub struct RunRequest {
     pub train_steps: u64,
     /// Checkpoint interval in env steps.
     pub eval_every: u64,
+    /// Splits evaluated on a longer interval of their own (a multiple of `eval_every`).
+    #[serde(default)]
+    pub split_eval_every: BTreeMap<String, u64>,
     /// Episodes per split (`None`: each split's own number).
     pub episodes: Option<u32>,
     /// Greedy evaluation (recorded).
@@ -86,6 +90,8 @@ pub(crate) fn check_request(req: &RunRequest) -> PyResult<()> {
     if req.splits.is_empty() {
         return Err(errors::value("give at least one evaluation split"));
     }
+    check_split_eval_every(&req.split_eval_every, &req.splits, req.eval_every)
+        .map_err(errors::value)?;
     match req.episodes {
         Some(0) => {
             return Err(errors::value(
@@ -110,6 +116,7 @@ fn settings_of(state: &EnvState, req: &RunRequest) -> RunSettings {
         task: state.factory.id(),
         train_split: state.factory.train_split().name.clone(),
         eval_splits: req.splits.clone(),
+        split_eval_every: req.split_eval_every.clone(),
         options: s.options.clone(),
         obs_mode: s.obs_mode,
         agent: req.agent_name.clone(),
@@ -209,7 +216,8 @@ pub(crate) fn call_agent_io(
     })
 }
 
-/// Evaluates `policy` on every split and writes a checkpoint when one is due; returns the
+/// Evaluates `policy` on every split due (all, but a split with its own interval only on it
+/// and at the end) and writes a checkpoint when one is due; returns the
 /// evaluation records written.
 pub fn after_step(
     py: Python<'_>,
@@ -219,9 +227,7 @@ pub fn after_step(
     let Some(core) = state.core.as_mut() else { return Ok(Vec::new()) };
     let Some(run) = state.run.as_mut() else { return Ok(Vec::new()) };
     let steps = core.total_steps();
-    if run.schedule.due(steps).is_none() {
-        return Ok(Vec::new());
-    }
+    let Some(last) = run.schedule.due(steps) else { return Ok(Vec::new()) };
     let totals = core.totals();
     let with_state = state.layout.has_state();
     let mut agent = EvalAgent::resolve(
@@ -240,6 +246,9 @@ pub fn after_step(
         checkpoint: run.schedule.done,
         total_steps: steps,
         resets: totals.resets,
+        eval_every: run.record.settings.eval_every,
+        split_eval_every: &run.record.settings.split_eval_every,
+        last,
     };
     let driver = DriverState {
         autoreset: autoreset_name(state.settings.autoreset).into(),

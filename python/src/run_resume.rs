@@ -57,6 +57,11 @@ fn differences(
     check("splits", format!("{:?}", run.eval_splits), format!("{:?}", req.splits));
     check("train_steps", run.train_steps.to_string(), req.train_steps.to_string());
     check("eval_every", run.eval_every.to_string(), req.eval_every.to_string());
+    check(
+        "split_eval_every",
+        format!("{:?}", run.split_eval_every),
+        format!("{:?}", req.split_eval_every),
+    );
     check("episodes", format!("{:?}", run.eval_episodes), format!("{:?}", req.episodes));
     check("greedy", run.greedy.to_string(), req.greedy.to_string());
     check(

@@ -28,6 +28,8 @@ struct PlanJson {
     regime: String,
     train_steps: Option<u64>,
     eval_every: Option<u64>,
+    #[serde(default)]
+    split_eval_every: Vec<(String, u64)>,
     episodes: Option<u32>,
     envs: Option<usize>,
     #[serde(default)]
@@ -62,6 +64,7 @@ fn new_run(plan_json: &str) -> PyResult<NewRun> {
         regime: p.regime,
         train_steps: p.train_steps,
         eval_every: p.eval_every,
+        split_eval_every: p.split_eval_every,
         episodes: p.episodes,
         envs: p.envs,
         seed: p.seed,

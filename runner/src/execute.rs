@@ -3,10 +3,13 @@
 //! `run.json`. The CLI and the Python package (sweep trials) both call [`execute`], so a run
 //! folder is the same whichever started it.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use spp_benchmark::harness::checkpoint::latest_valid_checkpoint;
-use spp_benchmark::harness::{Counters, HarnessError, HarnessEvents, RunSummary, Trainer};
+use spp_benchmark::harness::{
+    check_split_eval_every, Counters, HarnessError, HarnessEvents, RunSummary, Trainer,
+};
 use spp_benchmark::record::Recorder;
 use spp_benchmark::results::{
     names, write_json_atomic, ComponentRecord, EvalRecord, RunDir, RunRecord, RunSettings,
@@ -340,10 +343,15 @@ fn new_settings(
 ) -> Result<RunSettings> {
     let d = &spec.defaults;
     let train_steps = new.train_steps.unwrap_or(if learns { d.lite_train_steps } else { 0 });
+    let eval_every = new.eval_every.unwrap_or(d.lite_eval_every.min(train_steps.max(1)));
+    let split_eval_every: BTreeMap<String, u64> = new.split_eval_every.iter().cloned().collect();
+    check_split_eval_every(&split_eval_every, &new.splits, eval_every)
+        .map_err(RunnerError::Invalid)?;
     Ok(RunSettings {
         task: factory.id(),
         train_split: factory.train_split().name.clone(),
         eval_splits: new.splits.clone(),
+        split_eval_every,
         options: options_of(new),
         obs_mode: new.obs_mode,
         agent: new.agent.clone().unwrap_or_else(|| default_agent(factory, spec)),
@@ -352,7 +360,7 @@ fn new_settings(
         seed: new.seed,
         num_envs: new.envs.unwrap_or(d.num_envs),
         train_steps,
-        eval_every: new.eval_every.unwrap_or(d.lite_eval_every.min(train_steps.max(1))),
+        eval_every,
         eval_episodes: new.episodes,
         greedy: new.greedy,
     })

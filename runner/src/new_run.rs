@@ -28,6 +28,9 @@ pub struct NewRun {
     pub train_steps: Option<u64>,
     /// Checkpoint interval (default: the lite protocol's).
     pub eval_every: Option<u64>,
+    /// Splits evaluated on a longer interval of their own, `(split, env steps)`: a multiple of
+    /// the checkpoint interval; only at the checkpoints on it and at the last.
+    pub split_eval_every: Vec<(String, u64)>,
     /// Evaluation episodes per split (default: the split's).
     pub episodes: Option<u32>,
     /// Training envs K (default: the task's).
@@ -62,6 +65,11 @@ impl NewRun {
         }
         if let Some(split) = first_repeat(self.splits.iter()) {
             return bad(format!("split `{split}` is given twice; give each split once"));
+        }
+        if let Some(split) = first_repeat(self.split_eval_every.iter().map(|(s, _)| s)) {
+            return bad(format!(
+                "split_eval_every gives split `{split}` twice; give each split once"
+            ));
         }
         for (what, pairs) in [("task option", &self.options), ("agent option", &self.agent_options)]
         {

@@ -21,6 +21,7 @@ pub fn train_config(settings: &RunSettings, interrupt_at_step: Option<u64>) -> T
         train_steps: settings.train_steps,
         eval_every: settings.eval_every,
         eval_splits: settings.eval_splits.clone(),
+        split_eval_every: settings.split_eval_every.clone(),
         eval_episodes: settings.eval_episodes,
         eval_batch: EVAL_BATCH,
         greedy: settings.greedy,

@@ -76,6 +76,10 @@ pub struct RunArgs {
     /// Checkpoint and evaluation interval in env steps (default: the task's lite protocol).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub eval_every: Option<u64>,
+    /// Evaluate a split only every STEPS env steps (a multiple of --eval-every) and at the end,
+    /// e.g. `vis-ood=500000` (repeatable): cheap dense curves on some splits, sparse on others.
+    #[arg(long = "split-eval-every", value_name = "SPLIT=STEPS", value_parser = parse_split_steps)]
+    pub split_eval_every: Vec<(String, u64)>,
     /// Evaluation episodes per split (default: the split's own number, 200 for the paper's tasks).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub episodes: Option<u32>,
@@ -104,7 +108,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub run_id: Option<String>,
     /// Continue a stopped run from its last checkpoint.
-    #[arg(long, conflicts_with_all = ["split", "task", "train_steps", "eval_every", "episodes", "envs", "options", "run_id", "agent_config", "agent_options", "agent", "regime", "seed", "obs_mode", "greedy", "out"])]
+    #[arg(long, conflicts_with_all = ["split", "task", "train_steps", "eval_every", "split_eval_every", "episodes", "envs", "options", "run_id", "agent_config", "agent_options", "agent", "regime", "seed", "obs_mode", "greedy", "out"])]
     pub resume: Option<PathBuf>,
     /// Keep only the newest N checkpoints (default: all; on --resume, what the run started
     /// with). Each is a full copy of the run's state: a PPO rgb checkpoint holds its rollout.
@@ -136,6 +140,14 @@ fn parse_key_value(s: &str) -> Result<(String, String), String> {
     match s.split_once('=') {
         Some((k, v)) if !k.is_empty() => Ok((k.to_string(), v.to_string())),
         _ => Err(format!("`{s}` is not NAME=VALUE")),
+    }
+}
+
+fn parse_split_steps(s: &str) -> Result<(String, u64), String> {
+    let (split, steps) = parse_key_value(s)?;
+    match steps.parse::<u64>() {
+        Ok(n) if n > 0 => Ok((split, n)),
+        _ => Err(format!("`{steps}` in `{s}` is not a positive number of env steps")),
     }
 }
 

@@ -27,6 +27,7 @@ fn plan(args: &RunArgs) -> RunPlan {
             regime: args.regime.clone(),
             train_steps: args.train_steps,
             eval_every: args.eval_every,
+            split_eval_every: args.split_eval_every.clone(),
             episodes: args.episodes,
             envs: args.envs.map(|k| k as usize),
             seed: args.seed,

@@ -112,6 +112,7 @@ fn oracle_episode(
         regime: "episodic".into(),
         train_steps: Some(0),
         eval_every: None,
+        split_eval_every: Vec::new(),
         episodes: Some(1),
         envs: None,
         seed: 1,

@@ -2,9 +2,12 @@
 //! split appended to `eval.jsonl`. The CLI's trainer and the Python run folder both evaluate
 //! through here.
 
+use std::collections::BTreeMap;
+
 use crate::agent::Agent;
 use crate::harness::eval::{evaluate, EvalSpec};
 use crate::harness::events::HarnessEvents;
+use crate::harness::schedule::split_is_due;
 use crate::harness::workers::Workers;
 use crate::harness::HarnessError;
 use crate::observation::ObsMode;
@@ -84,6 +87,21 @@ pub struct CheckpointEval<'a> {
     pub total_steps: u64,
     /// Training resets so far.
     pub resets: u64,
+    /// The run's checkpoint interval in env steps.
+    pub eval_every: u64,
+    /// Splits evaluated on a longer interval of their own (env steps, a multiple of
+    /// `eval_every`): only at the checkpoints on it and at the last.
+    pub split_eval_every: &'a BTreeMap<String, u64>,
+    /// This is the run's final checkpoint.
+    pub last: bool,
+}
+
+impl CheckpointEval<'_> {
+    /// Whether this checkpoint evaluates `split`.
+    pub fn evaluates(&self, split: &str) -> bool {
+        let every = self.split_eval_every.get(split).copied();
+        split_is_due(every, self.eval_every, self.total_steps, self.last)
+    }
 }
 
 /// Where a run's recorder (`--record-rerun`, `--record-mcap`) takes part in an evaluation.
@@ -95,7 +113,7 @@ pub struct EvalRecorder<'r> {
     pub episodes: Option<&'r [u32]>,
 }
 
-/// Evaluates `agent` on every pool, appends each split's record to `out` (and hands it to the
+/// Evaluates `agent` on every pool the checkpoint evaluates ([`CheckpointEval::evaluates`]), appends each split's record to `out` (and hands it to the
 /// recorder, which also records its chosen episodes) and returns the records in split order.
 pub fn evaluate_at_checkpoint(
     pools: &mut [EvalPool],
@@ -107,7 +125,7 @@ pub fn evaluate_at_checkpoint(
     mut recording: Option<EvalRecorder<'_>>,
 ) -> Result<Vec<EvalRecord>, HarnessError> {
     let mut records = Vec::with_capacity(pools.len());
-    for pool in pools {
+    for pool in pools.iter_mut().filter(|p| at.evaluates(&p.split.name)) {
         let spec = EvalSpec {
             task: at.task.clone(),
             split: pool.split.name.clone(),

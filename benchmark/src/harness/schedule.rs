@@ -1,5 +1,8 @@
 //! When checkpoints fall: the first lockstep at or past each multiple of the interval, and
-//! the end of training.
+//! the end of training; and which splits a checkpoint evaluates (every split, but a split with
+//! its own, longer interval only at the checkpoints on that interval and the last).
+
+use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
@@ -42,9 +45,79 @@ impl CheckpointSchedule {
     }
 }
 
+/// Whether a checkpoint at `steps` env steps (`last`: the final one) evaluates a split whose
+/// own interval is `every` (`None`: the run's interval, every checkpoint). A checkpoint falls at
+/// the first lockstep at or past a multiple of `eval_every`, so that multiple is `steps`
+/// rounded down to it; the split is due when that multiple is one of `every` too.
+pub fn split_is_due(every: Option<u64>, eval_every: u64, steps: u64, last: bool) -> bool {
+    let Some(every) = every else { return true };
+    let eval_every = eval_every.max(1);
+    last || (steps / eval_every * eval_every) % every.max(1) == 0
+}
+
+/// Checks per-split intervals against a run's splits and interval: each names an evaluated
+/// split and is a positive multiple of `eval_every` (the message names the bad entry and what
+/// is accepted).
+pub fn check_split_eval_every(
+    split_eval_every: &BTreeMap<String, u64>,
+    eval_splits: &[String],
+    eval_every: u64,
+) -> Result<(), String> {
+    for (split, &every) in split_eval_every {
+        if !eval_splits.contains(split) {
+            return Err(format!(
+                "split_eval_every names split `{split}`, which the run does not evaluate; \
+                 accepted: {}",
+                eval_splits.join(", ")
+            ));
+        }
+        if every == 0 || eval_every == 0 || every % eval_every != 0 {
+            return Err(format!(
+                "split_eval_every {split}={every}; accepted: a positive multiple of the \
+                 checkpoint interval eval_every = {eval_every}"
+            ));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_split_with_its_own_interval_is_evaluated_on_it_and_at_the_end() {
+        // checkpoints every 125k (lockstep of 8 envs, so they fall a little past), the split
+        // every 500k, training 1.1M steps
+        let mut s = CheckpointSchedule::new(1_100_000, 125_000);
+        let mut due = Vec::new();
+        for t in (1..=137_500u64).map(|l| l * 8) {
+            if let Some(last) = s.due(t) {
+                due.push((t, split_is_due(Some(500_000), 125_000, t, last)));
+            }
+        }
+        let sparse: Vec<u64> = due.iter().filter(|d| d.1).map(|d| d.0).collect();
+        assert_eq!(sparse, vec![500_000, 1_000_000, 1_100_000]);
+        assert_eq!(due.len(), 9);
+        assert!(due.iter().all(|&(t, _)| split_is_due(None, 125_000, t, false)));
+        assert!(split_is_due(Some(500_000), 125_000, 500_007, false), "past the multiple");
+        assert!(!split_is_due(Some(500_000), 125_000, 624_999, false));
+    }
+
+    #[test]
+    fn per_split_intervals_must_name_an_evaluated_split_and_divide_by_the_interval() {
+        let splits = vec!["train".to_string(), "vis-ood".to_string()];
+        let ok = BTreeMap::from([("vis-ood".to_string(), 500_000)]);
+        assert_eq!(check_split_eval_every(&ok, &splits, 125_000), Ok(()));
+        let unknown = BTreeMap::from([("obj-ood".to_string(), 500_000)]);
+        let e = check_split_eval_every(&unknown, &splits, 125_000).unwrap_err();
+        assert!(e.contains("`obj-ood`") && e.contains("train, vis-ood"), "{e}");
+        let odd = BTreeMap::from([("vis-ood".to_string(), 300_000)]);
+        let e = check_split_eval_every(&odd, &splits, 125_000).unwrap_err();
+        assert!(e.contains("vis-ood=300000") && e.contains("eval_every = 125000"), "{e}");
+        let zero = BTreeMap::from([("vis-ood".to_string(), 0)]);
+        assert!(check_split_eval_every(&zero, &splits, 125_000).is_err());
+    }
 
     #[test]
     fn checkpoints_fall_at_the_first_lockstep_past_each_multiple_and_at_the_end() {

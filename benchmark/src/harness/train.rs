@@ -5,6 +5,7 @@
 //! up to K - 1 steps past it), and a checkpoint falls at the first lockstep at or past each
 //! multiple of `eval_every`, and at the end.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::agent::{ActInput, ActMode, Agent};
@@ -13,7 +14,7 @@ use crate::harness::eval_pool::{evaluate_at_checkpoint, CheckpointEval, EvalPool
 use crate::harness::events::HarnessEvents;
 use crate::harness::lockstep::{Lockstep, LockstepConfig, RegimeBuilder};
 use crate::harness::persist::{restore_run_checkpoint, save_run_checkpoint};
-use crate::harness::schedule::CheckpointSchedule;
+use crate::harness::schedule::{check_split_eval_every, CheckpointSchedule};
 use crate::harness::workers::{Parallelism, Workers};
 use crate::harness::HarnessError;
 use crate::observation::ObsMode;
@@ -36,6 +37,9 @@ pub struct TrainConfig {
     pub eval_every: u64,
     /// Splits evaluated at each checkpoint.
     pub eval_splits: Vec<String>,
+    /// Splits evaluated on a longer interval of their own (a multiple of `eval_every`): only
+    /// at the checkpoints on it and at the last.
+    pub split_eval_every: BTreeMap<String, u64>,
     /// Episodes per split (`None`: each split's own number).
     pub eval_episodes: Option<u32>,
     /// Tasks evaluated in lockstep at a time.
@@ -62,6 +66,7 @@ impl TrainConfig {
             train_steps,
             eval_every: train_steps.max(1),
             eval_splits: Vec::new(),
+            split_eval_every: BTreeMap::new(),
             eval_episodes: None,
             eval_batch: 1,
             greedy: false,
@@ -107,6 +112,8 @@ impl<'f> Trainer<'f> {
         if config.train_steps > 0 && config.eval_every == 0 {
             return Err(HarnessError::Config("eval_every must be at least 1".into()));
         }
+        check_split_eval_every(&config.split_eval_every, &config.eval_splits, config.eval_every)
+            .map_err(HarnessError::Config)?;
         let workers = Workers::with_policy(threads, config.parallelism)
             .map_err(|e| HarnessError::Config(format!("threads: {e}")))?;
         let eval_pools = EvalPool::build(
@@ -270,6 +277,9 @@ impl<'f> Trainer<'f> {
             checkpoint: self.schedule.done,
             total_steps: self.core.total_steps(),
             resets: self.core.totals().resets,
+            eval_every: self.config.eval_every,
+            split_eval_every: &self.config.split_eval_every,
+            last,
         };
         let recording = self.recording.as_mut().map(|(episodes, recorder)| EvalRecorder {
             recorder: recorder.as_mut(),

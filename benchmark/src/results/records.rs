@@ -199,6 +199,10 @@ pub struct RunSettings {
     pub train_split: String,
     /// Splits evaluated at each checkpoint.
     pub eval_splits: Vec<String>,
+    /// Splits evaluated on a longer interval of their own (env steps, a multiple of
+    /// `eval_every`): only at the checkpoints on it and at the last (absent: none).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub split_eval_every: BTreeMap<String, u64>,
     /// Task options.
     pub options: BTreeMap<String, String>,
     /// Observation mode.

@@ -48,6 +48,7 @@ SETTINGS = {
     "obs_mode": str,
     "train_steps": int,
     "eval_every": int,
+    "split_eval_every": dict,
     "episodes": int,
     "envs": int,
     "threads": int,
@@ -80,6 +81,7 @@ class Point:
     obs_mode: str = "state"
     train_steps: int | None = None
     eval_every: int | None = None
+    split_eval_every: tuple[tuple[str, int], ...] = ()
     episodes: int | None = None
     envs: int | None = None
     threads: int = 1
@@ -108,6 +110,7 @@ class Point:
             "regime": self.regime,
             "train_steps": self.train_steps,
             "eval_every": self.eval_every,
+            "split_eval_every": [list(kv) for kv in self.split_eval_every],
             "episodes": self.episodes,
             "envs": self.envs,
             "seed": self.seed,
@@ -124,6 +127,10 @@ class Point:
         d["splits"] = list(self.splits)
         d["options"] = [list(kv) for kv in self.options]
         d["agent_options"] = [list(kv) for kv in self.agent_options]
+        if self.split_eval_every:
+            d["split_eval_every"] = [list(kv) for kv in self.split_eval_every]
+        else:  # absent when unused, so grids written before it keep their fingerprints
+            del d["split_eval_every"]
         return d
 
     @staticmethod
@@ -133,6 +140,7 @@ class Point:
         d["splits"] = tuple(d["splits"])
         d["options"] = tuple(tuple(kv) for kv in d["options"])
         d["agent_options"] = tuple(tuple(kv) for kv in d["agent_options"])
+        d["split_eval_every"] = tuple(tuple(kv) for kv in d.get("split_eval_every", ()))
         return Point(**d)
 
 
@@ -237,6 +245,9 @@ def expand(spec: dict[str, Any], base: Path | None = None) -> Grid:
                     obs_mode=values["obs_mode"],
                     train_steps=merged.get("train_steps"),
                     eval_every=merged.get("eval_every"),
+                    split_eval_every=tuple(
+                        sorted((k, int(v)) for k, v in merged.get("split_eval_every", {}).items())
+                    ),
                     episodes=merged.get("episodes"),
                     envs=merged.get("envs"),
                     threads=merged.get("threads", 1),

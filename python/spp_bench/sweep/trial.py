@@ -15,6 +15,7 @@ Python-trainer run whose trainer gives ``trial.make_run`` its agent's ``save`` a
 from __future__ import annotations
 
 import importlib
+import itertools
 import importlib.util
 import json
 import os
@@ -84,16 +85,31 @@ def checkpoint_metrics(records: list[dict[str, Any]], run_id: str) -> dict[str, 
     return metrics
 
 
+def group_by_checkpoint(records: list[dict[str, Any]]) -> list[list[dict[str, Any]]]:
+    """Evaluation records (in file order) grouped by checkpoint: a checkpoint has one record
+    per split it evaluated (with ``split_eval_every``, some checkpoints evaluate fewer)."""
+    return [list(g) for _, g in itertools.groupby(records, key=lambda r: r["checkpoint"])]
+
+
 class CheckpointGrouper:
-    """Collects evaluation records and passes each complete checkpoint to ``report``."""
+    """Collects evaluation records and passes each complete checkpoint to ``report``: when it
+    has one record per split, or (a checkpoint that left out splits with their own interval)
+    when the next checkpoint's first record arrives or :meth:`flush` is called."""
 
     def __init__(self, splits: int, run_id: str, report: Reporter) -> None:
         self.splits, self.run_id, self.report = splits, run_id, report
         self.pending: list[dict[str, Any]] = []
 
     def __call__(self, record: dict[str, Any]) -> None:
+        if self.pending and self.pending[0]["checkpoint"] != record["checkpoint"]:
+            self.flush()
         self.pending.append(record)
         if len(self.pending) == self.splits:
+            self.flush()
+
+    def flush(self) -> None:
+        """Reports the checkpoint collected so far, if any."""
+        if self.pending:
             records, self.pending = self.pending, []
             self.report(checkpoint_metrics(records, self.run_id))
 
@@ -175,6 +191,7 @@ class Trial:
             min(eval_every, max(train_steps, 1)),
             train_steps,
             run_id=p.run_id,
+            split_eval_every=dict(p.split_eval_every),
             episodes=p.episodes,
             greedy=p.greedy,
             agent_params=agent_params,
@@ -195,6 +212,7 @@ class _ReportingRun(Run):
         records = super().after_step(policy)
         for r in records:
             self.grouper(r)
+        self.grouper.flush()  # after_step returns a whole checkpoint
         return records
 
 
@@ -216,9 +234,7 @@ def read_evals(root: Path) -> list[dict[str, Any]]:
 
 def completed_metrics(root: Path, point: Point) -> list[dict[str, Any]]:
     """The checkpoint results of a finished run folder, from its ``eval.jsonl``."""
-    records = read_evals(root)
-    n = len(point.splits)
-    return [checkpoint_metrics(records[i : i + n], point.run_id) for i in range(0, len(records), n)]
+    return [checkpoint_metrics(g, point.run_id) for g in group_by_checkpoint(read_evals(root))]
 
 
 def run_point(
@@ -275,10 +291,12 @@ def run_point(
             interrupt_at_step=point.interrupt_at_step,
             on_eval=on_eval,
         )
+        grouper.flush()
         return "new"
     _native.train_run(
         resume=str(root), threads=point.threads, command_line=command_line, on_eval=on_eval
     )
+    grouper.flush()
     return "resumed"
 
 
