@@ -263,3 +263,69 @@ fn run_folders_load_and_group_for_reports() {
             .all(|evals| evals.iter().map(|e| e.checkpoint).collect::<Vec<_>>() == [1, 2]));
     }
 }
+
+#[test]
+fn a_split_with_its_own_interval_is_evaluated_on_it_and_at_the_end_across_a_resume() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().to_str().unwrap();
+    let common = [
+        "run",
+        "--task",
+        "line",
+        "--split",
+        "train,far",
+        "--train-steps",
+        "1100",
+        "--eval-every",
+        "200",
+        "--split-eval-every",
+        "far=400",
+        "--episodes",
+        "2",
+        "--envs",
+        "2",
+        "--out",
+        out,
+        "--quiet",
+    ];
+    let cut = bench(&[&common[..], &["--run-id", "cut", "--interrupt-at-step", "500"]].concat());
+    assert!(!cut.status.success());
+    let cut_dir = tmp.path().join("cut");
+    let resumed = bench(&["run", "--resume", cut_dir.to_str().unwrap(), "--quiet"]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    let evaluated: Vec<(u64, String)> = fs::read_to_string(cut_dir.join("eval.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let r: serde_json::Value = serde_json::from_str(l).unwrap();
+            (r["checkpoint"].as_u64().unwrap(), r["split"].as_str().unwrap().to_string())
+        })
+        .collect();
+    let far: Vec<u64> = evaluated.iter().filter(|e| e.1 == "far").map(|e| e.0).collect();
+    let train: Vec<u64> = evaluated.iter().filter(|e| e.1 == "train").map(|e| e.0).collect();
+    // checkpoints at 200, 400, ..., 1000 and 1100: far at 400, 800 and the last
+    assert_eq!(train, vec![1, 2, 3, 4, 5, 6]);
+    assert_eq!(far, vec![2, 4, 6]);
+    let run: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(cut_dir.join("run.json")).unwrap()).unwrap();
+    assert_eq!(run["settings"]["split_eval_every"]["far"], 400);
+    // `report` reads a run whose splits have different checkpoints.
+    let rep = tmp.path().join("rep");
+    let report = bench(&["report", cut_dir.to_str().unwrap(), "--out", rep.to_str().unwrap()]);
+    assert!(report.status.success(), "{}", stderr(&report));
+    // Bad intervals are refused before any run folder.
+    let empty = tempfile::tempdir().unwrap();
+    let e = empty.path().to_str().unwrap();
+    let base = ["run", "--task", "line", "--split", "train,far", "--eval-every", "200"];
+    assert_each_fails(
+        &[
+            (&[&base[..], &["--split-eval-every", "far=300", "--out", e]].concat(), "far=300"),
+            (
+                &[&base[..], &["--split-eval-every", "near=400", "--out", e]].concat(),
+                "`near`",
+            ),
+            (&[&base[..], &["--split-eval-every", "far=x", "--out", e]].concat(), "`x`"),
+        ],
+        empty.path(),
+    );
+}
