@@ -28,6 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         train_steps: 2_000,
         eval_every: 1_000,
         eval_splits: vec!["far".into()],
+        split_eval_every: Default::default(),
         eval_episodes: None,
         eval_batch: 16,
         greedy: false,

@@ -145,7 +145,7 @@ pub struct TaskSnapshot(pub Vec<u8>);
 pub enum TaskError {
     /// An action outside the action space.
     #[error("invalid action: {0}")]
-    InvalidAction(#[from] ActionError),
+    InvalidAction(ActionError),
     /// A goal the task cannot take.
     #[error("invalid goal {goal:?}: {reason}")]
     InvalidGoal {
@@ -229,5 +229,12 @@ pub trait Task: Send {
     /// Provenance of the simulator stack (physics engine version, render adapter and driver).
     fn provenance(&self) -> BTreeMap<String, String> {
         BTreeMap::new()
+    }
+}
+
+impl From<ActionError> for TaskError {
+    /// An action outside the space (in the message, not behind `source()`).
+    fn from(e: ActionError) -> Self {
+        TaskError::InvalidAction(e)
     }
 }

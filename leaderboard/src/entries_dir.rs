@@ -12,15 +12,15 @@ use crate::entry::Entry;
 #[derive(Debug, Error)]
 pub enum EntriesError {
     /// The folder could not be listed.
-    #[error("cannot read {path}: {source}")]
+    #[error("cannot read the entries folder {path}: {error}")]
     Folder {
         /// The folder.
         path: PathBuf,
         /// The error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// An entry file is not valid JSON of the entry format.
-    #[error("{0}")]
+    #[error(transparent)]
     Read(#[from] ResultsError),
     /// An entry fails [`Entry::check`].
     #[error("{path}: {why}")]
@@ -34,7 +34,7 @@ pub enum EntriesError {
 
 /// Every `*.json` entry in `dir`, in file-name order, each checked.
 pub fn read_entries(dir: &Path) -> Result<Vec<Entry>, EntriesError> {
-    let folder = |source| EntriesError::Folder { path: dir.to_path_buf(), source };
+    let folder = |error| EntriesError::Folder { path: dir.to_path_buf(), error };
     let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(folder)?
         .filter_map(|e| e.ok().map(|e| e.path()))

@@ -6,14 +6,15 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
+use spp_benchmark::results::guard::{replace_folder, ReplaceError};
 use spp_benchmark::results::{
-    names, packed_copy, read_json, read_jsonl, write_atomic, PhaseRecord, ResultsError,
+    names, packed_copy, read_json, read_jsonl, write_atomic, EvalRecord, PhaseRecord, ResultsError,
 };
 use thiserror::Error;
 
 use crate::plots::{series, trace_of, write_plot, write_trace, Axis};
 use crate::report::{budgets, markdown, rows, Row};
-use crate::{group_evals, load_run, LoadedRun};
+use crate::{group_evals, load_run, GroupKey, LoadedRun};
 
 /// Why a report could not be written.
 #[derive(Debug, Error)]
@@ -27,8 +28,11 @@ pub enum ReportError {
         why: String,
     },
     /// A run folder could not be read, or a report file written.
-    #[error("{0}")]
+    #[error(transparent)]
     Results(#[from] ResultsError),
+    /// The output folder may not be written.
+    #[error(transparent)]
+    Guard(#[from] spp_benchmark::results::guard::GuardError),
     /// The runs hold no evaluation records yet.
     #[error("the runs hold no evaluation records yet")]
     Empty,
@@ -62,8 +66,11 @@ pub fn collect_runs(paths: &[PathBuf]) -> Result<Vec<PathBuf>, ReportError> {
         if p.join(names::RUN).exists() {
             out.push(p.clone());
         } else if p.is_dir() {
-            let entries = std::fs::read_dir(p)
-                .map_err(|source| ResultsError::Io { path: p.clone(), source })?;
+            let entries = std::fs::read_dir(p).map_err(|error| ResultsError::Io {
+                op: "read",
+                path: p.clone(),
+                error,
+            })?;
             let mut inner: Vec<PathBuf> = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|q| q.join(names::RUN).exists())
@@ -77,7 +84,8 @@ pub fn collect_runs(paths: &[PathBuf]) -> Result<Vec<PathBuf>, ReportError> {
             inner.sort();
             out.extend(inner);
         } else {
-            return Err(ReportError::NotRuns { path: p.clone(), why: "no such run folder".into() });
+            let why = if p.exists() { "a file, not a run folder" } else { "no such run folder" };
+            return Err(ReportError::NotRuns { path: p.clone(), why: why.into() });
         }
     }
     Ok(out)
@@ -85,7 +93,7 @@ pub fn collect_runs(paths: &[PathBuf]) -> Result<Vec<PathBuf>, ReportError> {
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
     write_atomic(path, bytes)
-        .map_err(|source| ResultsError::Io { path: path.to_path_buf(), source }.into())
+        .map_err(|error| ResultsError::Io { op: "write", path: path.to_path_buf(), error }.into())
 }
 
 fn diagnostics(runs: &[LoadedRun]) -> String {
@@ -177,8 +185,10 @@ fn run_list(dirs: &[PathBuf], runs: &[LoadedRun]) -> String {
     s
 }
 
-/// Writes the report of the run folders in `paths` into `out` (created if missing); every
-/// file is written atomically. `crate_version` is the reader's version (run folders of
+/// Writes the report of the run folders in `paths` into `out`: a new folder, or one an earlier
+/// `spp-bench report` wrote (its marker file says so), replaced whole once the new report is
+/// complete; a folder with other files, a file, `.` or an ancestor of the current folder is
+/// refused with nothing changed. `crate_version` is the reader's version (run folders of
 /// another format are refused).
 pub fn write_report(
     paths: &[PathBuf],
@@ -197,14 +207,32 @@ pub fn write_report(
         runs.iter().flat_map(|r| r.evals.iter().map(|e| e.total_resets)).max().unwrap_or(k);
     let budgets = budgets(k, max_resets);
     let rows = rows(&groups, &budgets);
-    std::fs::create_dir_all(out)
-        .map_err(|source| ResultsError::Io { path: out.to_path_buf(), source })?;
-    let file = |name: &str| out.join(name);
-    write(&file("table.md"), markdown(&rows, &budgets).as_bytes())?;
-    write(&file("table.csv"), crate::report::csv(&rows, &budgets).as_bytes())?;
+    let build =
+        |dir: &Path| write_files(dir, &dirs, &runs, &groups, &budgets, &rows, crate_version);
+    replace_folder(out, "report", crate_version, build).map_err(|e| match e {
+        ReplaceError::Guard(g) => ReportError::Guard(g),
+        ReplaceError::Build(b) => b,
+        ReplaceError::Io { op, path, error } => ResultsError::Io { op, path, error }.into(),
+    })?;
+    Ok(WrittenReport { runs: dirs, budgets, rows, index: out.join("index.md") })
+}
+
+/// Writes the report's files into `dir` (a fresh folder).
+fn write_files(
+    dir: &Path,
+    dirs: &[PathBuf],
+    runs: &[LoadedRun],
+    groups: &BTreeMap<GroupKey, Vec<Vec<EvalRecord>>>,
+    budgets: &[u64],
+    rows: &[Row],
+    crate_version: &str,
+) -> Result<(), ReportError> {
+    let file = |name: &str| dir.join(name);
+    write(&file("table.md"), markdown(rows, budgets).as_bytes())?;
+    write(&file("table.csv"), crate::report::csv(rows, budgets).as_bytes())?;
     // One pair of plots per (task, split): lines are (regime, agent) groups.
     let mut panels: BTreeMap<(String, String), BTreeMap<_, _>> = BTreeMap::new();
-    for (key, g) in &groups {
+    for (key, g) in groups {
         panels
             .entry((key.task.clone(), key.split.clone()))
             .or_default()
@@ -231,7 +259,7 @@ pub fn write_report(
     }
     let mut traces = String::new();
     let mut summarized = Vec::new();
-    for (dir, run) in dirs.iter().zip(&runs) {
+    for (dir, run) in dirs.iter().zip(runs) {
         if let Some(measured) = summary_in_place_of_log(dir)? {
             if measured {
                 summarized.push(format!("`{}`", run.run.run_id));
@@ -269,12 +297,10 @@ pub fn write_report(
         runs.len(),
         groups.len(),
         figures,
-        markdown(&rows, &budgets),
-        diagnostics(&runs),
+        markdown(rows, budgets),
+        diagnostics(runs),
         traces,
-        run_list(&dirs, &runs)
+        run_list(dirs, runs)
     );
-    let index_path = file("index.md");
-    write(&index_path, index.as_bytes())?;
-    Ok(WrittenReport { runs: dirs, budgets, rows, index: index_path })
+    write(&file("index.md"), index.as_bytes())
 }

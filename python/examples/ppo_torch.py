@@ -391,7 +391,9 @@ def split_steps(text: str) -> tuple[str, int]:
     """``SPLIT=STEPS`` as a pair (an ``argparse`` error naming the bad value otherwise)."""
     split, _, steps = text.partition("=")
     if not split or not steps.isdigit() or int(steps) == 0:
-        raise SystemExit(f"--split-eval-every `{text}`; accepted: SPLIT=STEPS, STEPS a positive integer")
+        raise SystemExit(
+            f"--split-eval-every `{text}`; accepted: SPLIT=STEPS, STEPS a positive integer"
+        )
     return split, int(steps)
 
 
@@ -409,7 +411,8 @@ def build_parser() -> argparse.ArgumentParser:
         action="append",
         default=[],
         metavar="SPLIT=STEPS",
-        help="evaluate SPLIT only every STEPS env steps (a multiple of --eval-every) and at the end",
+        help="evaluate SPLIT only every STEPS env steps (a multiple of --eval-every) and at "
+        "the end",
     )
     p.add_argument("--episodes", type=int, default=None)
     p.add_argument("--seed", type=int, default=1)

@@ -23,6 +23,7 @@ from typing import Any, Literal
 import gymnasium as gym
 import numpy as np
 
+from spp_bench._folders import live_lock_holder
 from spp_bench._policy import Policy, adapt
 from spp_bench.vector import VectorEnv
 
@@ -46,11 +47,22 @@ AgentIO = Callable[[str], Any]
 
 
 def _torn_start(root: Path) -> bool:
-    """Whether ``root`` holds only what a start killed before its ``run.json`` leaves."""
+    """Whether ``root`` holds only what a start killed before its ``run.json`` leaves (and no
+    live process holds its lock)."""
+    if not root.is_dir() or live_lock_holder(root) is not None:
+        return False
     entries = list(root.iterdir())
     return all(
         e.name in _TORN_START and (e.name == ".lock" or e.stat().st_size == 0) for e in entries
     )
+
+
+def _is_complete(root: Path) -> bool:
+    """Whether the run folder ``root`` holds a complete run (its ``run.json`` says so)."""
+    try:
+        return json.loads((root / "run.json").read_text()).get("status") == "complete"
+    except (OSError, ValueError):
+        return False  # the resume reports what is wrong with it
 
 
 class Run:
@@ -101,9 +113,12 @@ class Run:
         load: ``load(dir)`` restores what ``save`` wrote (called on resume).
         resume: ``False``: a new run (an existing folder is refused); ``True``: continue
             ``<out>/<run_id>`` from its newest undamaged checkpoint (from the start when it
-            has none); ``"auto"``: continue it if it exists, else start it. A resume with other
-            settings (agent, task, regime, seed, K, obs mode, options, splits, steps) is refused
-            naming each field.
+            has none; a complete run is refused); ``"auto"``: continue it if it exists, else
+            start it, and when it is already complete (a kill after the last checkpoint, a
+            sweep's retry) hand it back finished: ``run.done`` is true at once, ``after_step``
+            and ``close`` write nothing, its records are untouched, ``run.evaluations`` holds
+            them and a ``UserWarning`` says so. A resume with other settings (agent, task,
+            regime, seed, K, obs mode, options, splits, steps) is refused naming each field.
         keep_checkpoints: keep only the newest N checkpoints (default: all; a resumed run
             keeps what it started with unless given).
         allow_commit_change: resume a run last written by another build of spp-bench (its
@@ -168,6 +183,9 @@ class Run:
         self.resumed_at_step: int | None = None
         """Env steps the run continued from (``None``: a new run; 0: resumed with no
         checkpoint yet, so from the start)."""
+        self.complete_before = False
+        """Whether ``resume="auto"`` found the run already complete (nothing is trained or
+        written; ``done`` is true)."""
         self._policy: Policy | None = None
         self._call: Policy | None = None
         self.evaluations: list[dict[str, Any]] = []
@@ -202,6 +220,8 @@ class Run:
             raise RuntimeError(f"the run {self.path} has started; a run is reset only once")
         request = json.dumps(self._request)
         root = self._folder_to_resume()
+        if root is not None and self._resume == "auto" and _is_complete(root):
+            return self._adopt_complete(root, request, seed)
         if root is None:
             obs, info = self.env.reset(seed=seed if seed is not None else self.env.seed)
             path = self.env._native.attach_run(request, self._save)
@@ -229,9 +249,34 @@ class Run:
         }
         return obs, info
 
+    def _adopt_complete(
+        self, root: Path, request: str, seed: int | None
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """``resume="auto"`` on a complete run: checks its settings, resets the env with its
+        seed (no run attached: nothing is written) and hands the run back finished."""
+        self.env._native.check_complete_run(str(root), request, seed)
+        record = json.loads((root / "run.json").read_text())
+        run_seed = int(record["settings"]["seed"])
+        obs, info = self.env.reset(seed=run_seed)
+        self.path = root
+        self.complete_before = True
+        self.resumed_at_step = int(record["settings"]["train_steps"])
+        evals = root / "eval.jsonl"
+        if evals.exists():
+            lines = evals.read_text().splitlines()
+            self.evaluations = [json.loads(line) for line in lines if line.strip()]
+        warnings.warn(
+            f"{root} is a complete run ({self.resumed_at_step:,} steps); resume='auto' hands "
+            "it back finished: nothing is trained and its records are left as they are",
+            stacklevel=3,
+        )
+        return obs, {**info, "resumed_at_step": self.resumed_at_step, "complete": True}
+
     @property
     def total_steps(self) -> int:
-        """Env steps so far."""
+        """Env steps so far (a run handed back complete: its ``train_steps``)."""
+        if self.complete_before:
+            return self.train_steps
         return self.env.total_steps
 
     @property
@@ -248,6 +293,8 @@ class Run:
         """
         if self.path is None:
             raise RuntimeError("call run.reset() before stepping")
+        if self.complete_before:
+            return []
         if self._policy is not policy:
             self._policy, self._call = policy, adapt(policy, self.env.single_action_space)
         records = [json.loads(r) for r in self.env._native.run_after_step(self._call)]
@@ -258,6 +305,8 @@ class Run:
         """Writes the final ``run.json``; returns whether the run is complete."""
         if self.path is None:
             return False
+        if self.complete_before:
+            return True
         return bool(self.env._native.finish_run())
 
     def __enter__(self) -> Run:

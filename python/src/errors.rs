@@ -17,7 +17,7 @@ pub fn harness(e: HarnessError) -> PyErr {
         | HarnessError::Config(_)
         | HarnessError::Regime(_) => PyValueError::new_err(e.to_string()),
         HarnessError::Task {
-            source: TaskError::Config(_) | TaskError::InvalidAction(_), ..
+            error: TaskError::Config(_) | TaskError::InvalidAction(_), ..
         } => PyValueError::new_err(e.to_string()),
         HarnessError::Results(_) | HarnessError::Checkpoint { .. } => {
             PyOSError::new_err(e.to_string())
@@ -47,7 +47,7 @@ pub fn runner(e: RunnerError) -> PyErr {
     match e {
         RunnerError::Harness(h) => harness(h),
         RunnerError::Results(r) => results(r),
-        e @ RunnerError::Task { source: TaskError::Config(_), .. } => {
+        e @ RunnerError::Task { error: TaskError::Config(_), .. } => {
             PyValueError::new_err(e.to_string())
         }
         e @ RunnerError::Task { .. } => PyRuntimeError::new_err(e.to_string()),

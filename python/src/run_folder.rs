@@ -142,7 +142,7 @@ pub fn build_pools(
     EvalPool::build(factory, splits, obs_mode, options, spp_runner::EVAL_BATCH).map_err(|e| match e
     {
         HarnessError::Config(message) => errors::value(message),
-        HarnessError::Task { source, .. } => errors::task(source),
+        HarnessError::Task { error, .. } => errors::task(error),
         other => errors::harness(other),
     })
 }

@@ -29,6 +29,32 @@ pub struct Resumed {
     pub skipped: Vec<String>,
 }
 
+/// Checks that the complete Python-driven run in `dir` is the run this env and `req` ask for
+/// (the same settings as a resume checks, every differing field named), so that
+/// `resume="auto"` can hand it back as finished; reads only, writes nothing.
+pub fn check_complete(
+    state: &EnvState,
+    dir: &Path,
+    req: &RunRequest,
+    seed: Option<u64>,
+) -> PyResult<()> {
+    check_request(req)?;
+    let refuse = |why: String| errors::value(format!("cannot resume {}: {why}", dir.display()));
+    let record = spp_benchmark::results::read_run(dir, spp_runner::CRATE_VERSION)
+        .map_err(errors::results)?;
+    if record.status != spp_benchmark::results::RunStatus::Complete {
+        return Err(refuse("it is not a complete run".into()));
+    }
+    if record.driver.as_deref() != Some("python") {
+        return Err(refuse("it was made by `spp-bench run`, not by a Python `Run`".into()));
+    }
+    let differ = differences(&record, state, req, seed);
+    if !differ.is_empty() {
+        return Err(refuse(differ.join("; ")));
+    }
+    Ok(())
+}
+
 /// Every setting in which the stopped run `record` differs from what this env and `req` ask
 /// for, as `field: the run's value, asked value`.
 fn differences(

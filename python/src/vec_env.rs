@@ -445,6 +445,20 @@ impl NativeVecEnv {
         )
     }
 
+    /// Checks that the complete run in `dir` has the settings of `request_json` (and `seed`,
+    /// when given): a `ValueError` naming each difference. Writes nothing.
+    #[pyo3(signature = (dir, request_json, seed=None))]
+    fn check_complete_run(
+        &self,
+        dir: std::path::PathBuf,
+        request_json: &str,
+        seed: Option<u64>,
+    ) -> PyResult<()> {
+        let request = run_folder::parse_request(request_json)?;
+        let guard = self.lock()?;
+        crate::run_resume::check_complete(&guard, &dir, &request, seed)
+    }
+
     /// After a step: evaluates `policy` when a checkpoint is due; returns the evaluation
     /// records written (JSON lines; empty when none was due).
     fn run_after_step(&self, py: Python<'_>, policy: Bound<'_, PyAny>) -> PyResult<Vec<String>> {

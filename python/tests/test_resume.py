@@ -332,6 +332,41 @@ def test_a_second_writer_of_one_run_folder_is_refused(tmp_path: Path) -> None:
     first.close()
 
 
+def _folder_bytes(root: Path) -> dict[str, bytes]:
+    files = sorted(p for p in root.rglob("*") if p.is_file())
+    return {str(p.relative_to(root)): p.read_bytes() for p in files}
+
+
+def test_resume_auto_hands_a_complete_run_back_finished_and_writes_nothing(
+    tmp_path: Path,
+) -> None:
+    done = drive(tmp_path, "done", "rust-random", resume=False)
+    before = _folder_bytes(done)
+    # a kill after the records were sealed, then "run it again": the same driver, resume="auto"
+    with pytest.warns(UserWarning, match="complete run"):
+        again = drive(tmp_path, "done", "rust-random")
+    assert again == done and _folder_bytes(done) == before
+    envs = driver.make_envs()
+    run = driver.make_run(tmp_path, envs, "rust-random", run_id="done", resume="auto")
+    with pytest.warns(UserWarning, match="nothing is trained"):
+        _, info = run.reset()
+    assert run.done and run.complete_before and info["complete"]
+    assert run.after_step("random") == [] and run.close()
+    lines = (done / "eval.jsonl").read_text().splitlines()
+    assert run.evaluations == [json.loads(line) for line in lines]
+    envs.close()
+    assert _folder_bytes(done) == before
+    # other settings are still refused, naming the field
+    envs = driver.make_envs()
+    other = driver.make_run(
+        tmp_path, envs, "rust-random", run_id="done", resume="auto", train_steps=8_000
+    )
+    with pytest.raises(ValueError, match="train_steps"):
+        other.reset()
+    envs.close()
+    assert _folder_bytes(done) == before
+
+
 def test_resume_refuses_a_complete_run_and_a_cli_run(tmp_path: Path, spp_bench_bin: Path) -> None:
     drive(tmp_path, "done", "rust-random", resume=False)
     envs = driver.make_envs()

@@ -388,6 +388,6 @@ pub fn training_spec(
             options,
             env: 0,
         })
-        .map_err(|source| RunnerError::Task { task: factory.id(), source })?;
+        .map_err(|error| RunnerError::Task { task: factory.id(), error })?;
     Ok(task.spec().clone())
 }

@@ -54,12 +54,12 @@ pub enum RunnerError {
     #[error("{0}")]
     Invalid(String),
     /// A task could not be built (bad options, unreadable assets).
-    #[error("task {task}: {source}")]
+    #[error("task {task}: {error}")]
     Task {
         /// The task.
         task: TaskId,
-        /// Its error.
-        source: TaskError,
+        /// Its error (in the message, not behind `source()`).
+        error: TaskError,
     },
     /// Training or evaluation failed.
     #[error(transparent)]

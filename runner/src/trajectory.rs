@@ -61,7 +61,7 @@ pub fn replay(
     let (mut in_phase, mut since_reset, mut checks) = (0u64, 0u64, 0u64);
     for (n, line) in reader.lines().enumerate() {
         let at = format!("{name}:{}", n + 1);
-        let line = line.map_err(|e| bad(&at, e))?;
+        let line = line.map_err(|e| bad(&at, format!("cannot read it: {e}")))?;
         if line.trim().is_empty() {
             continue;
         }

@@ -5,9 +5,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use spp_benchmark::results::guard::check_file;
 use spp_benchmark::results::{write_atomic, write_json_atomic};
 use spp_leaderboard::entries_dir::read_entries;
-use spp_leaderboard::entry::{board, entry_of};
+use spp_leaderboard::entry::{board, entry_of, BOARD_HEADING};
 use spp_leaderboard::{load_run, LoadedRun};
 
 use super::run::CRATE_VERSION;
@@ -36,7 +37,8 @@ pub struct LeaderboardArgs {
     /// Entries folder.
     #[arg(long, default_value = "leaderboard/entries")]
     entries: PathBuf,
-    /// Write the board here (Markdown) instead of printing it.
+    /// Write the board here (Markdown) instead of printing it: a new file, or a board an earlier
+    /// `spp-bench leaderboard` wrote (any other file is refused).
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -48,7 +50,13 @@ pub fn submit(args: SubmitArgs) -> Result<()> {
     {
         anyhow::bail!("entry name `{}` must be letters, digits, `-`, `_` or `.`", args.name);
     }
+    if args.entries.exists() && !args.entries.is_dir() {
+        anyhow::bail!("the entries folder {} is a file; give a folder", args.entries.display());
+    }
     let path = args.entries.join(format!("{}.json", args.name));
+    if path.is_dir() {
+        anyhow::bail!("{} is a folder, not an entry file; nothing was changed", path.display());
+    }
     if path.exists() && !args.force {
         anyhow::bail!(
             "entry `{}` exists ({}); pass --force to replace it, or pick another --name",
@@ -81,7 +89,8 @@ pub fn submit(args: SubmitArgs) -> Result<()> {
         }
         seeds.push((seed, dir));
     }
-    std::fs::create_dir_all(&args.entries)?;
+    std::fs::create_dir_all(&args.entries)
+        .with_context(|| format!("cannot create the entries folder {}", args.entries.display()))?;
     write_json_atomic(&path, &entry)?;
     println!("wrote {}", path.display());
     Ok(())
@@ -111,7 +120,10 @@ pub fn leaderboard(args: LeaderboardArgs) -> Result<()> {
     let md = board(&entries);
     match args.out {
         Some(path) => {
-            write_atomic(&path, md.as_bytes())?;
+            // Replaces only a board it wrote (a user's file of that name is refused).
+            check_file(&path, "leaderboard", |head| head.starts_with(BOARD_HEADING.as_bytes()))?;
+            write_atomic(&path, md.as_bytes())
+                .with_context(|| format!("cannot write {}", path.display()))?;
             println!("wrote {}", path.display());
         }
         None => print!("{md}"),

@@ -84,6 +84,9 @@ pub fn measure(args: MeasureArgs) -> Result<()> {
         "dtw" => keys_of(&spec.measures.dtw),
         _ => keys_of(&spec.measures.dtw_window),
     };
+    if args.file.is_dir() {
+        anyhow::bail!("{} is a folder; give a trajectory file (JSONL)", args.file.display());
+    }
     let file = std::fs::File::open(&args.file)
         .with_context(|| format!("cannot open {}", args.file.display()))?;
     println!("step\tvalues\tdecision");

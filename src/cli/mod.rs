@@ -4,6 +4,7 @@ mod bench;
 mod bench_ppo;
 mod board;
 mod calibrate;
+mod cli_spec;
 mod learner_threads;
 mod list;
 mod measure;
@@ -46,6 +47,9 @@ enum Command {
     Calibrate(calibrate::CalibrateArgs),
     /// Compute a measure on a recorded trajectory (JSONL) with the decisions ours-M would take.
     Measure(measure::MeasureArgs),
+    /// Every subcommand's arguments as JSON, from these definitions (for the property tests).
+    #[command(name = "cli-spec", hide = true)]
+    CliSpec,
 }
 
 /// Arguments of `spp-bench run`.
@@ -164,5 +168,6 @@ pub fn main() -> Result<()> {
         Command::Bench(args) => bench::bench(args),
         Command::Calibrate(args) => calibrate::calibrate(args),
         Command::Measure(args) => measure::measure(args),
+        Command::CliSpec => cli_spec::cli_spec(),
     }
 }

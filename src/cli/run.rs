@@ -3,6 +3,7 @@
 
 use anyhow::Result;
 use spp_benchmark::record::Recorder;
+use spp_benchmark::results::guard::check_file;
 use spp_runner::{execute, Invocation, NewRun, Recording, Registry, RunPlan};
 
 use super::RunArgs;
@@ -40,7 +41,33 @@ fn plan(args: &RunArgs) -> RunPlan {
     }
 }
 
+/// Refuses a recording path where the recording could not go, before the run starts: a
+/// folder, a missing parent folder, or a file that is not a recording spp-bench wrote (an
+/// earlier recording, whose header names spp-bench, is replaced).
+fn check_recording_path(path: &std::path::Path, magic: &[u8]) -> Result<()> {
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if !parent.is_dir() {
+            anyhow::bail!(
+                "cannot record to {}: its folder {} does not exist",
+                path.display(),
+                parent.display()
+            );
+        }
+    }
+    let ours = |head: &[u8]| {
+        head.starts_with(magic) && head.windows(b"spp-bench".len()).any(|w| w == b"spp-bench")
+    };
+    check_file(path, "run --record-*", ours)?;
+    Ok(())
+}
+
 fn recording(args: &RunArgs) -> Result<Option<Recording>> {
+    if let Some(path) = &args.record_mcap {
+        check_recording_path(path, b"\x89MCAP")?;
+    }
+    if let Some(path) = &args.record_rerun {
+        check_recording_path(path, b"RR")?;
+    }
     let mut recorders: Vec<Box<dyn Recorder>> = Vec::new();
     if let Some(path) = &args.record_mcap {
         recorders.push(Box::new(spp_benchmark::record::mcap::McapRecorder::create(path, false)?));

@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use spp_benchmark::results::guard::check_folder;
 use spp_benchmark::{ObsMode, TaskFactory, TaskOptions};
 use spp_leaderboard::entries_dir::read_entries;
 use spp_leaderboard::load_run;
@@ -19,7 +20,9 @@ use super::site_media;
 /// Arguments of `spp-bench site`.
 #[derive(Args, Debug)]
 pub struct SiteArgs {
-    /// Folder the site is written to (replaced as a whole once the new site is complete).
+    /// Folder the site is written to: a new or empty folder, or a site an earlier `spp-bench
+    /// site` wrote (replaced as a whole once the new site is complete); any other folder, a
+    /// file, `.` or an ancestor of the current folder is refused.
     out: PathBuf,
     /// Entries folder.
     #[arg(long, default_value = "leaderboard/entries")]
@@ -104,6 +107,19 @@ fn tasks(registry: &Registry, media: &[String]) -> Result<Vec<TaskInfo>> {
 /// Builds the site and prints its pages and weight.
 pub fn site(args: SiteArgs) -> Result<()> {
     let started = Instant::now();
+    // The folder is checked before anything is read or rendered (seconds), and again when the
+    // site is swapped in.
+    check_folder(&args.out, "site")?;
+    if let (Ok(out), Ok(entries)) = (args.out.canonicalize(), args.entries.canonicalize()) {
+        if entries.starts_with(&out) {
+            anyhow::bail!(
+                "{} holds the entries folder {}; writing the site there would replace it: \
+                 give another path",
+                args.out.display(),
+                args.entries.display()
+            );
+        }
+    }
     let entries = read_entries(&args.entries)?;
     let dirs = collect_runs(&args.runs)?;
     let runs: Vec<SiteRun> = dirs

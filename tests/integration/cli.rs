@@ -320,10 +320,7 @@ fn a_split_with_its_own_interval_is_evaluated_on_it_and_at_the_end_across_a_resu
     assert_each_fails(
         &[
             (&[&base[..], &["--split-eval-every", "far=300", "--out", e]].concat(), "far=300"),
-            (
-                &[&base[..], &["--split-eval-every", "near=400", "--out", e]].concat(),
-                "`near`",
-            ),
+            (&[&base[..], &["--split-eval-every", "near=400", "--out", e]].concat(), "`near`"),
             (&[&base[..], &["--split-eval-every", "far=x", "--out", e]].concat(), "`x`"),
         ],
         empty.path(),

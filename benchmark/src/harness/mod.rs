@@ -37,12 +37,13 @@ pub use workers::{Parallelism, Workers};
 #[derive(Debug, Error)]
 pub enum HarnessError {
     /// A task failed.
-    #[error("env {env}: {source}")]
+    #[error("env {env}: {error}")]
     Task {
         /// Env slot.
         env: usize,
-        /// The task's error.
-        source: TaskError,
+        /// The task's error (in the message, not behind `source()`: a printed chain says it
+        /// once).
+        error: TaskError,
     },
     /// The agent failed.
     #[error("agent: {0}")]
@@ -67,7 +68,7 @@ pub enum HarnessError {
     },
     /// A regime failed.
     #[error("regime: {0}")]
-    Regime(#[from] RegimeError),
+    Regime(RegimeError),
     /// Result files failed.
     #[error(transparent)]
     Results(#[from] ResultsError),
@@ -93,11 +94,18 @@ pub enum HarnessError {
 impl HarnessError {
     /// Wraps a task error of env `env`.
     pub fn task(env: usize, source: TaskError) -> Self {
-        HarnessError::Task { env, source }
+        HarnessError::Task { env, error: source }
     }
 
     /// An invalid action of env `env`.
     pub fn invalid_action(env: usize, error: ActionError, space: &Space) -> Self {
         HarnessError::InvalidAction { env, error, space: space.to_string() }
+    }
+}
+
+impl From<RegimeError> for HarnessError {
+    /// A regime's error (in the message, not behind `source()`).
+    fn from(e: RegimeError) -> Self {
+        HarnessError::Regime(e)
     }
 }

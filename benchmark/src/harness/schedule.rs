@@ -52,7 +52,7 @@ impl CheckpointSchedule {
 pub fn split_is_due(every: Option<u64>, eval_every: u64, steps: u64, last: bool) -> bool {
     let Some(every) = every else { return true };
     let eval_every = eval_every.max(1);
-    last || (steps / eval_every * eval_every) % every.max(1) == 0
+    last || (steps / eval_every * eval_every).is_multiple_of(every.max(1))
 }
 
 /// Checks per-split intervals against a run's splits and interval: each names an evaluated
@@ -71,7 +71,7 @@ pub fn check_split_eval_every(
                 eval_splits.join(", ")
             ));
         }
-        if every == 0 || eval_every == 0 || every % eval_every != 0 {
+        if every == 0 || eval_every == 0 || !every.is_multiple_of(eval_every) {
             return Err(format!(
                 "split_eval_every {split}={every}; accepted: a positive multiple of the \
                  checkpoint interval eval_every = {eval_every}"
@@ -101,7 +101,7 @@ mod tests {
         assert_eq!(due.len(), 9);
         assert!(due.iter().all(|&(t, _)| split_is_due(None, 125_000, t, false)));
         assert!(split_is_due(Some(500_000), 125_000, 500_007, false), "past the multiple");
-        assert!(!split_is_due(Some(500_000), 125_000, 624_999, false));
+        assert!(!split_is_due(Some(500_000), 125_000, 625_000, false));
     }
 
     #[test]

@@ -9,13 +9,16 @@ use thiserror::Error;
 /// Errors reading or writing result files.
 #[derive(Debug, Error)]
 pub enum ResultsError {
-    /// A file could not be read or written.
-    #[error("{path}: {source}")]
+    /// A file could not be read or written (the message is whole: the OS error is in it,
+    /// not behind `source()`, so a printed chain says it once).
+    #[error("cannot {op} {path}: {error}")]
     Io {
+        /// What was being done (`read`, `write`, `create`, ...).
+        op: &'static str,
         /// The file.
         path: PathBuf,
         /// The OS error.
-        source: io::Error,
+        error: io::Error,
     },
     /// A record does not parse.
     #[error("{path}:{line}: malformed record: {message}")]
@@ -55,7 +58,10 @@ pub enum ResultsError {
     },
 }
 
-/// Wraps an I/O error with the path it happened on.
-pub(crate) fn io_err(path: &Path) -> impl FnOnce(io::Error) -> ResultsError + '_ {
-    move |source| ResultsError::Io { path: path.to_path_buf(), source }
+/// Wraps an I/O error with the operation and the path it happened on.
+pub(crate) fn io_err<'p>(
+    op: &'static str,
+    path: &'p Path,
+) -> impl FnOnce(io::Error) -> ResultsError + 'p {
+    move |error| ResultsError::Io { op, path: path.to_path_buf(), error }
 }

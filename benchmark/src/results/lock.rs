@@ -22,7 +22,8 @@ impl RunLock {
     /// Takes the lock of the run folder `root` (which must exist).
     pub fn acquire(root: &Path) -> Result<Self, ResultsError> {
         let path = root.join(LOCK);
-        let io_err = |source: io::Error| ResultsError::Io { path: path.clone(), source };
+        let io_err =
+            |error: io::Error| ResultsError::Io { op: "take the lock", path: path.clone(), error };
         for _ in 0..3 {
             match OpenOptions::new().write(true).create_new(true).open(&path) {
                 Ok(mut f) => {

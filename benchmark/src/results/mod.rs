@@ -2,6 +2,7 @@
 
 pub mod atomic;
 pub mod error;
+pub mod guard;
 pub mod lock;
 pub mod packed;
 pub mod records;

@@ -32,9 +32,9 @@ pub fn packed_copy(path: &Path) -> Option<PathBuf> {
 /// A buffered reader over a record file, or over its packed copy, unpacked ([`packed_copy`]).
 pub fn open_record(path: &Path) -> Result<Box<dyn BufRead>, ResultsError> {
     let Some(packed) = packed_copy(path) else {
-        return Ok(Box::new(BufReader::new(File::open(path).map_err(io_err(path))?)));
+        return Ok(Box::new(BufReader::new(File::open(path).map_err(io_err("open", path))?)));
     };
-    let file = BufReader::new(File::open(&packed).map_err(io_err(&packed))?);
+    let file = BufReader::new(File::open(&packed).map_err(io_err("open", &packed))?);
     let unpacked: Box<dyn Read> = match packed.extension().and_then(|e| e.to_str()) {
         Some("xz") => Box::new(lzma_rust2::XzReader::new(file, true)),
         _ => Box::new(flate2::bufread::GzDecoder::new(file)),
@@ -47,7 +47,7 @@ pub fn open_record(path: &Path) -> Result<Box<dyn BufRead>, ResultsError> {
 pub fn read_record_bytes(path: &Path) -> Result<Vec<u8>, ResultsError> {
     let mut out = Vec::new();
     let shown = packed_copy(path).unwrap_or_else(|| path.to_path_buf());
-    open_record(path)?.read_to_end(&mut out).map_err(io_err(&shown))?;
+    open_record(path)?.read_to_end(&mut out).map_err(io_err("read", &shown))?;
     Ok(out)
 }
 

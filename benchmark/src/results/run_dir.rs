@@ -93,9 +93,12 @@ struct JsonlAppender {
 
 impl JsonlAppender {
     fn open(path: PathBuf, truncate_to: Option<u64>) -> Result<Self, ResultsError> {
-        let file =
-            OpenOptions::new().create(true).append(true).open(&path).map_err(io_err(&path))?;
-        let len = file.metadata().map_err(io_err(&path))?.len();
+        let file = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .map_err(io_err("open", &path))?;
+        let len = file.metadata().map_err(io_err("inspect", &path))?.len();
         let bytes = match truncate_to {
             Some(n) if n > len => {
                 return Err(ResultsError::Folder {
@@ -104,7 +107,7 @@ impl JsonlAppender {
                 })
             }
             Some(n) => {
-                file.set_len(n).map_err(io_err(&path))?;
+                file.set_len(n).map_err(io_err("cut back", &path))?;
                 n
             }
             None => len,
@@ -120,14 +123,14 @@ impl JsonlAppender {
         }
         self.line = serde_json::to_string(record).expect("records always serialise");
         self.line.push('\n');
-        self.file.write_all(self.line.as_bytes()).map_err(io_err(&self.path))?;
-        self.file.flush().map_err(io_err(&self.path))?;
+        self.file.write_all(self.line.as_bytes()).map_err(io_err("write", &self.path))?;
+        self.file.flush().map_err(io_err("write", &self.path))?;
         self.bytes += self.line.len() as u64;
         Ok(())
     }
 
     fn sync(&self) -> Result<(), ResultsError> {
-        self.file.sync_data().map_err(io_err(&self.path))
+        self.file.sync_data().map_err(io_err("sync", &self.path))
     }
 }
 
@@ -168,9 +171,9 @@ impl RunDir {
                 });
             }
         }
-        fs::create_dir_all(root).map_err(io_err(root))?;
+        fs::create_dir_all(root).map_err(io_err("create", root))?;
         if let Some(parent) = root.parent().filter(|p| !p.as_os_str().is_empty()) {
-            sync_dir(parent).map_err(io_err(parent))?;
+            sync_dir(parent).map_err(io_err("sync", parent))?;
         }
         Self::open(root, None)
     }
@@ -223,7 +226,7 @@ impl RunOutput for RunDir {
     fn sync(&mut self) -> Result<(), ResultsError> {
         self.train.sync()?;
         self.eval.sync()?;
-        sync_dir(&self.root).map_err(io_err(&self.root))
+        sync_dir(&self.root).map_err(io_err("sync", &self.root))
     }
     fn keep_checkpoints(&self) -> Option<usize> {
         self.keep_checkpoints
@@ -234,12 +237,12 @@ impl RunOutput for RunDir {
 pub fn write_json_atomic<T: Serialize>(path: &Path, value: &T) -> Result<(), ResultsError> {
     let mut text = serde_json::to_string_pretty(value).expect("records always serialise");
     text.push('\n');
-    write_atomic(path, text.as_bytes()).map_err(io_err(path))
+    write_atomic(path, text.as_bytes()).map_err(io_err("write", path))
 }
 
 /// Reads a whole-file JSON value.
 pub fn read_json<T: DeserializeOwned>(path: &Path) -> Result<T, ResultsError> {
-    let text = fs::read_to_string(path).map_err(io_err(path))?;
+    let text = fs::read_to_string(path).map_err(io_err("read", path))?;
     serde_json::from_str(&text).map_err(|e| ResultsError::Malformed {
         path: path.to_path_buf(),
         line: e.line(),
@@ -290,7 +293,7 @@ pub fn read_jsonl<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ResultsErr
     let reader = open_record(path)?;
     let mut out = Vec::new();
     for (i, line) in reader.lines().enumerate() {
-        let line = line.map_err(io_err(path))?;
+        let line = line.map_err(io_err("read", path))?;
         if line.trim().is_empty() {
             continue;
         }

@@ -18,6 +18,7 @@ mod task_page;
 
 use std::path::{Path, PathBuf};
 
+use spp_benchmark::results::guard::{replace_folder, ReplaceError};
 use spp_benchmark::results::ResultsError;
 use thiserror::Error;
 
@@ -31,16 +32,21 @@ pub use links::broken_links;
 #[derive(Debug, Error)]
 pub enum SiteError {
     /// A file could not be written or moved.
-    #[error("{path}: {source}")]
+    #[error("cannot {op} {path}: {error}")]
     Io {
+        /// What was being done.
+        op: &'static str,
         /// The path.
         path: PathBuf,
         /// The error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// A run folder could not be read.
-    #[error("{0}")]
+    #[error(transparent)]
     Results(#[from] ResultsError),
+    /// The output folder may not be written.
+    #[error(transparent)]
+    Guard(#[from] spp_benchmark::results::guard::GuardError),
     /// Two runs or entries would get the same page.
     #[error("{0}")]
     Duplicate(String),
@@ -147,16 +153,16 @@ pub(crate) fn run_slugs(runs: &[SiteRun]) -> Vec<String> {
     slugs
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SiteError + '_ {
-    move |source| SiteError::Io { path: path.to_path_buf(), source }
+fn io<'p>(op: &'static str, path: &'p Path) -> impl FnOnce(std::io::Error) -> SiteError + 'p {
+    move |error| SiteError::Io { op, path: path.to_path_buf(), error }
 }
 
 fn write_file(root: &Path, rel: &str, bytes: &[u8]) -> Result<(), SiteError> {
     let path = root.join(rel);
     if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent).map_err(io(parent))?;
+        std::fs::create_dir_all(parent).map_err(io("create", parent))?;
     }
-    std::fs::write(&path, bytes).map_err(io(&path))
+    std::fs::write(&path, bytes).map_err(io("write", &path))
 }
 
 /// Every page of the site, in a fixed order.
@@ -180,32 +186,31 @@ fn pages(input: &SiteInput) -> Result<Vec<Page>, SiteError> {
     Ok(out)
 }
 
-/// Writes the site for `input` into `out` (replacing a previous site there) and returns its
-/// files. Records of the runs (`run.json`, `eval.jsonl`) are copied under `raw/`.
+/// Writes the site for `input` into `out` and returns its files. Records of the runs
+/// (`run.json`, `eval.jsonl`) are copied under `raw/`. `out` must be missing, empty or a site
+/// an earlier `spp-bench site` wrote (its marker file says so), which is then replaced whole;
+/// anything else (a folder with other files, a file, `.`, an ancestor of the current folder,
+/// a folder holding one of the runs) is refused with nothing changed.
 pub fn write_site(input: &SiteInput, out: &Path) -> Result<WrittenSite, SiteError> {
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&parent).map_err(io(&parent))?;
-    let name = out.file_name().map_or("site".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
-    if tmp.exists() {
-        std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
+    if let Ok(resolved) = std::fs::canonicalize(out) {
+        for r in &input.runs {
+            if std::fs::canonicalize(&r.dir).is_ok_and(|d| d.starts_with(&resolved)) {
+                return Err(SiteError::Duplicate(format!(
+                    "{} holds the run {} that the site shows; writing the site there would \
+                     replace it: give another path",
+                    out.display(),
+                    r.dir.display()
+                )));
+            }
+        }
     }
-    let built = build_into(input, &tmp);
-    if let Err(e) = built {
-        let _ = std::fs::remove_dir_all(&tmp);
-        return Err(e);
-    }
-    let old = parent.join(format!(".{name}.old-{}", std::process::id()));
-    if out.exists() {
-        std::fs::rename(out, &old).map_err(io(out))?;
-    }
-    std::fs::rename(&tmp, out).map_err(io(out))?;
-    if old.exists() {
-        std::fs::remove_dir_all(&old).map_err(io(&old))?;
-    }
+    replace_folder(out, "site", env!("CARGO_PKG_VERSION"), |tmp| build_into(input, tmp)).map_err(
+        |e| match e {
+            ReplaceError::Guard(g) => SiteError::Guard(g),
+            ReplaceError::Build(b) => b,
+            ReplaceError::Io { op, path, error } => SiteError::Io { op, path, error },
+        },
+    )?;
     let mut files = Vec::new();
     list_files(out, out, &mut files)?;
     files.sort();
@@ -232,7 +237,7 @@ fn build_into(input: &SiteInput, root: &Path) -> Result<(), SiteError> {
             write_file(root, &format!("raw/{slug}/{file}"), &bytes)?;
         }
     }
-    let broken = broken_links(root).map_err(io(root))?;
+    let broken = broken_links(root).map_err(io("check the links of", root))?;
     if !broken.is_empty() {
         return Err(SiteError::BrokenLinks(broken));
     }
@@ -240,13 +245,13 @@ fn build_into(input: &SiteInput, root: &Path) -> Result<(), SiteError> {
 }
 
 fn list_files(root: &Path, dir: &Path, out: &mut Vec<(PathBuf, u64)>) -> Result<(), SiteError> {
-    for e in std::fs::read_dir(dir).map_err(io(dir))? {
-        let e = e.map_err(io(dir))?;
+    for e in std::fs::read_dir(dir).map_err(io("list", dir))? {
+        let e = e.map_err(io("list", dir))?;
         let path = e.path();
         if path.is_dir() {
             list_files(root, &path, out)?;
         } else {
-            let size = e.metadata().map_err(io(&path))?.len();
+            let size = e.metadata().map_err(io("inspect", &path))?.len();
             out.push((path.strip_prefix(root).unwrap_or(&path).to_path_buf(), size));
         }
     }

@@ -142,8 +142,8 @@ def prepare(grid: Grid, out: Path, resume: bool) -> SweepState:
     directory.
 
     Raises:
-        GridError: a grid point that cannot run (named), or ``out`` holding another grid's
-            sweep.
+        GridError: a grid point that cannot run (named), ``out`` holding another grid's
+            sweep, or ``out`` a file or a folder of other files (a sweep adopts only its own).
     """
     for point in grid.points:
         check_point(point, grid.base, out)
@@ -153,6 +153,15 @@ def prepare(grid: Grid, out: Path, resume: bool) -> SweepState:
         return state
     if resume:
         raise GridError(f"{out}: not a sweep directory (no {SWEEP_FILE}); nothing to resume")
+    if out.exists() and not out.is_dir():
+        raise GridError(f"{out} is a file; a sweep writes a folder: give another --out")
+    if out.is_dir() and any(out.iterdir()):
+        names = sorted(e.name for e in out.iterdir())
+        shown = ", ".join(names[:5]) + (f" and {len(names) - 5} more" if len(names) > 5 else "")
+        raise GridError(
+            f"{out} holds files that are not a sweep's ({shown}; no {SWEEP_FILE}); nothing was "
+            "changed: give an empty or new folder as --out"
+        )
     versions = {"spp_bench": __version__, "git_commit": __git_commit__, "ray": _ray_version()}
     return SweepState.create(out, grid, versions)
 

@@ -15,11 +15,10 @@ Python-trainer run whose trainer gives ``trial.make_run`` its agent's ``save`` a
 from __future__ import annotations
 
 import importlib
-import itertools
 import importlib.util
+import itertools
 import json
 import os
-import shutil
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -27,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from spp_bench import _native
+from spp_bench._folders import remove_run_folder
 from spp_bench.run import Run
 from spp_bench.sweep.grid import PYTHON_AGENT, GridError, Point
 from spp_bench.vector import VectorEnv
@@ -178,8 +178,8 @@ class Trial:
         p = self.point
         root = self.out / p.run_id
         resumable = save is not None and load is not None
-        if not resumable and root.exists():
-            shutil.rmtree(root)
+        if not resumable and root.exists():  # this trial's own unfinished run: start over
+            remove_run_folder(root)
         spec = json.loads(envs._native.spec_json())["defaults"]
         train_steps = p.train_steps if p.train_steps is not None else spec["lite_train_steps"]
         eval_every = p.eval_every if p.eval_every is not None else spec["lite_eval_every"]
@@ -254,7 +254,7 @@ def run_point(
         return "complete"
     if point.python_agent:
         if status is None and root.exists():  # nothing to resume without its run.json
-            shutil.rmtree(root)
+            remove_run_folder(root)
         trainer = load_trainer(point.agent, base)
         trial = Trial(point=point, out=out, report=report)
         try:
@@ -283,7 +283,7 @@ def run_point(
 
     if status is None:
         if root.exists():  # a folder a killed trial left before its first run.json
-            shutil.rmtree(root)
+            remove_run_folder(root)
         _native.train_run(
             json.dumps(point.plan(out)),
             threads=point.threads,

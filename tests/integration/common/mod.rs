@@ -131,6 +131,7 @@ pub fn config(
         train_steps,
         eval_every,
         eval_splits: eval_splits.iter().map(|s| s.to_string()).collect(),
+        split_eval_every: Default::default(),
         eval_episodes: Some(12),
         eval_batch: 5,
         greedy: false,
@@ -153,9 +154,40 @@ pub fn trainer<'f>(
         .unwrap()
 }
 
-/// Runs the `spp-bench` binary with `args`.
+/// Runs the `spp-bench` binary with `args`. Every error it prints is checked
+/// ([`error_message_faults`]): each cause said once, every OS error with its path; so every CLI
+/// error any integration test provokes is checked.
 pub fn bench(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_spp-bench")).args(args).output().expect("spp-bench runs")
+    let o =
+        Command::new(env!("CARGO_BIN_EXE_spp-bench")).args(args).output().expect("spp-bench runs");
+    let text = String::from_utf8_lossy(&o.stderr);
+    for line in text.lines().filter(|l| l.starts_with("error: ")) {
+        let faults = error_message_faults(line);
+        assert!(faults.is_empty(), "spp-bench {args:?} printed `{line}`: {faults:?}");
+    }
+    o
+}
+
+/// What is wrong with an error line: a clause (text between `: `) said twice, or an OS error
+/// (`(os error N)`) with no path or operation before it.
+pub fn error_message_faults(line: &str) -> Vec<String> {
+    let text = line.strip_prefix("error: ").unwrap_or(line);
+    let clauses: Vec<&str> = text.split(": ").map(str::trim).collect();
+    let mut faults = Vec::new();
+    for (i, c) in clauses.iter().enumerate() {
+        if c.len() >= 12 && clauses[..i].contains(c) {
+            faults.push(format!("`{c}` is said twice"));
+        }
+        if c.contains("(os error") {
+            let before = &clauses[..i];
+            let named =
+                before.iter().any(|b| b.contains('/') || b.contains('.') || b.contains("cannot "));
+            if !named {
+                faults.push(format!("the OS error `{c}` names no path"));
+            }
+        }
+    }
+    faults
 }
 
 pub fn stderr(o: &Output) -> String {

@@ -33,11 +33,18 @@ use thiserror::Error;
 pub enum PpoError {
     /// A tensor operation failed.
     #[error("tensor: {0}")]
-    Tensor(#[from] candle_core::Error),
+    Tensor(candle_core::Error),
     /// A corrupt or mismatched checkpoint.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
     /// The task's spaces do not fit.
     #[error("{0}")]
     Incompatible(String),
+}
+
+impl From<candle_core::Error> for PpoError {
+    /// A tensor error (in the message, not behind `source()`).
+    fn from(e: candle_core::Error) -> Self {
+        PpoError::Tensor(e)
+    }
 }
