@@ -57,8 +57,13 @@ impl McapRecorder {
     pub fn create(path: &Path, keep_written: bool) -> Result<Self, RecordError> {
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("recording.mcap");
         let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-        let file =
-            File::create(&tmp).map_err(|e| RecordError(format!("{}: {e}", tmp.display())))?;
+        let file = File::create(&tmp).map_err(|e| {
+            RecordError(format!(
+                "cannot create the recording {} (its temporary file {}): {e}",
+                path.display(),
+                tmp.display()
+            ))
+        })?;
         let opts = mcap::WriteOptions::new().compression(None).profile("spp-bench");
         let mut writer = opts.create(BufWriter::new(file)).map_err(err)?;
         let step_schema = writer
@@ -207,6 +212,6 @@ impl Recorder for McapRecorder {
     fn finish(&mut self) -> Result<(), RecordError> {
         self.writer.finish().map_err(err)?;
         std::fs::rename(&self.tmp, &self.path)
-            .map_err(|e| RecordError(format!("{}: {e}", self.path.display())))
+            .map_err(|e| RecordError(format!("cannot write {}: {e}", self.path.display())))
     }
 }

@@ -242,7 +242,7 @@ impl Recorder for RerunRecorder {
         let stream = std::mem::replace(&mut self.stream, RecordingStream::disabled());
         drop(stream);
         std::fs::rename(&self.tmp, &self.path)
-            .map_err(|e| RecordError(format!("{}: {e}", self.path.display())))
+            .map_err(|e| RecordError(format!("cannot write {}: {e}", self.path.display())))
     }
 }
 
