@@ -12,6 +12,7 @@ pub mod report;
 pub mod report_files;
 pub mod site;
 pub mod stats;
+pub mod training_success;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;

@@ -14,6 +14,7 @@ use thiserror::Error;
 
 use crate::plots::{series, trace_of, write_plot, write_trace, Axis};
 use crate::report::{budgets, markdown, rows, Row};
+use crate::training_success::{training_records, TRAINING_SPLIT};
 use crate::{group_evals, load_run, GroupKey, LoadedRun};
 
 /// Why a report could not be written.
@@ -196,8 +197,13 @@ pub fn write_report(
     crate_version: &str,
 ) -> Result<WrittenReport, ReportError> {
     let dirs = collect_runs(paths)?;
-    let runs: Vec<LoadedRun> =
+    let mut runs: Vec<LoadedRun> =
         dirs.iter().map(|d| load_run(d, crate_version)).collect::<Result<_, _>>()?;
+    // Training success (task-goal phases between checkpoints) as one more split.
+    for (dir, run) in dirs.iter().zip(runs.iter_mut()) {
+        let training = training_records(dir, run)?;
+        run.evals.extend(training);
+    }
     let groups = group_evals(&runs);
     if groups.is_empty() {
         return Err(ReportError::Empty);
@@ -241,7 +247,12 @@ fn write_files(
     let plot_err = |path: PathBuf| move |message: String| ReportError::Plot { path, message };
     let mut figures = String::new();
     for ((task, split), panel) in &panels {
-        let stem = |what: &str| format!("{what}_{task}_{split}");
+        let slug: String = split
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '-' })
+            .collect();
+        let slug = slug.trim_matches('-').replace("--", "-");
+        let stem = |what: &str| format!("{what}_{task}_{slug}");
         for (what, title, axis) in [
             ("success_vs_resets", "success versus resets", Axis::Resets),
             ("success_vs_steps", "success versus env steps", Axis::Steps),
@@ -289,7 +300,11 @@ fn write_files(
     }
     let index = format!(
         "# spp-bench report\n\n{} runs in {} groups (task, split, regime, agent); spp-bench {crate_version}.\n\n\
-         ## Curves\n\nMean over seeds with a min/max band (from 5 seeds: IQM with a 95 % bootstrap band).\n\n{}\
+         ## Curves\n\nMean over seeds with a min/max band (from 5 seeds: IQM with a 95 % bootstrap band). \
+         `{TRAINING_SPLIT}` is training success, what EARL calls continuing evaluation and what the paper's \
+         success-versus-resets figures plot: the share of the phases with the task's own goal that the agent \
+         solved between two checkpoints while it learned (random-goal and backward phases left out; from \
+         `train.jsonl` or `train-summary.json`); the other splits are evaluations on their seeded tasks.\n\n{}\
          ## Success at reset budgets\n\n{}\n[CSV](table.csv)\n\n\
          ## Detector diagnostics\n\nPrecision: share of the regime's resets made in a ground-truth irreversible state. \
          Recall: share of ground-truth irreversible phase ends followed by a reset.\n\n{}\n\

@@ -12,6 +12,7 @@ use spp_leaderboard::entries_dir::read_entries;
 use spp_leaderboard::load_run;
 use spp_leaderboard::report_files::collect_runs;
 use spp_leaderboard::site::{thousands, write_site, SiteInput, SiteRun, TaskInfo};
+use spp_leaderboard::training_success::training_records;
 use spp_runner::{training_spec, Registry};
 
 use super::run::CRATE_VERSION;
@@ -125,8 +126,12 @@ pub fn site(args: SiteArgs) -> Result<()> {
     let runs: Vec<SiteRun> = dirs
         .into_iter()
         .map(|dir| {
-            let loaded = load_run(&dir, CRATE_VERSION)
+            let mut loaded = load_run(&dir, CRATE_VERSION)
                 .with_context(|| format!("cannot show {}", dir.display()))?;
+            // Training success (task-goal phases between checkpoints) as one more split.
+            let training = training_records(&dir, &loaded)
+                .with_context(|| format!("cannot show {}", dir.display()))?;
+            loaded.evals.extend(training);
             Ok(SiteRun { dir, loaded })
         })
         .collect::<Result<_>>()?;

@@ -495,7 +495,8 @@ fn check_case(argv: &[String], s: &Sandbox) -> (Ending, Vec<String>) {
             {
                 faults.push(format!("exit 0 with a half-written {}", p.display()));
             }
-            if p.file_name().is_some_and(|n| n == "run.json") && !resumes {
+            // a run folder `run` made (a site's raw/ copies a stopped run's record as it is)
+            if argv[0] == "run" && p.file_name().is_some_and(|n| n == "run.json") && !resumes {
                 let v: Value = serde_json::from_slice(bytes).unwrap_or_default();
                 if v["status"] != "complete" {
                     faults.push(format!("exit 0 with an unfinished run {}", p.display()));
