@@ -196,7 +196,23 @@ pub fn write_report(
     out: &Path,
     crate_version: &str,
 ) -> Result<WrittenReport, ReportError> {
+    // The output folder first (a protected or foreign folder is refused before anything is read).
+    spp_benchmark::results::guard::check_folder(out, "report")?;
     let dirs = collect_runs(paths)?;
+    if let Ok(resolved) = std::fs::canonicalize(out) {
+        for d in &dirs {
+            if std::fs::canonicalize(d).is_ok_and(|d| d.starts_with(&resolved)) {
+                return Err(ReportError::NotRuns {
+                    path: d.clone(),
+                    why: format!(
+                        "a run the report reads is inside {}, which the report would replace: \
+                         give another --out",
+                        out.display()
+                    ),
+                });
+            }
+        }
+    }
     let mut runs: Vec<LoadedRun> =
         dirs.iter().map(|d| load_run(d, crate_version)).collect::<Result<_, _>>()?;
     // Training success (task-goal phases between checkpoints) as one more split.

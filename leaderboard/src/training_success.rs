@@ -48,9 +48,9 @@ struct SummaryPhases {
 }
 
 /// The checkpoints of a run: (total steps, total resets), in order, one per checkpoint.
-fn checkpoints(run: &LoadedRun) -> Vec<(u64, u64)> {
-    let mut at: Vec<(u64, u64)> =
-        run.evals.iter().map(|e| (e.total_steps, e.total_resets)).collect();
+fn checkpoints(run: &LoadedRun) -> Vec<(u64, u64, u64)> {
+    let mut at: Vec<(u64, u64, u64)> =
+        run.evals.iter().map(|e| (e.total_steps, e.total_resets, e.checkpoint)).collect();
     at.sort_unstable();
     at.dedup_by_key(|c| c.0);
     at.retain(|c| c.0 > 0);
@@ -59,7 +59,7 @@ fn checkpoints(run: &LoadedRun) -> Vec<(u64, u64)> {
 
 /// Task-goal phases per checkpoint interval from the phase log: a phase belongs to the first
 /// checkpoint at or past its end (`total_steps`), as `scripts/summarize-log` counts them.
-fn from_log(dir: &Path, at: &[(u64, u64)]) -> Result<Vec<Tally>, ResultsError> {
+fn from_log(dir: &Path, at: &[(u64, u64, u64)]) -> Result<Vec<Tally>, ResultsError> {
     let phases: Vec<PhaseRecord> = read_jsonl(&dir.join(names::TRAIN))?;
     let mut tallies = vec![Tally::default(); at.len()];
     for p in phases.iter().filter(|p| p.goal_kind == GoalKind::Task) {
@@ -72,7 +72,7 @@ fn from_log(dir: &Path, at: &[(u64, u64)]) -> Result<Vec<Tally>, ResultsError> {
 }
 
 /// Task-goal phases per checkpoint interval from `train-summary.json`.
-fn from_summary(dir: &Path, at: &[(u64, u64)]) -> Result<Vec<Tally>, ResultsError> {
+fn from_summary(dir: &Path, at: &[(u64, u64, u64)]) -> Result<Vec<Tally>, ResultsError> {
     let summary: Summary = read_json(&dir.join(names::TRAIN_SUMMARY))?;
     let mut tallies = vec![Tally::default(); at.len()];
     for interval in &summary.intervals {
@@ -87,7 +87,9 @@ fn from_summary(dir: &Path, at: &[(u64, u64)]) -> Result<Vec<Tally>, ResultsErro
 }
 
 /// The run's training success at each of its checkpoints, as records of [`TRAINING_SPLIT`]
-/// (`episodes`: the interval's task-goal phases; no per-phase string, so no bootstrap); empty
+/// (`episodes`: the interval's task-goal phases; no per-phase string, so no bootstrap; an
+/// interval without a task-goal phase is kept, as 0 of 0 with the interval [0, 1], so that the
+/// seeds' records stay aligned checkpoint by checkpoint); empty
 /// when the run keeps neither its phase log nor its summary, or trained nothing.
 pub fn training_records(dir: &Path, run: &LoadedRun) -> Result<Vec<EvalRecord>, ResultsError> {
     let at = checkpoints(run);
@@ -105,12 +107,10 @@ pub fn training_records(dir: &Path, run: &LoadedRun) -> Result<Vec<EvalRecord>, 
     Ok(at
         .iter()
         .zip(tallies)
-        .enumerate()
-        .filter(|(_, (_, t))| t.phases > 0)
-        .map(|(i, (&(steps, resets), t))| {
-            let rate = t.successes as f64 / t.phases as f64;
+        .map(|(&(steps, resets, checkpoint), t)| {
+            let rate = if t.phases == 0 { 0.0 } else { t.successes as f64 / t.phases as f64 };
             EvalRecord {
-                checkpoint: i as u64 + 1,
+                checkpoint,
                 total_steps: steps,
                 total_resets: resets,
                 split: TRAINING_SPLIT.into(),
@@ -118,7 +118,7 @@ pub fn training_records(dir: &Path, run: &LoadedRun) -> Result<Vec<EvalRecord>, 
                 successes: t.successes.min(u64::from(u32::MAX)) as u32,
                 success_rate: rate,
                 success_ci95: wilson_interval(t.successes, t.phases),
-                mean_return: t.return_sum / t.phases as f64,
+                mean_return: if t.phases == 0 { 0.0 } else { t.return_sum / t.phases as f64 },
                 mean_length: 0.0,
                 metrics: BTreeMap::new(),
                 episode_success: String::new(),

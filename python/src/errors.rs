@@ -63,6 +63,17 @@ pub fn task(e: TaskError) -> PyErr {
     }
 }
 
+/// An output path a writer refuses: `FileExistsError` for what is there and may not be
+/// replaced, `OSError` when it could not be inspected, `ValueError` for a protected folder.
+pub fn guard(e: spp_benchmark::results::guard::GuardError) -> PyErr {
+    use spp_benchmark::results::guard::GuardError as G;
+    match &e {
+        G::Io { .. } => PyOSError::new_err(e.to_string()),
+        G::Protected { .. } => PyValueError::new_err(e.to_string()),
+        _ => pyo3::exceptions::PyFileExistsError::new_err(e.to_string()),
+    }
+}
+
 /// A `ValueError` with `message`.
 pub fn value(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())

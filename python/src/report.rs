@@ -16,6 +16,7 @@ pub fn write_report(py: Python<'_>, runs: Vec<PathBuf>, out: PathBuf) -> PyResul
     match written {
         Ok(w) => Ok(w.index.display().to_string()),
         Err(ReportError::Results(e)) => Err(errors::results(e)),
+        Err(ReportError::Guard(e)) => Err(errors::guard(e)),
         Err(e) => Err(errors::value(e.to_string())),
     }
 }

@@ -227,6 +227,7 @@ pub fn after_step(
     let Some(core) = state.core.as_mut() else { return Ok(Vec::new()) };
     let Some(run) = state.run.as_mut() else { return Ok(Vec::new()) };
     let steps = core.total_steps();
+    let since = run.schedule.window_start();
     let Some(last) = run.schedule.due(steps) else { return Ok(Vec::new()) };
     let totals = core.totals();
     let with_state = state.layout.has_state();
@@ -246,7 +247,7 @@ pub fn after_step(
         checkpoint: run.schedule.done,
         total_steps: steps,
         resets: totals.resets,
-        eval_every: run.record.settings.eval_every,
+        since,
         split_eval_every: &run.record.settings.split_eval_every,
         last,
     };

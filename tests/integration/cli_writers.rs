@@ -67,17 +67,19 @@ fn site_and_report_refuse_a_folder_with_a_user_file_and_replace_their_own() {
     fs::remove_dir(&entries).unwrap();
     assert_eq!(snapshot(tmp.path()), before, "a refused writer changed a file");
     fs::create_dir(&entries).unwrap();
-    // their own folders: written, then replaced whole (a stale file goes)
+    // their own folders: written, then replaced whole; a file the user adds makes it theirs
     for (cmd, args) in [
         ("site", vec!["site", "web", "--runs", &run, "--entries", e, "--media", "none"]),
         ("report", vec!["report", &run, "--out", "web2"]),
     ] {
         let out = tmp.path().join(args[if cmd == "site" { 1 } else { 3 }]);
         assert!(bench_in(tmp.path(), &args).status.success(), "{cmd}");
-        fs::write(out.join("stale.txt"), "old").unwrap();
         let again = bench_in(tmp.path(), &args);
         assert!(again.status.success(), "{cmd}: {}", stderr(&again));
-        assert!(!out.join("stale.txt").exists(), "{cmd} did not replace its folder");
+        fs::write(out.join("notes.txt"), "mine").unwrap();
+        refused(&bench_in(tmp.path(), &args), &["notes.txt"]);
+        assert_eq!(fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+        fs::remove_file(out.join("notes.txt")).unwrap();
         // and a site is not a report's folder, nor a report a site's
         let other = if cmd == "site" {
             bench_in(tmp.path(), &["report", &run, "--out", args[1]])

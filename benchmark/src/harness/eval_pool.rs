@@ -87,8 +87,11 @@ pub struct CheckpointEval<'a> {
     pub total_steps: u64,
     /// Training resets so far.
     pub resets: u64,
-    /// The run's checkpoint interval in env steps.
-    pub eval_every: u64,
+    /// Where this checkpoint's window opens ([`CheckpointSchedule::window_start`] before the
+    /// checkpoint fell).
+    ///
+    /// [`CheckpointSchedule::window_start`]: crate::harness::CheckpointSchedule::window_start
+    pub since: u64,
     /// Splits evaluated on a longer interval of their own (env steps, a multiple of
     /// `eval_every`): only at the checkpoints on it and at the last.
     pub split_eval_every: &'a BTreeMap<String, u64>,
@@ -100,7 +103,7 @@ impl CheckpointEval<'_> {
     /// Whether this checkpoint evaluates `split`.
     pub fn evaluates(&self, split: &str) -> bool {
         let every = self.split_eval_every.get(split).copied();
-        split_is_due(every, self.eval_every, self.total_steps, self.last)
+        split_is_due(every, self.since, self.total_steps, self.last)
     }
 }
 

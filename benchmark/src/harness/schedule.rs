@@ -26,6 +26,12 @@ impl CheckpointSchedule {
         Self { train_steps, eval_every, next: eval_every, done: 0 }
     }
 
+    /// Where the window of the checkpoint that falls next opens: the multiple of the interval
+    /// the previous checkpoint was due at (0 before the first). Read it before [`Self::due`].
+    pub fn window_start(&self) -> u64 {
+        self.next.saturating_sub(self.eval_every)
+    }
+
     /// Whether training is over at `steps` env steps.
     pub fn finished(&self, steps: u64) -> bool {
         steps >= self.train_steps
@@ -46,13 +52,15 @@ impl CheckpointSchedule {
 }
 
 /// Whether a checkpoint at `steps` env steps (`last`: the final one) evaluates a split whose
-/// own interval is `every` (`None`: the run's interval, every checkpoint). A checkpoint falls at
-/// the first lockstep at or past a multiple of `eval_every`, so that multiple is `steps`
-/// rounded down to it; the split is due when that multiple is one of `every` too.
-pub fn split_is_due(every: Option<u64>, eval_every: u64, steps: u64, last: bool) -> bool {
+/// own interval is `every` (`None`: the run's interval, every checkpoint). `since` is where
+/// the checkpoint's window opens: the multiple of `eval_every` the previous checkpoint was due
+/// at ([`CheckpointSchedule::window_start`]). The split is due when a multiple of `every`
+/// lies in `(since, steps]`: its interval was crossed since the previous checkpoint (one
+/// lockstep may cross several multiples of `eval_every`; none is missed).
+pub fn split_is_due(every: Option<u64>, since: u64, steps: u64, last: bool) -> bool {
     let Some(every) = every else { return true };
-    let eval_every = eval_every.max(1);
-    last || (steps / eval_every * eval_every).is_multiple_of(every.max(1))
+    let every = every.max(1);
+    last || steps / every * every > since
 }
 
 /// Checks per-split intervals against a run's splits and interval: each names an evaluated
@@ -92,16 +100,28 @@ mod tests {
         let mut s = CheckpointSchedule::new(1_100_000, 125_000);
         let mut due = Vec::new();
         for t in (1..=137_500u64).map(|l| l * 8) {
+            let since = s.window_start();
             if let Some(last) = s.due(t) {
-                due.push((t, split_is_due(Some(500_000), 125_000, t, last)));
+                due.push((t, split_is_due(Some(500_000), since, t, last)));
             }
         }
         let sparse: Vec<u64> = due.iter().filter(|d| d.1).map(|d| d.0).collect();
         assert_eq!(sparse, vec![500_000, 1_000_000, 1_100_000]);
         assert_eq!(due.len(), 9);
-        assert!(due.iter().all(|&(t, _)| split_is_due(None, 125_000, t, false)));
-        assert!(split_is_due(Some(500_000), 125_000, 500_007, false), "past the multiple");
-        assert!(!split_is_due(Some(500_000), 125_000, 625_000, false));
+        assert!(due.iter().all(|&(t, _)| split_is_due(None, 0, t, false)));
+        assert!(split_is_due(Some(500_000), 375_000, 500_007, false), "past the multiple");
+        assert!(!split_is_due(Some(500_000), 500_000, 625_000, false));
+        // a lockstep (8) longer than the interval (3) crosses several multiples: the split's
+        // interval (6) is due at the checkpoint whose window holds a multiple of 6
+        let mut s = CheckpointSchedule::new(40, 3);
+        let mut at = Vec::new();
+        for t in (1..=5u64).map(|l| l * 8) {
+            let since = s.window_start();
+            if let Some(last) = s.due(t) {
+                at.push((t, split_is_due(Some(6), since, t, last)));
+            }
+        }
+        assert_eq!(at, vec![(8, true), (16, true), (24, true), (32, true), (40, true)]);
     }
 
     #[test]

@@ -198,7 +198,7 @@ impl<'f> Trainer<'f> {
     ) -> Result<RunSummary, HarnessError> {
         let mut evals = Vec::new();
         if self.config.train_steps == 0 {
-            evals.extend(self.evaluate_all(agent, out, events, true)?);
+            evals.extend(self.evaluate_all(agent, out, events, 0, true)?);
             self.finish_recording()?;
             return Ok(RunSummary { totals: self.totals(), evals });
         }
@@ -214,8 +214,9 @@ impl<'f> Trainer<'f> {
                     return Err(HarnessError::Interrupted { at_step: steps });
                 }
             }
+            let since = self.schedule.window_start();
             if let Some(last) = self.schedule.due(steps) {
-                evals.extend(self.evaluate_all(agent, out, events, last)?);
+                evals.extend(self.evaluate_all(agent, out, events, since, last)?);
                 self.save_checkpoint(agent, out, events)?;
             }
         }
@@ -267,6 +268,7 @@ impl<'f> Trainer<'f> {
         agent: &mut dyn Agent,
         out: &mut dyn RunOutput,
         events: &mut dyn HarnessEvents,
+        since: u64,
         last: bool,
     ) -> Result<Vec<EvalRecord>, HarnessError> {
         let at = CheckpointEval {
@@ -277,7 +279,7 @@ impl<'f> Trainer<'f> {
             checkpoint: self.schedule.done,
             total_steps: self.core.total_steps(),
             resets: self.core.totals().resets,
-            eval_every: self.config.eval_every,
+            since,
             split_eval_every: &self.config.split_eval_every,
             last,
         };

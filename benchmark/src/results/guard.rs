@@ -2,8 +2,10 @@
 //! that nothing it did not write is deleted or replaced.
 //!
 //! - A folder a command fills or replaces (`site`, `report`) must be missing, empty, or one the
-//!   same command wrote before: it leaves a marker file [`MARKER`] naming itself in each folder
-//!   it writes. A folder holding anything else is refused, naming the folder and what is in it.
+//!   same command wrote before: it leaves a marker file [`MARKER`] naming itself and every
+//!   top-level entry it wrote; a folder holding anything else (an entry the marker does not
+//!   list, or no marker) is refused, naming the folder and what is in it. A folder an older
+//!   version wrote, before markers, is recognised by its layout ([`legacy_layout`]).
 //! - A regular file is never replaced by a folder; a file a command writes (`leaderboard
 //!   --out`, recordings) is replaced only when it is one the command wrote (its caller decides
 //!   by the file's contents), or never.
@@ -39,6 +41,14 @@ pub enum GuardError {
         kind: &'static str,
         /// Its first entries, and how many there are.
         listing: Listing,
+    },
+    /// The path is a symbolic link (the folder it points to is not replaced through it).
+    #[error("{path} is a symbolic link; `spp-bench {kind}` does not replace a folder through a link: give the folder's own path or another one")]
+    Link {
+        /// The path.
+        path: PathBuf,
+        /// The command.
+        kind: &'static str,
     },
     /// The path is a regular file (or another non-folder) where a folder would go.
     #[error("{path} is a file, not a folder; `spp-bench {kind}` writes a folder there only where none is: give another path")]
@@ -106,8 +116,32 @@ pub enum FolderState {
     Missing,
     /// An empty folder.
     Empty,
-    /// A folder the same command wrote before (its marker says so).
+    /// A folder the same command wrote before (its marker says so, and lists every entry).
     Ours,
+}
+
+/// The top-level names a folder of `spp-bench <kind>` written before markers existed may hold
+/// (`report`: its tables, index and plots; `site`: its pages and folders), with a check of
+/// its index page, so such a folder is replaced and not refused.
+pub fn legacy_layout(dir: &Path, kind: &str, names: &[String]) -> bool {
+    let (index, heading) = match kind {
+        "report" => ("index.md", "# spp-bench report"),
+        "site" => ("index.html", "spp-bench"),
+        _ => return false,
+    };
+    let allowed = |n: &str| match kind {
+        "report" => {
+            matches!(n, "index.md" | "table.md" | "table.csv")
+                || ((n.starts_with("success_vs_") || n.starts_with("trace_"))
+                    && (n.ends_with(".svg") || n.ends_with(".png")))
+        }
+        _ => {
+            matches!(n, "assets" | "media" | "raw" | "runs" | "tasks" | "entries")
+                || n.ends_with(".html")
+        }
+    };
+    names.iter().all(|n| allowed(n))
+        && fs::read_to_string(dir.join(index)).is_ok_and(|t| t.contains(heading))
 }
 
 fn inspect(path: &Path) -> impl FnOnce(io::Error) -> GuardError + '_ {
@@ -123,6 +157,9 @@ pub fn check_folder(path: &Path, kind: &'static str) -> Result<FolderState, Guar
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(FolderState::Missing),
         Err(e) => return Err(inspect(path)(e)),
     };
+    if meta.file_type().is_symlink() {
+        return Err(GuardError::Link { path: path.to_path_buf(), kind });
+    }
     if !meta.is_dir() {
         return Err(GuardError::NotAFolder { path: path.to_path_buf(), kind });
     }
@@ -134,27 +171,60 @@ pub fn check_folder(path: &Path, kind: &'static str) -> Result<FolderState, Guar
     if names.is_empty() {
         return Ok(FolderState::Empty);
     }
-    if marker_kind(path).as_deref() == Some(kind) {
+    names.sort();
+    if let Some(listed) = marker(path).filter(|m| m.kind == kind).map(|m| m.entries) {
+        let foreign: Vec<String> =
+            names.iter().filter(|n| *n != MARKER && !listed.contains(n)).cloned().collect();
+        if foreign.is_empty() {
+            return Ok(FolderState::Ours);
+        }
+        names = foreign; // what the user put there since
+    } else if legacy_layout(path, kind, &names) {
         return Ok(FolderState::Ours);
     }
-    names.sort();
     let total = names.len();
     names.truncate(LISTED);
     Err(GuardError::Foreign { path: path.to_path_buf(), kind, listing: Listing { names, total } })
 }
 
-/// The command named by the marker in `dir`, if it has one.
-pub fn marker_kind(dir: &Path) -> Option<String> {
-    let text = fs::read_to_string(dir.join(MARKER)).ok()?;
-    text.lines().next()?.strip_prefix("spp-bench ").map(str::to_string)
+/// What a marker file says: the command, and the top-level entries it wrote.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Marker {
+    /// The command (`site`, `report`).
+    pub kind: String,
+    /// The top-level entries it wrote (`entry NAME` lines).
+    pub entries: Vec<String>,
 }
 
-/// Writes the marker of `spp-bench <kind>` (and the crate version) into `dir`.
+/// The marker in `dir`, if it has one.
+pub fn marker(dir: &Path) -> Option<Marker> {
+    let text = fs::read_to_string(dir.join(MARKER)).ok()?;
+    let mut lines = text.lines();
+    let kind = lines.next()?.strip_prefix("spp-bench ")?.to_string();
+    let entries = lines.filter_map(|l| l.strip_prefix("entry ")).map(str::to_string).collect();
+    Some(Marker { kind, entries })
+}
+
+/// The command named by the marker in `dir`, if it has one.
+pub fn marker_kind(dir: &Path) -> Option<String> {
+    marker(dir).map(|m| m.kind)
+}
+
+/// Writes the marker of `spp-bench <kind>` into `dir`: the command, the crate version and every
+/// top-level entry `dir` holds now (what the command wrote).
 pub fn write_marker(dir: &Path, kind: &str, version: &str) -> io::Result<()> {
-    let text = format!(
-        "spp-bench {kind}\nversion {version}\nThis folder was written by `spp-bench {kind}`, \
-         which replaces it whole when asked to write here again.\n"
+    let mut names: Vec<String> = fs::read_dir(dir)?
+        .map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned()))
+        .collect::<Result<_, _>>()?;
+    names.retain(|n| n != MARKER);
+    names.sort();
+    let mut text = format!(
+        "spp-bench {kind}\nversion {version}\n# Written by `spp-bench {kind}`, which replaces this \
+         folder whole when asked to write here again, as long as it holds only these entries:\n"
     );
+    for n in names {
+        text.push_str(&format!("entry {n}\n"));
+    }
     fs::write(dir.join(MARKER), text)
 }
 
@@ -294,6 +364,12 @@ pub fn replace_folder<E>(
         fs::rename(&staged, out).map_err(io(out, "create")).map_err(cleanup)?;
         return Ok(());
     }
+    if state == FolderState::Empty {
+        // Removed only if still empty (a file written there since stays, and this fails).
+        fs::remove_dir(out).map_err(io(out, "replace the empty folder")).map_err(cleanup)?;
+        fs::rename(&staged, out).map_err(io(out, "create")).map_err(cleanup)?;
+        return Ok(());
+    }
     let old = tempfile::Builder::new()
         .prefix(&format!(".{name}.old-"))
         .tempdir_in(&parent)
@@ -303,10 +379,18 @@ pub fn replace_folder<E>(
     fs::remove_dir(&old).map_err(io(&old, "remove")).map_err(cleanup)?;
     fs::rename(out, &old).map_err(io(out, "move aside")).map_err(cleanup)?;
     if let Err(e) = fs::rename(&staged, out) {
-        let _ = fs::rename(&old, out);
+        if fs::rename(&old, out).is_err() {
+            // Say where the previous folder is, rather than leave it hidden.
+            let op = "replace (the previous folder is kept at the path that follows)";
+            let _ = fs::remove_dir_all(&staged);
+            return Err(ReplaceError::Io { op, path: old, error: e });
+        }
         return Err(cleanup(io(out, "replace")(e)));
     }
-    fs::remove_dir_all(&old).map_err(io(&old, "remove the previous folder"))?;
+    if let Err(e) = fs::remove_dir_all(&old) {
+        // The new folder is in place; the old one is only left over.
+        eprintln!("warning: could not remove the previous folder {}: {e}", old.display());
+    }
     Ok(())
 }
 
@@ -355,11 +439,21 @@ mod tests {
     fn a_folder_it_wrote_is_replaced_whole_and_a_file_is_never_replaced() {
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path().join("site");
+        let two = |dir: &Path| -> Result<(), io::Error> {
+            fs::write(dir.join("index.html"), "site")?;
+            fs::write(dir.join("old-page.html"), "page")
+        };
+        replace_folder(&out, "site", "0", two).unwrap();
+        assert_eq!(marker(&out).unwrap().entries, ["index.html", "old-page.html"]);
         replace_folder(&out, "site", "0", build_ok).unwrap();
-        fs::write(out.join("stale.html"), "old").unwrap();
-        replace_folder(&out, "site", "0", build_ok).unwrap();
-        assert!(out.join("index.html").exists() && !out.join("stale.html").exists());
+        assert!(out.join("index.html").exists() && !out.join("old-page.html").exists());
         assert_eq!(marker_kind(&out).as_deref(), Some("site"));
+        // an entry the user added since is not the command's: refused, and kept
+        fs::write(out.join("notes.txt"), "mine").unwrap();
+        let e = replace_folder(&out, "site", "0", build_ok).unwrap_err().to_string();
+        assert!(e.contains("notes.txt"), "{e}");
+        assert_eq!(fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+        fs::remove_file(out.join("notes.txt")).unwrap();
         // another command's folder is foreign
         let e = replace_folder(&out, "report", "0", build_ok).unwrap_err().to_string();
         assert!(e.contains("`spp-bench report` did not write"), "{e}");
@@ -369,6 +463,33 @@ mod tests {
         assert!(e.contains("is a file"), "{e}");
         assert_eq!(fs::read_to_string(&file).unwrap(), "mine");
         assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 2, "no temporary folder left");
+    }
+
+    #[test]
+    fn a_report_written_before_markers_is_recognised_by_its_layout() {
+        let tmp = tempfile::tempdir().unwrap();
+        let old = tmp.path().join("report");
+        fs::create_dir(&old).unwrap();
+        fs::write(old.join("index.md"), "# spp-bench report\n").unwrap();
+        for f in ["table.md", "table.csv", "success_vs_resets_line-v1_far.png", "trace_r.svg"] {
+            fs::write(old.join(f), "x").unwrap();
+        }
+        assert_eq!(check_folder(&old, "report").unwrap(), FolderState::Ours);
+        assert!(check_folder(&old, "site").is_err(), "a report is not a site");
+        fs::write(old.join("thesis.tex"), "mine").unwrap();
+        assert!(check_folder(&old, "report").is_err(), "another file makes it foreign");
+    }
+
+    #[test]
+    fn a_link_is_not_replaced_through() {
+        let tmp = tempfile::tempdir().unwrap();
+        let real = tmp.path().join("real");
+        replace_folder(&real, "site", "0", build_ok).unwrap();
+        let link = tmp.path().join("link");
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        let e = replace_folder(&link, "site", "0", build_ok).unwrap_err().to_string();
+        assert!(e.contains("symbolic link"), "{e}");
+        assert!(real.join("index.html").exists());
     }
 
     #[test]

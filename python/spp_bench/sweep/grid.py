@@ -205,6 +205,19 @@ def _run_id(p: Point) -> str:
     return f"{p.task}-{agent or 'agent'}-{p.regime}{mode}-s{p.seed}"
 
 
+def _split_intervals(table: dict[str, Any], where: str) -> tuple[tuple[str, int], ...]:
+    """``split_eval_every``'s table as sorted pairs; each value a positive whole number."""
+    out = []
+    for split, steps in table.items():
+        if isinstance(steps, bool) or not isinstance(steps, int) or steps <= 0:
+            raise GridError(
+                f"{where}: split_eval_every.{split} = {steps!r}; accepted: a positive whole "
+                "number of env steps (a multiple of eval_every)"
+            )
+        out.append((str(split), steps))
+    return tuple(sorted(out))
+
+
 def expand(spec: dict[str, Any], base: Path | None = None) -> Grid:
     """The grid points of ``spec`` (a grid as a dict), in order, with unique run ids.
 
@@ -245,9 +258,7 @@ def expand(spec: dict[str, Any], base: Path | None = None) -> Grid:
                     obs_mode=values["obs_mode"],
                     train_steps=merged.get("train_steps"),
                     eval_every=merged.get("eval_every"),
-                    split_eval_every=tuple(
-                        sorted((k, int(v)) for k, v in merged.get("split_eval_every", {}).items())
-                    ),
+                    split_eval_every=_split_intervals(merged.get("split_eval_every", {}), where),
                     episodes=merged.get("episodes"),
                     envs=merged.get("envs"),
                     threads=merged.get("threads", 1),

@@ -284,19 +284,23 @@ def run_point(
     if status is None:
         if root.exists():  # a folder a killed trial left before its first run.json
             remove_run_folder(root)
-        _native.train_run(
-            json.dumps(point.plan(out)),
-            threads=point.threads,
-            command_line=command_line,
-            interrupt_at_step=point.interrupt_at_step,
-            on_eval=on_eval,
-        )
-        grouper.flush()
+        try:
+            _native.train_run(
+                json.dumps(point.plan(out)),
+                threads=point.threads,
+                command_line=command_line,
+                interrupt_at_step=point.interrupt_at_step,
+                on_eval=on_eval,
+            )
+        finally:  # a checkpoint that left out splits is reported even if training stops
+            grouper.flush()
         return "new"
-    _native.train_run(
-        resume=str(root), threads=point.threads, command_line=command_line, on_eval=on_eval
-    )
-    grouper.flush()
+    try:
+        _native.train_run(
+            resume=str(root), threads=point.threads, command_line=command_line, on_eval=on_eval
+        )
+    finally:
+        grouper.flush()
     return "resumed"
 
 
