@@ -2,6 +2,7 @@
 //! (the run itself is `spp_runner::execute`, shared with the Python package's sweeps).
 
 use anyhow::Result;
+use spp_benchmark::record::publish::{is_spp_recording, MCAP_MAGIC, RRD_MAGIC};
 use spp_benchmark::record::Recorder;
 use spp_benchmark::results::guard::check_file;
 use spp_runner::{execute, Invocation, NewRun, Recording, Registry, RunPlan};
@@ -54,19 +55,16 @@ fn check_recording_path(path: &std::path::Path, magic: &[u8]) -> Result<()> {
             );
         }
     }
-    let ours = |head: &[u8]| {
-        head.starts_with(magic) && head.windows(b"spp-bench".len()).any(|w| w == b"spp-bench")
-    };
-    check_file(path, "run --record-*", ours)?;
+    check_file(path, "run --record-*", |head| is_spp_recording(head, magic))?;
     Ok(())
 }
 
 fn recording(args: &RunArgs) -> Result<Option<Recording>> {
     if let Some(path) = &args.record_mcap {
-        check_recording_path(path, b"\x89MCAP")?;
+        check_recording_path(path, MCAP_MAGIC)?;
     }
     if let Some(path) = &args.record_rerun {
-        check_recording_path(path, b"RR")?;
+        check_recording_path(path, RRD_MAGIC)?;
     }
     let mut recorders: Vec<Box<dyn Recorder>> = Vec::new();
     if let Some(path) = &args.record_mcap {

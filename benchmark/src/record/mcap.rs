@@ -30,6 +30,8 @@ pub struct McapRecorder {
     writer: mcap::Writer<BufWriter<File>>,
     path: PathBuf,
     tmp: PathBuf,
+    /// The finished recording could not be put at `path`: its temporary file is kept.
+    keep_tmp: bool,
     step_channel: u16,
     episode_channel: u16,
     poses_channel: u16,
@@ -48,7 +50,9 @@ impl Drop for McapRecorder {
     /// A recording that never finished (the run was refused or failed) leaves no temporary
     /// file behind; after `finish` the file has been renamed and there is nothing to remove.
     fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.tmp);
+        if !self.keep_tmp {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
     }
 }
 
@@ -97,6 +101,7 @@ impl McapRecorder {
             writer,
             path: path.to_path_buf(),
             tmp,
+            keep_tmp: false,
             step_channel,
             episode_channel,
             poses_channel,
@@ -211,7 +216,8 @@ impl Recorder for McapRecorder {
 
     fn finish(&mut self) -> Result<(), RecordError> {
         self.writer.finish().map_err(err)?;
-        std::fs::rename(&self.tmp, &self.path)
-            .map_err(|e| RecordError(format!("cannot write {}: {e}", self.path.display())))
+        let published = super::publish::publish(&self.tmp, &self.path, super::publish::MCAP_MAGIC);
+        self.keep_tmp = published.is_err() && self.tmp.exists();
+        published
     }
 }

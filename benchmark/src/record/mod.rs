@@ -6,6 +6,7 @@
 pub mod foxglove;
 #[cfg(feature = "mcap")]
 pub mod mcap;
+pub mod publish;
 #[cfg(feature = "rerun")]
 pub mod rerun;
 

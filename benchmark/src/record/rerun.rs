@@ -24,6 +24,8 @@ pub struct RerunRecorder {
     stream: RecordingStream,
     path: PathBuf,
     tmp: PathBuf,
+    /// The finished recording could not be put at `path`: its temporary file is kept.
+    keep_tmp: bool,
     episode: i64,
     prefix: String,
     last_prompt: String,
@@ -33,7 +35,9 @@ impl Drop for RerunRecorder {
     /// A recording that never finished (the run was refused or failed) leaves no temporary
     /// file behind; after `finish` the file has been renamed and there is nothing to remove.
     fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.tmp);
+        if !self.keep_tmp {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
     }
 }
 
@@ -47,6 +51,7 @@ impl RerunRecorder {
             stream,
             path: path.to_path_buf(),
             tmp,
+            keep_tmp: false,
             episode: 0,
             prefix: String::new(),
             last_prompt: String::new(),
@@ -241,8 +246,9 @@ impl Recorder for RerunRecorder {
         // Dropping the last handle closes the file sink.
         let stream = std::mem::replace(&mut self.stream, RecordingStream::disabled());
         drop(stream);
-        std::fs::rename(&self.tmp, &self.path)
-            .map_err(|e| RecordError(format!("cannot write {}: {e}", self.path.display())))
+        let published = super::publish::publish(&self.tmp, &self.path, super::publish::RRD_MAGIC);
+        self.keep_tmp = published.is_err() && self.tmp.exists();
+        published
     }
 }
 
