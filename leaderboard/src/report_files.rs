@@ -239,7 +239,7 @@ pub fn write_report(
     Ok(WrittenReport { runs: dirs, budgets, rows, index: out.join("index.md") })
 }
 
-/// Writes the report's files into `dir` (a fresh folder).
+/// Writes the report's files into `dir` (a fresh folder): tables, curves, traces, index.
 fn write_files(
     dir: &Path,
     dirs: &[PathBuf],
@@ -249,71 +249,10 @@ fn write_files(
     rows: &[Row],
     crate_version: &str,
 ) -> Result<(), ReportError> {
-    let file = |name: &str| dir.join(name);
-    write(&file("table.md"), markdown(rows, budgets).as_bytes())?;
-    write(&file("table.csv"), crate::report::csv(rows, budgets).as_bytes())?;
-    // One pair of plots per (task, split): lines are (regime, agent) groups.
-    let mut panels: BTreeMap<(String, String), BTreeMap<_, _>> = BTreeMap::new();
-    for (key, g) in groups {
-        panels
-            .entry((key.task.clone(), key.split.clone()))
-            .or_default()
-            .insert(key.clone(), g.clone());
-    }
-    let plot_err = |path: PathBuf| move |message: String| ReportError::Plot { path, message };
-    let mut figures = String::new();
-    for ((task, split), panel) in &panels {
-        let slug: String = split
-            .chars()
-            .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '-' })
-            .collect();
-        let slug = slug.trim_matches('-').replace("--", "-");
-        let stem = |what: &str| format!("{what}_{task}_{slug}");
-        for (what, title, axis) in [
-            ("success_vs_resets", "success versus resets", Axis::Resets),
-            ("success_vs_steps", "success versus env steps", Axis::Steps),
-        ] {
-            let title = format!("{task} {split}: {title}");
-            let path = file(&stem(what));
-            write_plot(&path, &title, &series(panel, axis), axis)
-                .map_err(plot_err(path.clone()))?;
-        }
-        figures.push_str(&format!(
-            "### {task} {split}\n\n![success versus resets]({r}.png) ![success versus steps]({s}.png)\n\nSVG: [resets]({r}.svg), [steps]({s}.svg)\n\n",
-            r = stem("success_vs_resets"),
-            s = stem("success_vs_steps"),
-        ));
-    }
-    let mut traces = String::new();
-    let mut summarized = Vec::new();
-    for (dir, run) in dirs.iter().zip(runs) {
-        if let Some(measured) = summary_in_place_of_log(dir)? {
-            if measured {
-                summarized.push(format!("`{}`", run.run.run_id));
-            }
-            continue;
-        }
-        let phases: Vec<PhaseRecord> = read_jsonl(&dir.join(names::TRAIN))?;
-        let trace = trace_of(&phases);
-        if trace.measures.is_empty() {
-            continue;
-        }
-        let stem = format!("trace_{}", run.run.run_id);
-        let title = format!("{} · {} (env 0)", run.run.regime.name, run.run.agent.name);
-        let path = file(&stem);
-        write_trace(&path, &title, &trace).map_err(plot_err(path.clone()))?;
-        traces.push_str(&format!("### {}\n\n![measure trace]({stem}.png)\n\n", run.run.run_id));
-    }
-    if traces.is_empty() && summarized.is_empty() {
-        traces = "No run logged measure values (only ours-* and probe-N regimes do).\n".into();
-    }
-    if !summarized.is_empty() {
-        traces.push_str(&format!(
-            "Not traced: {} (each keeps `{}`, its phase log summed up per checkpoint with the log's SHA-256, in place of the log).\n",
-            summarized.join(", "),
-            names::TRAIN_SUMMARY
-        ));
-    }
+    write(&dir.join("table.md"), markdown(rows, budgets).as_bytes())?;
+    write(&dir.join("table.csv"), crate::report::csv(rows, budgets).as_bytes())?;
+    let figures = write_curves(dir, groups)?;
+    let traces = write_traces(dir, dirs, runs)?;
     let index = format!(
         "# spp-bench report\n\n{} runs in {} groups (task, split, regime, agent); spp-bench {crate_version}.\n\n\
          ## Curves\n\nMean over seeds with a min/max band (from 5 seeds: IQM with a 95 % bootstrap band). \
@@ -333,5 +272,83 @@ fn write_files(
         traces,
         run_list(dirs, runs)
     );
-    write(&file("index.md"), index.as_bytes())
+    write(&dir.join("index.md"), index.as_bytes())
+}
+
+fn plot_err(path: PathBuf) -> impl FnOnce(String) -> ReportError {
+    move |message| ReportError::Plot { path, message }
+}
+
+/// One pair of plots per (task, split), lines the (regime, agent) groups, into `dir`; returns
+/// the index's "Curves" section.
+fn write_curves(
+    dir: &Path,
+    groups: &BTreeMap<GroupKey, Vec<Vec<EvalRecord>>>,
+) -> Result<String, ReportError> {
+    let mut panels: BTreeMap<(String, String), BTreeMap<_, _>> = BTreeMap::new();
+    for (key, g) in groups {
+        panels
+            .entry((key.task.clone(), key.split.clone()))
+            .or_default()
+            .insert(key.clone(), g.clone());
+    }
+    let mut figures = String::new();
+    for ((task, split), panel) in &panels {
+        let slug: String = split
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '-' })
+            .collect();
+        let slug = slug.trim_matches('-').replace("--", "-");
+        let stem = |what: &str| format!("{what}_{task}_{slug}");
+        for (what, title, axis) in [
+            ("success_vs_resets", "success versus resets", Axis::Resets),
+            ("success_vs_steps", "success versus env steps", Axis::Steps),
+        ] {
+            let title = format!("{task} {split}: {title}");
+            let path = dir.join(stem(what));
+            write_plot(&path, &title, &series(panel, axis), axis)
+                .map_err(plot_err(path.clone()))?;
+        }
+        figures.push_str(&format!(
+            "### {task} {split}\n\n![success versus resets]({r}.png) ![success versus steps]({s}.png)\n\nSVG: [resets]({r}.svg), [steps]({s}.svg)\n\n",
+            r = stem("success_vs_resets"),
+            s = stem("success_vs_steps"),
+        ));
+    }
+    Ok(figures)
+}
+
+/// Each run's measure trace (env 0) into `dir`; returns the index's "Measure traces" section.
+fn write_traces(dir: &Path, dirs: &[PathBuf], runs: &[LoadedRun]) -> Result<String, ReportError> {
+    let mut traces = String::new();
+    let mut summarized = Vec::new();
+    for (run_dir, run) in dirs.iter().zip(runs) {
+        if let Some(measured) = summary_in_place_of_log(run_dir)? {
+            if measured {
+                summarized.push(format!("`{}`", run.run.run_id));
+            }
+            continue;
+        }
+        let phases: Vec<PhaseRecord> = read_jsonl(&run_dir.join(names::TRAIN))?;
+        let trace = trace_of(&phases);
+        if trace.measures.is_empty() {
+            continue;
+        }
+        let stem = format!("trace_{}", run.run.run_id);
+        let title = format!("{} · {} (env 0)", run.run.regime.name, run.run.agent.name);
+        let path = dir.join(&stem);
+        write_trace(&path, &title, &trace).map_err(plot_err(path.clone()))?;
+        traces.push_str(&format!("### {}\n\n![measure trace]({stem}.png)\n\n", run.run.run_id));
+    }
+    if traces.is_empty() && summarized.is_empty() {
+        traces = "No run logged measure values (only ours-* and probe-N regimes do).\n".into();
+    }
+    if !summarized.is_empty() {
+        traces.push_str(&format!(
+            "Not traced: {} (each keeps `{}`, its phase log summed up per checkpoint with the log's SHA-256, in place of the log).\n",
+            summarized.join(", "),
+            names::TRAIN_SUMMARY
+        ));
+    }
+    Ok(traces)
 }

@@ -6,28 +6,15 @@
 
 use std::fs;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-use crate::common::{self, bench, error_message_faults, line_run, stderr};
+use crate::common::{self, bench, bench_in, error_message_faults, line_run, stderr};
 
 /// A complete short line-world run in `dir/r` (600 steps, evaluated at 200, 400 and 600).
 fn a_run(dir: &Path) -> String {
     let o = line_run(dir, "r", "600", "2", &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     dir.join("r").display().to_string()
-}
-
-/// `spp-bench` run in the folder `cwd`.
-fn bench_in(cwd: &Path, args: &[&str]) -> Output {
-    let o = Command::new(env!("CARGO_BIN_EXE_spp-bench"))
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("spp-bench runs");
-    for line in String::from_utf8_lossy(&o.stderr).lines().filter(|l| l.starts_with("error: ")) {
-        assert!(error_message_faults(line).is_empty(), "{args:?}: {line}");
-    }
-    o
 }
 
 /// Every file under `dir` with its bytes (a snapshot to compare before and after).

@@ -160,6 +160,21 @@ pub fn trainer<'f>(
 pub fn bench(args: &[&str]) -> Output {
     let o =
         Command::new(env!("CARGO_BIN_EXE_spp-bench")).args(args).output().expect("spp-bench runs");
+    checked(o, args)
+}
+
+/// [`bench`] run in the folder `cwd`.
+pub fn bench_in(cwd: &Path, args: &[&str]) -> Output {
+    let o = Command::new(env!("CARGO_BIN_EXE_spp-bench"))
+        .current_dir(cwd)
+        .args(args)
+        .output()
+        .expect("spp-bench runs");
+    checked(o, args)
+}
+
+/// `o` after its error lines passed [`error_message_faults`].
+fn checked(o: Output, args: &[&str]) -> Output {
     let text = String::from_utf8_lossy(&o.stderr);
     for line in text.lines().filter(|l| l.starts_with("error: ")) {
         let faults = error_message_faults(line);
