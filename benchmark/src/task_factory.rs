@@ -53,6 +53,12 @@ pub trait TaskFactory: Send + Sync {
     /// The task's splits, loaded from its split files.
     fn splits(&self) -> &[SplitDef];
 
+    /// Whether the task is a tutorial (a toy for tests and first steps) rather than one of
+    /// the paper's benchmark tasks; the leaderboard shows tutorial tables after the paper's.
+    fn is_tutorial(&self) -> bool {
+        false
+    }
+
     /// The options the task accepts.
     fn options(&self) -> Vec<TaskOptionSpec> {
         Vec::new()

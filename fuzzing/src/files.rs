@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use spp_benchmark::results::names;
-use spp_leaderboard::entry::{board, entry_of, Entry};
+use spp_leaderboard::board::{board, BoardTasks};
+use spp_leaderboard::entry::{entry_of, Entry};
 use spp_leaderboard::report::{budgets, markdown, rows};
 use spp_leaderboard::{group_evals, load_run};
 
@@ -54,6 +55,6 @@ pub fn results_folder(data: &[u8]) {
 pub fn leaderboard_entry(data: &[u8]) {
     let Ok(entry) = serde_json::from_slice::<Entry>(data) else { return };
     if entry.check().is_ok() {
-        let _ = board(&[entry]);
+        let _ = board(&[entry], &BoardTasks::default());
     }
 }

@@ -1,4 +1,5 @@
-// spp-bench site: sortable tables, the leaderboard's filters and the curves' hover text.
+// spp-bench site: sortable tables, the leaderboard's filters, the curves' hover text and
+// legend toggles.
 // No library and no network: the page works opened from disk.
 "use strict";
 
@@ -45,6 +46,11 @@ function applyFilters() {
     });
     section.hidden = !shown || rows === 0;
   });
+  // A filter that matches folded tables (tutorials, superseded) opens their fold.
+  const any = Object.values(want).some(Boolean);
+  document.querySelectorAll("details.fold").forEach((fold) => {
+    if (any) fold.open = fold.querySelector("section.board:not([hidden])") !== null;
+  });
 }
 filters.forEach((f) => f.addEventListener("change", applyFilters));
 
@@ -65,4 +71,18 @@ document.querySelectorAll("figure.chart circle").forEach((dot) => {
     tip.style.top = `${e.pageY + 12}px`;
   });
   dot.addEventListener("mouseleave", () => { tip.hidden = true; });
+});
+
+// A legend button hides (or shows again) its line in every chart of the page.
+document.querySelectorAll("button.toggle[data-series]").forEach((button) => {
+  button.addEventListener("click", () => {
+    const label = button.dataset.series;
+    const shown = button.getAttribute("aria-pressed") !== "true";
+    document.querySelectorAll("button.toggle[data-series]").forEach((b) => {
+      if (b.dataset.series === label) b.setAttribute("aria-pressed", String(shown));
+    });
+    document.querySelectorAll("figure.chart g.series").forEach((g) => {
+      if (g.dataset.label === label) g.classList.toggle("off", !shown);
+    });
+  });
 });

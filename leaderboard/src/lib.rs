@@ -5,6 +5,7 @@
 //! agent), the unit every table and plot is drawn over.
 
 pub mod axis_ticks;
+pub mod board;
 pub mod entries_dir;
 pub mod entry;
 pub mod plots;

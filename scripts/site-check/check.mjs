@@ -1,14 +1,17 @@
 // The site's browser test: Debian's Chromium (headless), driven by playwright-core, opens a
 // site written by `spp-bench site` from disk and checks what a reader does with it: the
-// leaderboard sorts a column when its header is clicked and filters by regime, a run page draws
-// its curves and shows a point's numbers on hover, a task page's pictures load, and no page
-// prints a console error. A screenshot of each page is written and its size checked.
+// leaderboard opens on a current paper task (SPP) with tutorial and superseded tables folded
+// until asked for, sorts a column when its header is clicked and filters by regime; a
+// comparison chart draws one series per entry and its legend hides and shows one; a run page
+// draws its curves and shows a point's numbers on hover; a task page's pictures load; every
+// local link of the pages opened resolves; and no page prints a console error. A screenshot of
+// each page is written and its size checked.
 //
 //   node check.mjs SITE_DIR SCREENSHOT_DIR
 import { chromium } from "playwright-core";
-import { mkdirSync, statSync } from "node:fs";
+import { existsSync, mkdirSync, statSync } from "node:fs";
 import { join, resolve } from "node:path";
-import { pathToFileURL } from "node:url";
+import { fileURLToPath, pathToFileURL } from "node:url";
 
 const [siteDir, shotDir] = process.argv.slice(2).map((p) => resolve(p));
 if (!siteDir || !shotDir) {
@@ -38,6 +41,19 @@ async function open(rel) {
   return page;
 }
 
+// Every local link of the page points at a file of the site.
+const linksChecked = new Set();
+async function checkLinks(page, rel) {
+  const hrefs = await page.$$eval("a[href]", (as) => as.map((a) => a.href));
+  for (const href of hrefs) {
+    if (!href.startsWith("file:")) continue;
+    const file = fileURLToPath(href.split("#")[0]);
+    if (linksChecked.has(file)) continue;
+    linksChecked.add(file);
+    if (!existsSync(file)) fail(`${rel}: link to a missing file ${file}`);
+  }
+}
+
 async function shot(page, name) {
   const file = join(shotDir, `${name}.png`);
   await page.screenshot({ path: file, fullPage: true });
@@ -52,6 +68,60 @@ async function column(page, col) {
     const t = tables.find((x) => x.tBodies[0].rows.length >= 3);
     return Array.from(t.tBodies[0].rows).map((r) => parseFloat(r.cells[c].dataset.v));
   }, col);
+}
+
+// The leaderboard opens on the current SPP results; tutorial and superseded tables are folded
+// (hidden) until their summary is clicked.
+{
+  const page = await open("index.html");
+  const first = await page.$$eval("section.board", (s) => {
+    const shown = s.filter((x) => x.offsetParent !== null);
+    return shown.length ? { task: shown[0].dataset.task, title: shown[0].querySelector("h2").textContent } : null;
+  });
+  if (!first || first.task !== "spp-v2" || /semantics v/.test(first.title)) {
+    fail(`index.html: the first visible table is ${JSON.stringify(first)}, not a current spp-v2 one`);
+  }
+  report.first_table = first;
+  for (const group of ["tutorial", "superseded"]) {
+    const fold = page.locator(`details.fold[data-group=${group}]`);
+    if ((await fold.count()) !== 1) { fail(`index.html: no folded ${group} group`); continue; }
+    const table = fold.locator("section.board").first();
+    if (await table.isVisible()) fail(`index.html: a ${group} table is visible before it is asked for`);
+    await fold.locator("summary").click();
+    if (!(await table.isVisible())) fail(`index.html: the ${group} tables stay hidden when opened`);
+    await fold.locator("summary").click();
+    report[`${group}_tables`] = await fold.locator("section.board").count();
+  }
+  await checkLinks(page, "index.html");
+  await page.close();
+}
+
+// A comparison chart: one series per entry of its table; a legend click hides that series in
+// both charts and a second click shows it again.
+{
+  const board = await open("index.html");
+  const href = await board.$eval("section.board p.compare a", (a) => a.getAttribute("href"));
+  await board.close();
+  const page = await open(href);
+  const entries = await page.$$eval("table.sortable tbody tr", (rows) => rows.length);
+  const series = await page.$$eval("figure.chart", (figs) => figs.map((f) => f.querySelectorAll("g.series").length));
+  if (series.length === 0 || series[0] !== entries) fail(`${href}: ${series} series for ${entries} entries`);
+  const button = page.locator("figure.chart button.toggle").first();
+  const label = await button.getAttribute("data-series");
+  const shownCount = async () => page.$$eval("figure.chart g.series", (gs, l) =>
+    gs.filter((g) => g.dataset.label === l && getComputedStyle(g).display !== "none").length, label);
+  const before = await shownCount();
+  await button.click();
+  const hidden = await shownCount();
+  await button.click();
+  const again = await shownCount();
+  if (before === 0 || hidden !== 0 || again !== before) {
+    fail(`${href}: toggling ${label} showed ${before}, then ${hidden}, then ${again} series`);
+  }
+  report.compare = { page: href, entries, series, toggled: label, shown: [before, hidden, again] };
+  await checkLinks(page, href);
+  await shot(page, "compare");
+  await page.close();
 }
 
 // The leaderboard: click "final resets" (column 6) twice, check the order each time.
@@ -102,6 +172,7 @@ async function column(page, col) {
   const tip = await page.$eval("div.tip", (t) => (t.hidden ? "" : t.textContent));
   if (!/success \d\.\d{3}/.test(tip)) fail(`${href}: hover text is "${tip}"`);
   report.run = { page: href, charts: svg, points: dots, lines, hover: tip };
+  await checkLinks(page, href);
   await shot(page, "run");
   await page.close();
 }
@@ -112,6 +183,7 @@ async function column(page, col) {
   const entry = await board.$eval("section.board tbody tr a", (a) => a.getAttribute("href"));
   await board.close();
   const page = await open(entry);
+  await checkLinks(page, entry);
   await shot(page, "entry");
   await page.close();
   // Every task page: its pictures load (the site under test has at least one task's).
@@ -131,6 +203,7 @@ async function column(page, col) {
   if (report.task.images === 0) fail("no task page shows a picture");
 }
 
+report.links_checked = linksChecked.size;
 await browser.close();
 for (const e of consoleErrors) fail(`console: ${e}`);
 report.failures = failures;

@@ -7,8 +7,9 @@ use anyhow::{Context, Result};
 use clap::Args;
 use spp_benchmark::results::guard::check_file;
 use spp_benchmark::results::{write_atomic, write_json_atomic};
+use spp_leaderboard::board::{board, BoardTask, BoardTasks, BOARD_HEADING};
 use spp_leaderboard::entries_dir::read_entries;
-use spp_leaderboard::entry::{board, entry_of, BOARD_HEADING};
+use spp_leaderboard::entry::entry_of;
 use spp_leaderboard::{load_run, LoadedRun};
 
 use super::run::CRATE_VERSION;
@@ -114,10 +115,27 @@ fn check_distinct(dirs: &[PathBuf]) -> Result<()> {
     Ok(())
 }
 
+/// The registered tasks in the board's order, with their splits and whether each is a
+/// tutorial.
+pub fn board_tasks(registry: &Registry) -> BoardTasks {
+    BoardTasks(
+        registry
+            .tasks()
+            .iter()
+            .map(|f| BoardTask {
+                id: f.id().to_string(),
+                name: f.id().name,
+                tutorial: f.is_tutorial(),
+                splits: f.splits().iter().map(|s| s.name.clone()).collect(),
+            })
+            .collect(),
+    )
+}
+
 /// Renders the board from the entries.
 pub fn leaderboard(args: LeaderboardArgs) -> Result<()> {
     let entries = read_entries(&args.entries)?;
-    let md = board(&entries);
+    let md = board(&entries, &board_tasks(&Registry::load()?));
     match args.out {
         Some(path) => {
             // Replaces only a board it wrote (a user's file of that name is refused).

@@ -138,7 +138,9 @@ pub fn site(args: SiteArgs) -> Result<()> {
     let registry = Registry::load()?;
     let media = media_of(&registry, &args.media)?;
     let tasks = tasks(&registry, &media)?;
-    let input = SiteInput { entries, runs, tasks, crate_version: CRATE_VERSION.into() };
+    let board_tasks = super::board::board_tasks(&registry);
+    let input =
+        SiteInput { entries, runs, tasks, board_tasks, crate_version: CRATE_VERSION.into() };
     let written = write_site(&input, &args.out)?;
     let html: Vec<_> =
         written.files.iter().filter(|(p, _)| p.extension().is_some_and(|x| x == "html")).collect();

@@ -1,6 +1,6 @@
 //! The committed leaderboard: its Markdown is what `spp-bench leaderboard` makes from the
-//! committed entries, no table of it mixes semantics versions, and entries of older semantics
-//! are labelled.
+//! committed entries, no table of it mixes semantics versions, entries of older semantics are
+//! labelled, and every committed run record an entry may hold is in its entry.
 
 use crate::common;
 
@@ -85,4 +85,94 @@ fn no_board_table_mixes_semantics_and_older_entries_are_labelled() {
             }
         }
     }
+}
+
+/// The committed run folders under `root` (each with a `run.json`).
+fn run_folders(root: &Path) -> Vec<PathBuf> {
+    let mut dirs: Vec<PathBuf> = fs::read_dir(root)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.join("run.json").is_file())
+        .collect();
+    dirs.sort();
+    dirs
+}
+
+/// The command lines of a run as entries keep them (one string each).
+fn command_lines(run: &serde_json::Value) -> Vec<String> {
+    run["command_lines"]
+        .as_array()
+        .map(|cs| {
+            cs.iter()
+                .map(|c| {
+                    let words: Vec<&str> =
+                        c.as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+                    words.join(" ")
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+#[test]
+fn every_committed_claim_and_reference_record_an_entry_may_hold_is_in_its_entry() {
+    let registry = spp_runner::Registry::load().unwrap();
+    let entries: Vec<serde_json::Value> = entry_files()
+        .iter()
+        .map(|p| serde_json::from_str(&fs::read_to_string(p).unwrap()).unwrap())
+        .collect();
+    let roots = [
+        "docs/claims/v3/runs",
+        "docs/claims/visual/runs",
+        "docs/claims/runs",
+        "docs/reference/runs",
+        "docs/sawyer-peg/runs",
+    ];
+    let mut checked = 0;
+    let mut missing = Vec::new();
+    for root in roots {
+        for dir in run_folders(&repo().join(root)) {
+            let run: serde_json::Value =
+                serde_json::from_str(&fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+            if run["status"] != "complete" {
+                continue;
+            }
+            // Only runs `submit` takes: the task's official evaluation on every line.
+            let task = &run["settings"]["task"];
+            let name = task["name"].as_str().unwrap();
+            let Ok(factory) = registry.task(name) else { continue };
+            let evals = fs::read_to_string(dir.join("eval.jsonl")).unwrap();
+            let official = evals.lines().filter(|l| !l.trim().is_empty()).all(|l| {
+                let e: serde_json::Value = serde_json::from_str(l).unwrap();
+                factory
+                    .split(e["split"].as_str().unwrap())
+                    .is_ok_and(|s| u64::from(s.episodes) == e["episodes"].as_u64().unwrap())
+            });
+            if !official {
+                continue;
+            }
+            let id = format!("{name}-v{}", task["version"]);
+            let lines = command_lines(&run);
+            let holds = |e: &serde_json::Value| {
+                e["task"] == id.as_str()
+                    && e["track"] == run["track"]
+                    && e["agent"] == run["agent"]["name"]
+                    && e["regime"] == run["regime"]["name"]
+                    && !lines.is_empty()
+                    && lines
+                        .iter()
+                        .all(|l| e["commands"].as_array().unwrap().iter().any(|c| c == l.as_str()))
+            };
+            checked += 1;
+            if !entries.iter().any(holds) {
+                missing.push(dir.strip_prefix(repo()).unwrap().display().to_string());
+            }
+        }
+    }
+    assert!(checked >= 40, "only {checked} committed runs checked");
+    assert!(
+        missing.is_empty(),
+        "committed runs missing from their leaderboard entry (run scripts/reference-entries): {}",
+        missing.join(", ")
+    );
 }

@@ -160,12 +160,16 @@ pub fn render(chart: &Chart) -> String {
         }
         s.push_str("</g>\n");
     }
+    // Each legend item is a button: clicking it hides (or shows again) that line in every
+    // chart of the page (`site.js`).
     s.push_str("</svg>\n<figcaption><ul class=\"legend\">");
     for (i, line) in chart.lines.iter().enumerate() {
         s.push_str(&format!(
-            "<li><span class=\"swatch\" style=\"background:{}\"></span>{}</li>",
+            "<li><button type=\"button\" class=\"toggle\" data-series=\"{label}\" \
+             aria-pressed=\"true\" title=\"hide or show {label}\"><span class=\"swatch\" \
+             style=\"background:{}\"></span>{label}</button></li>",
             PALETTE[i % PALETTE.len()],
-            esc(&line.label)
+            label = esc(&line.label)
         ));
     }
     s.push_str("</ul></figcaption></figure>\n");
@@ -195,6 +199,8 @@ mod tests {
         assert_eq!(svg.matches("<circle").count(), 3);
         assert!(svg.contains("<title>600 resets: 0.9</title>"));
         assert!(svg.contains("<polyline"));
-        assert!(svg.contains("ours-std · ppo</li>"));
+        assert!(svg.contains("ours-std · ppo</button></li>"));
+        assert!(svg.contains("<g class=\"series\" data-label=\"ours-std · ppo\">"));
+        assert!(svg.contains("data-series=\"ours-std · ppo\" aria-pressed=\"true\""));
     }
 }

@@ -5,8 +5,9 @@
 use spp_benchmark::results::EvalRecord;
 
 use super::chart::{Line, Point, XAxis};
-use super::html::int;
+use super::html::{count, int};
 use super::SiteRun;
+use crate::entry::Entry;
 use crate::stats::estimate;
 
 fn evals_of<'a>(run: &'a SiteRun, split: &str) -> Vec<&'a EvalRecord> {
@@ -98,4 +99,27 @@ pub(crate) fn splits_of(runs: &[&SiteRun]) -> Vec<String> {
         }
     }
     out
+}
+
+/// An entry's own mean curve on `split` (resets only: entries keep no steps), for when the
+/// site was not given its runs.
+pub(crate) fn entry_mean_line(entry: &Entry, split: &str) -> Option<Line> {
+    let r = entry.splits.get(split)?;
+    let points = r
+        .curve
+        .iter()
+        .enumerate()
+        .map(|(c, &(resets, success))| Point {
+            x: resets,
+            y: success,
+            low: success,
+            high: success,
+            tip: format!(
+                "checkpoint {c}: mean success {success:.3} of {} seeds; {} mean resets",
+                r.seeds,
+                count(resets)
+            ),
+        })
+        .collect();
+    Some(Line { label: entry.name.clone(), points, seeds: Vec::new() })
 }

@@ -1,7 +1,7 @@
 //! An entry's page: its facts, its numbers per split, and its curves: from the entry's own
 //! runs when the site was given them (every seed on hover), else from the entry's mean curve.
 
-use super::chart::{self, Chart, Line, Point, XAxis};
+use super::chart::{self, Chart, XAxis};
 use super::curves;
 use super::html::{self, count, esc, facts, int, slug, table, Cell};
 use super::{Page, SiteInput, SiteRun};
@@ -24,27 +24,6 @@ pub(crate) fn runs_of<'a>(entry: &Entry, input: &'a SiteInput) -> Vec<(usize, &'
                 && run.command_lines.iter().all(|c| entry.commands.contains(&c.join(" ")))
         })
         .collect()
-}
-
-fn mean_line(entry: &Entry, split: &str) -> Option<Line> {
-    let r = entry.splits.get(split)?;
-    let points = r
-        .curve
-        .iter()
-        .enumerate()
-        .map(|(c, &(resets, success))| Point {
-            x: resets,
-            y: success,
-            low: success,
-            high: success,
-            tip: format!(
-                "checkpoint {c}: mean success {success:.3} of {} seeds; {} mean resets",
-                r.seeds,
-                count(resets)
-            ),
-        })
-        .collect();
-    Some(Line { label: entry.name.clone(), points, seeds: Vec::new() })
 }
 
 /// `entries/<name>.html`.
@@ -99,7 +78,7 @@ pub(crate) fn page(entry: &Entry, input: &SiteInput, slugs: &[String]) -> Page {
         body.push_str(&format!("<h3>{}</h3>\n<div class=\"charts\">\n", esc(split)));
         for (axis, what) in [(XAxis::Resets, "resets"), (XAxis::Steps, "env steps")] {
             let line = if run_refs.is_empty() {
-                (axis == XAxis::Resets).then(|| mean_line(entry, split)).flatten()
+                (axis == XAxis::Resets).then(|| curves::entry_mean_line(entry, split)).flatten()
             } else {
                 curves::line(&run_refs, split, &entry.name, axis)
             };

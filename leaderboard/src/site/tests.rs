@@ -4,11 +4,34 @@
 use std::path::{Path, PathBuf};
 
 use super::*;
+use crate::board::{BoardTask, BoardTasks};
 use crate::entries_dir::read_entries;
+use crate::entry::Entry;
 use crate::load_run;
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The registry's tasks as `spp-bench site` passes them (the leaderboard crate does not
+/// depend on the tasks).
+fn registry_order() -> BoardTasks {
+    let task = |id: &str, tutorial: bool, splits: &[&str]| BoardTask {
+        id: id.into(),
+        name: id.rsplit_once("-v").unwrap().0.into(),
+        tutorial,
+        splits: splits.iter().map(|s| s.to_string()).collect(),
+    };
+    BoardTasks(vec![
+        task(
+            "spp-v2",
+            false,
+            &["train", "pos-ood", "pos-ood-wide", "vis-ood", "obj-ood", "all-ood"],
+        ),
+        task("sawyer-peg-v3", false, &["in-domain", "novel-box", "novel-hole"]),
+        task("objectnav-v1", false, &["train", "val"]),
+        task("line-v1", true, &["train", "far"]),
+    ])
 }
 
 /// Two committed entries and one committed run of the first.
@@ -42,6 +65,7 @@ fn fixture() -> SiteInput {
         entries,
         runs: vec![SiteRun { dir, loaded }],
         tasks: vec![task],
+        board_tasks: registry_order(),
         crate_version: env!("CARGO_PKG_VERSION").into(),
     }
 }
@@ -103,4 +127,60 @@ fn a_failed_build_leaves_the_previous_site_and_no_temporary_folder() {
     let left: Vec<_> =
         std::fs::read_dir(out.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left, ["site"]);
+}
+
+#[test]
+fn the_board_opens_on_a_current_paper_task_and_folds_tutorials_and_superseded_tables() {
+    let mut input = fixture();
+    input.entries = read_entries(&repo().join("leaderboard/entries")).unwrap();
+    let out = tempfile::tempdir().unwrap();
+    let site = out.path().join("site");
+    write_site(&input, &site).unwrap();
+    let board = read(&site, "index.html");
+    let first_fold = board.find("<details class=\"fold\"").unwrap();
+    let first_table = board.find("<section class=\"board\"").unwrap();
+    assert!(first_table < first_fold);
+    let current = &board[first_table..first_fold];
+    assert!(
+        current.starts_with("<section class=\"board\" data-task=\"spp-v2\""),
+        "{}",
+        &current[..200]
+    );
+    assert!(!current.contains("data-task=\"line-v1\""), "the line world is a tutorial");
+    assert!(!current.contains("· semantics v"), "superseded tables are folded");
+    let tutorial = board.find("<details class=\"fold\" data-group=\"tutorial\">").unwrap();
+    let superseded = board.find("<details class=\"fold\" data-group=\"superseded\">").unwrap();
+    assert!(tutorial < superseded);
+    assert!(board[superseded..].contains("semantics v2, superseded by v3."));
+    assert!(board[superseded..].contains("Superseded: spp-v1, superseded by spp-v2"));
+    // Nothing with final success 0 is marked Pareto, on any table.
+    for row in board.split("<tr").filter(|r| r.contains("class=\"pareto\"")) {
+        let success = row.split("data-num=\"1\">").nth(3).unwrap();
+        assert!(!success.starts_with("0.000<"), "{row}");
+    }
+    assert!(board.contains("an entry whose final success is 0 is never marked"));
+}
+
+#[test]
+fn a_table_with_two_entries_gets_a_comparison_page_with_one_toggled_series_per_entry() {
+    let input = fixture();
+    let out = tempfile::tempdir().unwrap();
+    let site = out.path().join("site");
+    let written = write_site(&input, &site).unwrap();
+    let v = spp_benchmark::results::SEMANTICS_VERSION;
+    let page = format!("compare/line-v1.state_custom.far.v{v}.html");
+    assert!(written.files.iter().any(|(p, _)| p == Path::new(&page)), "{:?}", written.files);
+    let board = read(&site, "index.html");
+    assert!(board.contains(&format!("href=\"{page}\"")));
+    let html = read(&site, &page);
+    for e in &input.entries {
+        let series = format!("<g class=\"series\" data-label=\"{}\">", e.name);
+        // One series per entry in the chart against resets; the oracle's runs were given, so
+        // it is in the chart against steps too, and the random agent's absence is said.
+        let n = html.matches(&series).count();
+        assert_eq!(n, if e.name == "line-oracle-episodic" { 2 } else { 1 }, "{}", e.name);
+        assert!(html.contains(&format!("data-series=\"{}\"", e.name)));
+        assert!(html.contains(&format!("href=\"../entries/{}.html\"", e.name)));
+    }
+    assert!(html.contains("Not in the chart against env steps (the site was not given their run folders): line-random-episodic."));
 }

@@ -39,6 +39,10 @@ impl TaskFactory for LineWorldFactory {
         &self.splits
     }
 
+    fn is_tutorial(&self) -> bool {
+        true
+    }
+
     fn options(&self) -> Vec<TaskOptionSpec> {
         vec![TaskOptionSpec {
             name: "slip".into(),
