@@ -10,18 +10,39 @@ use std::io::BufReader;
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
 
-/// Rows per entity path in an .rrd file, decoded with rerun's own reader.
-fn rrd_rows(path: &std::path::Path) -> BTreeMap<String, usize> {
+/// What an .rrd file holds, decoded with rerun's own reader: rows per entity path of the
+/// recording, the timelines of each, the blueprint's entity paths, and its activation.
+#[derive(Default)]
+struct Rrd {
+    rows: BTreeMap<String, usize>,
+    timelines: BTreeMap<String, std::collections::BTreeSet<String>>,
+    blueprint_paths: Vec<String>,
+    activated: Vec<(bool, bool)>,
+}
+
+fn read_rrd(path: &std::path::Path) -> Rrd {
     let file = std::fs::File::open(path).unwrap();
-    let mut rows = BTreeMap::new();
+    let mut rrd = Rrd::default();
     for msg in DecoderApp::decode_lazy(BufReader::new(file)) {
-        if let LogMsg::ArrowMsg(_, arrow) = msg.expect("a valid rrd message") {
-            let chunk = Chunk::from_arrow_msg(&arrow).expect("a valid chunk");
-            let path = chunk.entity_path().to_string();
-            *rows.entry(path.trim_start_matches('/').to_string()).or_insert(0) += chunk.num_rows();
+        match msg.expect("a valid rrd message") {
+            LogMsg::ArrowMsg(store, arrow) => {
+                let chunk = Chunk::from_arrow_msg(&arrow).expect("a valid chunk");
+                let path = chunk.entity_path().to_string().trim_start_matches('/').to_string();
+                if store.kind() == rerun::StoreKind::Blueprint {
+                    rrd.blueprint_paths.push(path);
+                    continue;
+                }
+                *rrd.rows.entry(path.clone()).or_insert(0) += chunk.num_rows();
+                let names = chunk.timelines().keys().map(|t| t.to_string());
+                rrd.timelines.entry(path).or_default().extend(names);
+            }
+            LogMsg::BlueprintActivationCommand(cmd) => {
+                rrd.activated.push((cmd.make_active, cmd.make_default));
+            }
+            LogMsg::SetStoreInfo(_) => {}
         }
     }
-    rows
+    rrd
 }
 
 #[test]
@@ -91,7 +112,8 @@ fn spp_run_writes_a_valid_rrd_and_mcap_poses() {
     assert_ne!(object_at(first), object_at(last), "the oracle moved the object");
     assert!(!by_topic["/scene"][0]["entities"][0]["cubes"].as_array().unwrap().is_empty());
 
-    let rows = rrd_rows(&rrd);
+    let file = read_rrd(&rrd);
+    let rows = &file.rows;
     let get = |k: &str| rows.get(k).copied().unwrap_or(0);
     assert_eq!(get("eval/train/0001/camera/wrist"), steps, "one image per step: {rows:?}");
     assert_eq!(get("eval/train/0001/reward"), steps);
@@ -107,6 +129,21 @@ fn spp_run_writes_a_valid_rrd_and_mcap_poses() {
     assert!(get("train/success/task") > 0);
     assert_eq!(get("eval_success/train"), 1, "one evaluation checkpoint");
     assert!(rows.keys().all(|k| !k.starts_with("eval/train/0000")), "only episode 1 is recorded");
+    // One timeline for the viewer to show curves and episodes at once: every entity is on
+    // `env_steps` (static data, the recording's properties and the world's axes, is on all);
+    // the episode keeps its own `episode` and `step` too.
+    for (path, timelines) in file.timelines.iter().filter(|(_, t)| !t.is_empty()) {
+        assert!(timelines.contains("env_steps"), "{path} is not on env_steps: {timelines:?}");
+        if path.starts_with("eval/train/0001/") {
+            assert!(timelines.contains("step") && timelines.contains("episode"), "{path}");
+        }
+    }
+    // The default layout travels with the file, made active and the default: views of the
+    // episode and of the curves, the time panel on env_steps.
+    assert_eq!(file.activated, [(true, true)], "one blueprint, activated");
+    let views = file.blueprint_paths.iter().filter(|p| p.starts_with("view/")).count();
+    assert!(views >= 8, "the layout's views: {:?}", file.blueprint_paths);
+    assert!(file.blueprint_paths.iter().any(|p| p == "time_panel"), "{:?}", file.blueprint_paths);
     let leftovers: Vec<_> = std::fs::read_dir(tmp.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -128,6 +128,9 @@ pub fn evaluate_at_checkpoint(
     mut recording: Option<EvalRecorder<'_>>,
 ) -> Result<Vec<EvalRecord>, HarnessError> {
     let mut records = Vec::with_capacity(pools.len());
+    if let Some(r) = recording.as_mut().filter(|r| r.episodes.is_some()) {
+        r.recorder.checkpoint(at.total_steps).map_err(|e| HarnessError::Config(e.to_string()))?;
+    }
     for pool in pools.iter_mut().filter(|p| at.evaluates(&p.split.name)) {
         let spec = EvalSpec {
             task: at.task.clone(),

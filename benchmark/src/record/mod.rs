@@ -41,6 +41,11 @@ pub struct RecordedStep<'a> {
 
 /// Receives recorded episodes. Every method but `step` has a no-op default.
 pub trait Recorder {
+    /// The episodes that follow are recorded at the checkpoint of `env_steps` training steps
+    /// (called once per checkpoint that records episodes, before its first episode).
+    fn checkpoint(&mut self, _env_steps: u64) -> Result<(), RecordError> {
+        Ok(())
+    }
     /// An episode of `split` (task index `index`, reset seed `seed`) begins.
     fn begin_episode(&mut self, _split: &str, _index: u32, _seed: u64) -> Result<(), RecordError> {
         Ok(())
@@ -82,6 +87,9 @@ pub struct Recording<'a> {
 pub struct Fanout(pub Vec<Box<dyn Recorder>>);
 
 impl Recorder for Fanout {
+    fn checkpoint(&mut self, env_steps: u64) -> Result<(), RecordError> {
+        self.0.iter_mut().try_for_each(|r| r.checkpoint(env_steps))
+    }
     fn begin_episode(&mut self, split: &str, index: u32, seed: u64) -> Result<(), RecordError> {
         self.0.iter_mut().try_for_each(|r| r.begin_episode(split, index, seed))
     }
