@@ -71,48 +71,53 @@ fn ticks(axis: XAxis, xs: &[f64]) -> (f64, f64, Vec<(f64, String)>) {
     }
 }
 
-/// The figure as an SVG element with an HTML legend after it, wrapped in a `<figure>`.
-pub fn render(chart: &Chart) -> String {
-    let xs: Vec<f64> =
-        chart.lines.iter().flat_map(|l| l.points.iter().chain(&l.seeds).map(|p| p.x)).collect();
-    let (x0, x1, xticks) = ticks(chart.axis, &xs);
-    let log = chart.axis == XAxis::Resets;
-    let fx = |x: f64| {
-        let t = if log {
-            (x.max(x0).log10() - x0.log10()) / (x1.log10() - x0.log10())
+/// The plot area's scales: data to SVG coordinates.
+struct Frame {
+    x0: f64,
+    x1: f64,
+    log: bool,
+}
+
+impl Frame {
+    fn x(&self, x: f64) -> f64 {
+        let t = if self.log {
+            (x.max(self.x0).log10() - self.x0.log10()) / (self.x1.log10() - self.x0.log10())
         } else {
-            (x - x0) / (x1 - x0)
+            (x - self.x0) / (self.x1 - self.x0)
         };
         LEFT + t * (WIDTH - LEFT - RIGHT)
-    };
-    let fy = |y: f64| TOP + (1.0 - y.clamp(0.0, 1.0)) * (HEIGHT - TOP - BOTTOM);
-    let mut s = format!(
-        "<figure class=\"chart\"><svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {WIDTH} \
-         {HEIGHT}\" role=\"img\" aria-label=\"{}\">\n",
-        esc(&chart.title)
-    );
+    }
+
+    fn y(&self, y: f64) -> f64 {
+        TOP + (1.0 - y.clamp(0.0, 1.0)) * (HEIGHT - TOP - BOTTOM)
+    }
+}
+
+/// The grid, the ticks and the axis names.
+fn axes(f: &Frame, xticks: &[(f64, String)]) -> String {
+    let mut s = String::new();
     for i in 0..=4 {
         let y = f64::from(i) / 4.0;
         s.push_str(&format!(
             "<line class=\"grid\" x1=\"{LEFT}\" x2=\"{right:.1}\" y1=\"{py:.1}\" y2=\"{py:.1}\"/>\
              <text class=\"tick\" x=\"{tx:.1}\" y=\"{ty:.1}\" text-anchor=\"end\">{y:.2}</text>\n",
             right = WIDTH - RIGHT,
-            py = fy(y),
+            py = f.y(y),
             tx = LEFT - 6.0,
-            ty = fy(y) + 4.0,
+            ty = f.y(y) + 4.0,
         ));
     }
-    for (x, label) in &xticks {
+    for (x, label) in xticks {
         s.push_str(&format!(
             "<line class=\"grid\" x1=\"{0:.1}\" x2=\"{0:.1}\" y1=\"{TOP}\" y2=\"{1:.1}\"/>\
              <text class=\"tick\" x=\"{0:.1}\" y=\"{2:.1}\" text-anchor=\"middle\">{3}</text>\n",
-            fx(*x),
+            f.x(*x),
             HEIGHT - BOTTOM,
             HEIGHT - BOTTOM + 16.0,
             esc(label)
         ));
     }
-    let x_name = if log { "resets spent (log scale)" } else { "env steps" };
+    let x_name = if f.log { "resets spent (log scale)" } else { "env steps" };
     s.push_str(&format!(
         "<text class=\"axis\" x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{x_name}</text>\
          <text class=\"axis\" transform=\"translate(14 {:.1}) rotate(-90)\" \
@@ -121,49 +126,50 @@ pub fn render(chart: &Chart) -> String {
         HEIGHT - 8.0,
         (TOP + HEIGHT - BOTTOM) / 2.0
     ));
-    for (i, line) in chart.lines.iter().enumerate() {
-        let colour = PALETTE[i % PALETTE.len()];
-        s.push_str(&format!("<g class=\"series\" data-label=\"{}\">\n", esc(&line.label)));
-        if line.points.len() > 1 {
-            let upper = line.points.iter().map(|p| format!("{:.1},{:.1}", fx(p.x), fy(p.high)));
-            let lower =
-                line.points.iter().rev().map(|p| format!("{:.1},{:.1}", fx(p.x), fy(p.low)));
-            let band: Vec<String> = upper.chain(lower).collect();
-            s.push_str(&format!(
-                "<polygon class=\"band\" fill=\"{colour}\" points=\"{}\"/>\n",
-                band.join(" ")
-            ));
-            let path: Vec<String> =
-                line.points.iter().map(|p| format!("{:.1},{:.1}", fx(p.x), fy(p.y))).collect();
-            s.push_str(&format!(
-                "<polyline class=\"line\" stroke=\"{colour}\" points=\"{}\"/>\n",
-                path.join(" ")
-            ));
-        }
-        for p in &line.seeds {
-            s.push_str(&format!(
-                "<circle class=\"seed\" cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" stroke=\"{colour}\">\
-                 <title>{}</title></circle>\n",
-                fx(p.x),
-                fy(p.y),
-                esc(&p.tip)
-            ));
-        }
-        for p in &line.points {
-            s.push_str(&format!(
-                "<circle class=\"point\" cx=\"{:.1}\" cy=\"{:.1}\" r=\"4\" fill=\"{colour}\">\
-                 <title>{}</title></circle>\n",
-                fx(p.x),
-                fy(p.y),
-                esc(&p.tip)
-            ));
-        }
-        s.push_str("</g>\n");
+    s
+}
+
+/// One line as an SVG group: its band, its polyline, a ring per seed point and a dot per
+/// estimate, each with its hover text.
+fn series(f: &Frame, line: &Line, colour: &str) -> String {
+    let mut s = format!("<g class=\"series\" data-label=\"{}\">\n", esc(&line.label));
+    if line.points.len() > 1 {
+        let upper = line.points.iter().map(|p| format!("{:.1},{:.1}", f.x(p.x), f.y(p.high)));
+        let lower = line.points.iter().rev().map(|p| format!("{:.1},{:.1}", f.x(p.x), f.y(p.low)));
+        let band: Vec<String> = upper.chain(lower).collect();
+        s.push_str(&format!(
+            "<polygon class=\"band\" fill=\"{colour}\" points=\"{}\"/>\n",
+            band.join(" ")
+        ));
+        let path: Vec<String> =
+            line.points.iter().map(|p| format!("{:.1},{:.1}", f.x(p.x), f.y(p.y))).collect();
+        s.push_str(&format!(
+            "<polyline class=\"line\" stroke=\"{colour}\" points=\"{}\"/>\n",
+            path.join(" ")
+        ));
     }
-    // Each legend item is a button: clicking it hides (or shows again) that line in every
-    // chart of the page (`site.js`).
-    s.push_str("</svg>\n<figcaption><ul class=\"legend\">");
-    for (i, line) in chart.lines.iter().enumerate() {
+    for (class, r, paint, points) in
+        [("seed", 3, "stroke", &line.seeds), ("point", 4, "fill", &line.points)]
+    {
+        for p in points {
+            s.push_str(&format!(
+                "<circle class=\"{class}\" cx=\"{:.1}\" cy=\"{:.1}\" r=\"{r}\" \
+                 {paint}=\"{colour}\"><title>{}</title></circle>\n",
+                f.x(p.x),
+                f.y(p.y),
+                esc(&p.tip)
+            ));
+        }
+    }
+    s.push_str("</g>\n");
+    s
+}
+
+/// The legend: each item is a button that hides (or shows again) its line in every chart of
+/// the page (`site.js`).
+fn legend(lines: &[Line]) -> String {
+    let mut s = String::from("<figcaption><ul class=\"legend\">");
+    for (i, line) in lines.iter().enumerate() {
         s.push_str(&format!(
             "<li><button type=\"button\" class=\"toggle\" data-series=\"{label}\" \
              aria-pressed=\"true\" title=\"hide or show {label}\"><span class=\"swatch\" \
@@ -172,7 +178,28 @@ pub fn render(chart: &Chart) -> String {
             label = esc(&line.label)
         ));
     }
-    s.push_str("</ul></figcaption></figure>\n");
+    s.push_str("</ul></figcaption>");
+    s
+}
+
+/// The figure as an SVG element with an HTML legend after it, wrapped in a `<figure>`.
+pub fn render(chart: &Chart) -> String {
+    let xs: Vec<f64> =
+        chart.lines.iter().flat_map(|l| l.points.iter().chain(&l.seeds).map(|p| p.x)).collect();
+    let (x0, x1, xticks) = ticks(chart.axis, &xs);
+    let frame = Frame { x0, x1, log: chart.axis == XAxis::Resets };
+    let mut s = format!(
+        "<figure class=\"chart\"><svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {WIDTH} \
+         {HEIGHT}\" role=\"img\" aria-label=\"{}\">\n",
+        esc(&chart.title)
+    );
+    s.push_str(&axes(&frame, &xticks));
+    for (i, line) in chart.lines.iter().enumerate() {
+        s.push_str(&series(&frame, line, PALETTE[i % PALETTE.len()]));
+    }
+    s.push_str("</svg>\n");
+    s.push_str(&legend(&chart.lines));
+    s.push_str("</figure>\n");
     s
 }
 

@@ -26,6 +26,31 @@ pub(crate) fn runs_of<'a>(entry: &Entry, input: &'a SiteInput) -> Vec<(usize, &'
         .collect()
 }
 
+/// The entry's runs (linked, with seed, resets and steps) and the commands that made it.
+fn runs_and_commands(entry: &Entry, runs: &[(usize, &SiteRun)], slugs: &[String]) -> String {
+    let mut body = String::new();
+    if !runs.is_empty() {
+        body.push_str("<h2>Runs</h2>\n<ul>\n");
+        for (i, r) in runs {
+            body.push_str(&format!(
+                "<li><a href=\"../runs/{}.html\">{}</a> (seed {}, {} resets, {} steps)</li>\n",
+                slugs[*i],
+                esc(&r.loaded.run.run_id),
+                r.loaded.run.settings.seed,
+                int(r.loaded.run.counters.resets),
+                int(r.loaded.run.counters.env_steps)
+            ));
+        }
+        body.push_str("</ul>\n");
+    }
+    body.push_str("<h2>Commands</h2>\n<ul class=\"commands\">\n");
+    for c in &entry.commands {
+        body.push_str(&format!("<li><code>{}</code></li>\n", esc(c)));
+    }
+    body.push_str("</ul>\n");
+    body
+}
+
 /// `entries/<name>.html`.
 pub(crate) fn page(entry: &Entry, input: &SiteInput, slugs: &[String]) -> Page {
     let runs = runs_of(entry, input);
@@ -89,25 +114,7 @@ pub(crate) fn page(entry: &Entry, input: &SiteInput, slugs: &[String]) -> Page {
         }
         body.push_str("</div>\n");
     }
-    if !runs.is_empty() {
-        body.push_str("<h2>Runs</h2>\n<ul>\n");
-        for (i, r) in &runs {
-            body.push_str(&format!(
-                "<li><a href=\"../runs/{}.html\">{}</a> (seed {}, {} resets, {} steps)</li>\n",
-                slugs[*i],
-                esc(&r.loaded.run.run_id),
-                r.loaded.run.settings.seed,
-                int(r.loaded.run.counters.resets),
-                int(r.loaded.run.counters.env_steps)
-            ));
-        }
-        body.push_str("</ul>\n");
-    }
-    body.push_str("<h2>Commands</h2>\n<ul class=\"commands\">\n");
-    for c in &entry.commands {
-        body.push_str(&format!("<li><code>{}</code></li>\n", esc(c)));
-    }
-    body.push_str("</ul>\n");
+    body.push_str(&runs_and_commands(entry, &runs, slugs));
     Page {
         path: format!("entries/{}.html", slug(&entry.name)),
         html: html::page(&format!("Entry {}", entry.name), 1, &body),

@@ -36,87 +36,90 @@ pub(super) fn log_scene(
         }
         let group = &scene[i..j];
         let path = format!("{}/world/{}/{}", prefix, scene[i].name, shape_name(&scene[i].shape));
-        let centres: Vec<[f32; 3]> = group.iter().map(|p| p.position).collect();
-        let quats: Vec<rerun::Quaternion> =
-            group.iter().map(|p| rerun::Quaternion::from_xyzw(p.rotation)).collect();
-        let colors: Vec<rerun::Color> = group
-            .iter()
-            .map(|p| rerun::Color::from_rgb(p.color[0], p.color[1], p.color[2]))
-            .collect();
-        let logged = match scene[i].shape {
-            PrimitiveShape::Box { .. } => {
-                let half = group.iter().map(|p| match p.shape {
-                    PrimitiveShape::Box { half_extents } => half_extents,
-                    _ => [0.0; 3],
-                });
-                stream.log(
-                    path,
-                    &rerun::Boxes3D::from_half_sizes(half)
-                        .with_centers(centres)
-                        .with_quaternions(quats)
-                        .with_colors(colors),
-                )
-            }
-            PrimitiveShape::Sphere { .. } => {
-                let radii = group.iter().map(|p| match p.shape {
-                    PrimitiveShape::Sphere { radius } => radius,
-                    _ => 0.0,
-                });
-                stream.log(
-                    path,
-                    &rerun::Ellipsoids3D::from_radii(radii)
-                        .with_centers(centres)
-                        .with_quaternions(quats)
-                        .with_colors(colors)
-                        .with_labels(labels(group, goal_label)),
-                )
-            }
-            PrimitiveShape::Cylinder { .. } | PrimitiveShape::Capsule { .. } => {
-                let (lengths, radii): (Vec<f32>, Vec<f32>) = group
-                    .iter()
-                    .map(|p| match p.shape {
-                        PrimitiveShape::Cylinder { radius, half_length }
-                        | PrimitiveShape::Capsule { radius, half_length } => {
-                            (2.0 * half_length, radius)
-                        }
-                        _ => (0.0, 0.0),
-                    })
-                    .unzip();
-                if matches!(scene[i].shape, PrimitiveShape::Cylinder { .. }) {
-                    stream.log(
-                        path,
-                        &rerun::Cylinders3D::from_lengths_and_radii(lengths, radii)
-                            .with_centers(centres)
-                            .with_quaternions(quats)
-                            .with_colors(colors),
-                    )
-                } else {
-                    // rerun's capsules start at their translation; ours are centred.
-                    let starts: Vec<[f32; 3]> = group
-                        .iter()
-                        .map(|p| {
-                            let half = match p.shape {
-                                PrimitiveShape::Capsule { half_length, .. } => half_length,
-                                _ => 0.0,
-                            };
-                            let axis = rotate(p.rotation, [0.0, 0.0, 1.0]);
-                            std::array::from_fn(|k| p.position[k] - axis[k] * half)
-                        })
-                        .collect();
-                    stream.log(
-                        path,
-                        &rerun::Capsules3D::from_lengths_and_radii(lengths, radii)
-                            .with_translations(starts)
-                            .with_quaternions(quats)
-                            .with_colors(colors),
-                    )
-                }
-            }
-        };
-        logged.map_err(err)?;
+        log_group(stream, path, group, goal_label)?;
         i = j;
     }
     Ok(())
+}
+
+/// One entity: primitives of one part and one shape kind.
+fn log_group(
+    stream: &RecordingStream,
+    path: String,
+    group: &[ScenePrimitive],
+    goal_label: &str,
+) -> Result<(), RecordError> {
+    let centres: Vec<[f32; 3]> = group.iter().map(|p| p.position).collect();
+    let quats: Vec<rerun::Quaternion> =
+        group.iter().map(|p| rerun::Quaternion::from_xyzw(p.rotation)).collect();
+    let colors: Vec<rerun::Color> =
+        group.iter().map(|p| rerun::Color::from_rgb(p.color[0], p.color[1], p.color[2])).collect();
+    let logged = match group[0].shape {
+        PrimitiveShape::Box { .. } => {
+            let half = group.iter().map(|p| match p.shape {
+                PrimitiveShape::Box { half_extents } => half_extents,
+                _ => [0.0; 3],
+            });
+            let boxes = rerun::Boxes3D::from_half_sizes(half)
+                .with_centers(centres)
+                .with_quaternions(quats)
+                .with_colors(colors);
+            stream.log(path, &boxes)
+        }
+        PrimitiveShape::Sphere { .. } => {
+            let radii = group.iter().map(|p| match p.shape {
+                PrimitiveShape::Sphere { radius } => radius,
+                _ => 0.0,
+            });
+            let spheres = rerun::Ellipsoids3D::from_radii(radii)
+                .with_centers(centres)
+                .with_quaternions(quats)
+                .with_colors(colors)
+                .with_labels(labels(group, goal_label));
+            stream.log(path, &spheres)
+        }
+        PrimitiveShape::Cylinder { .. } | PrimitiveShape::Capsule { .. } => {
+            let (lengths, radii): (Vec<f32>, Vec<f32>) = group
+                .iter()
+                .map(|p| match p.shape {
+                    PrimitiveShape::Cylinder { radius, half_length }
+                    | PrimitiveShape::Capsule { radius, half_length } => {
+                        (2.0 * half_length, radius)
+                    }
+                    _ => (0.0, 0.0),
+                })
+                .unzip();
+            if matches!(group[0].shape, PrimitiveShape::Cylinder { .. }) {
+                let cylinders = rerun::Cylinders3D::from_lengths_and_radii(lengths, radii)
+                    .with_centers(centres)
+                    .with_quaternions(quats)
+                    .with_colors(colors);
+                stream.log(path, &cylinders)
+            } else {
+                let capsules = rerun::Capsules3D::from_lengths_and_radii(lengths, radii)
+                    .with_translations(capsule_starts(group))
+                    .with_quaternions(quats)
+                    .with_colors(colors);
+                stream.log(path, &capsules)
+            }
+        }
+    };
+    logged.map_err(err)
+}
+
+/// rerun's capsules start at their translation; ours are centred: the start of each.
+fn capsule_starts(group: &[ScenePrimitive]) -> Vec<[f32; 3]> {
+    group
+        .iter()
+        .map(|p| {
+            let half = match p.shape {
+                PrimitiveShape::Capsule { half_length, .. } => half_length,
+                _ => 0.0,
+            };
+            let axis = rotate(p.rotation, [0.0, 0.0, 1.0]);
+            std::array::from_fn(|k| p.position[k] - axis[k] * half)
+        })
+        .collect()
 }
 
 fn shape_name(shape: &PrimitiveShape) -> &'static str {
