@@ -11,7 +11,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import torch
+
+torch = pytest.importorskip(
+    "torch", reason="the PyTorch examples need torch (pip install spp_bench[torch])"
+)
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "python" / "examples" / "ppo_torch.py"

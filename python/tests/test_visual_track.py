@@ -12,9 +12,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import torch
 
 import spp_bench
+
+torch = pytest.importorskip(
+    "torch", reason="the PyTorch examples need torch (pip install spp_bench[torch])"
+)
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "python" / "examples"
