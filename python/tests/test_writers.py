@@ -85,6 +85,10 @@ def test_a_sweep_refuses_a_folder_of_other_files_and_a_file(tmp_path: Path) -> N
     with pytest.raises(sweep.GridError, match="is a file"):
         sweep.prepare(grid, afile, resume=False)
     assert afile.read_text() == "mine"
+    # A new sweep records Ray's version: the rest needs ray[tune].
+    pytest.importorskip(
+        "ray", reason="a new sweep records ray's version (pip install spp_bench[sweep])"
+    )
     state = sweep.prepare(grid, tmp_path / "new", resume=False)
     assert (tmp_path / "new" / "sweep.json").exists() and state is not None
     sweep.prepare(grid, tmp_path / "new", resume=False)  # its own folder: re-opened
