@@ -19,6 +19,7 @@ mod cli_writers;
 mod committed_board;
 mod determinism;
 mod determinism_rgb;
+mod docs_layout;
 mod docs_links;
 mod log_summary;
 mod ppo;
