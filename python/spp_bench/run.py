@@ -23,6 +23,7 @@ from typing import Any, Literal
 import gymnasium as gym
 import numpy as np
 
+from spp_bench import _native
 from spp_bench._folders import live_lock_holder
 from spp_bench._policy import Policy, adapt
 from spp_bench.vector import VectorEnv
@@ -148,8 +149,7 @@ class Run:
     ) -> None:
         if isinstance(splits, str):
             splits = [splits]
-        if len(set(splits)) != len(splits):
-            raise ValueError(f"splits {splits} name a split twice")
+        _native.check_splits(list(splits))
         if resume not in (False, True, "auto"):
             raise ValueError(f"resume {resume!r}; accepted: False, True, 'auto'")
         if resume and run_id is None:

@@ -77,11 +77,19 @@ fn limits() -> (usize, usize, u32) {
     (MAX_ENVS, MAX_THREADS, MAX_EPISODES)
 }
 
+/// Refuses evaluation splits that name one twice (`spp_runner::limits::check_splits_once`, the
+/// rule the CLI and the runner apply): a `ValueError` naming the split.
+#[pyfunction]
+fn check_splits(splits: Vec<String>) -> PyResult<()> {
+    spp_runner::limits::check_splits_once(&splits).map_err(errors::value)
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vec_env::NativeVecEnv>()?;
     m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(tasks_json, m)?)?;
+    m.add_function(wrap_pyfunction!(check_splits, m)?)?;
     m.add_function(wrap_pyfunction!(rust_agents, m)?)?;
     m.add_function(wrap_pyfunction!(build_info, m)?)?;
     m.add_function(wrap_pyfunction!(goal_kinds, m)?)?;

@@ -15,7 +15,7 @@ use spp_benchmark::harness::{
 };
 use spp_benchmark::results::{ComponentRecord, RunDir, RunSettings};
 use spp_benchmark::{ObsMode, TaskFactory, TaskOptions};
-use spp_runner::{limits, RecordStart, MAX_KEEP_CHECKPOINTS};
+use spp_runner::{limits, RecordStart};
 
 use crate::env_state::{Autoreset, EnvState};
 use crate::errors;
@@ -81,15 +81,14 @@ pub(crate) fn autoreset_name(a: Autoreset) -> &'static str {
 }
 
 pub(crate) fn check_request(req: &RunRequest) -> PyResult<()> {
-    if req.train_steps == 0 || req.eval_every == 0 {
-        return Err(errors::value(format!(
-            "train_steps = {} and eval_every = {}; both must be at least 1",
-            req.train_steps, req.eval_every
-        )));
+    if req.train_steps == 0 {
+        return Err(errors::value("train_steps = 0; accepted: at least 1 (a Run trains)"));
     }
+    limits::check_eval_every(req.eval_every).map_err(errors::value)?;
     if req.splits.is_empty() {
         return Err(errors::value("give at least one evaluation split"));
     }
+    limits::check_splits_once(&req.splits).map_err(errors::value)?;
     check_split_eval_every(&req.split_eval_every, &req.splits, req.eval_every)
         .map_err(errors::value)?;
     match req.episodes {
@@ -101,10 +100,8 @@ pub(crate) fn check_request(req: &RunRequest) -> PyResult<()> {
         Some(n) => limits::check_episodes(n).map_err(errors::value)?,
         None => {}
     }
-    if let Some(n) = req.keep_checkpoints.filter(|n| !(1..=MAX_KEEP_CHECKPOINTS).contains(n)) {
-        return Err(errors::value(format!(
-            "keep_checkpoints = {n}; accepted: 1..={MAX_KEEP_CHECKPOINTS}, or None for all"
-        )));
+    if let Some(n) = req.keep_checkpoints {
+        limits::check_keep_checkpoints(n).map_err(errors::value)?;
     }
     Ok(())
 }

@@ -87,7 +87,7 @@ def test_a_grid_expands_to_every_combination_with_unique_run_ids() -> None:
     [
         ({"regimes": ["episodic"]}, "unknown key 'regimes'"),
         ({"seed": ["1"]}, "seed = '1' is str; expected int"),
-        ({"splits": ["train", "train"]}, "name a split twice"),
+        ({"splits": ["train", "train"]}, "split `train` is given twice"),
         ({"regime": []}, "regime is an empty list"),
     ],
 )

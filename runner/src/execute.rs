@@ -66,8 +66,7 @@ pub struct Invocation {
     pub allow_commit_change: bool,
 }
 
-/// Most checkpoints `keep_checkpoints` may name (every one is a full copy of the run's state).
-pub const MAX_KEEP_CHECKPOINTS: usize = 10_000;
+pub use crate::limits::MAX_KEEP_CHECKPOINTS;
 
 /// Evaluation episodes to record (task indices of every split) and the recorder they go to.
 pub type Recording = (Vec<u32>, Box<dyn Recorder>);
@@ -200,13 +199,10 @@ fn start_new_record(
 /// Refuses an invocation's bad counts (threads, `keep_checkpoints`), naming the accepted range.
 fn check_invocation(invocation: &Invocation) -> Result<()> {
     crate::limits::check_threads(invocation.threads).map_err(RunnerError::Invalid)?;
-    if let Some(n) = invocation.keep_checkpoints.filter(|n| !(1..=MAX_KEEP_CHECKPOINTS).contains(n))
-    {
-        return Err(RunnerError::Invalid(format!(
-            "keep_checkpoints = {n}; accepted: 1..={MAX_KEEP_CHECKPOINTS}"
-        )));
+    match invocation.keep_checkpoints {
+        Some(n) => crate::limits::check_keep_checkpoints(n).map_err(RunnerError::Invalid),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Restores the stopped run in `dir` from its newest undamaged checkpoint (from the start when

@@ -8,6 +8,10 @@ pub const MAX_ENVS: usize = 4096;
 pub const MAX_THREADS: usize = 512;
 /// Most evaluation episodes per split a run may ask for (the official protocol uses 200).
 pub const MAX_EPISODES: u32 = 100_000;
+/// Most checkpoints a run may keep (`keep_checkpoints`; none given: every one is kept).
+pub const MAX_KEEP_CHECKPOINTS: usize = 10_000;
+
+pub use spp_benchmark::harness::check_eval_every;
 
 /// `what = value; accepted: 1..=max` unless `value` lies in `1..=max`.
 fn within(what: &str, value: u64, max: u64) -> Result<(), String> {
@@ -43,6 +47,26 @@ pub fn check_episodes(episodes: u32) -> Result<(), String> {
         .map_err(|e| format!("{e} per split"))
 }
 
+/// Refuses a number of checkpoints to keep outside `1..=MAX_KEEP_CHECKPOINTS`.
+pub fn check_keep_checkpoints(keep: usize) -> Result<(), String> {
+    within("keep_checkpoints", keep as u64, MAX_KEEP_CHECKPOINTS as u64)
+        .map_err(|e| format!("{e}, or none to keep every one"))
+}
+
+/// Refuses a list of evaluation splits that names one twice.
+pub fn check_splits_once(splits: &[String]) -> Result<(), String> {
+    match first_repeat(splits.iter()) {
+        Some(split) => Err(format!("split `{split}` is given twice; give each split once")),
+        None => Ok(()),
+    }
+}
+
+/// The first value that appears twice.
+pub(crate) fn first_repeat<'a>(items: impl Iterator<Item = &'a String>) -> Option<&'a String> {
+    let mut seen = std::collections::BTreeSet::new();
+    items.into_iter().find(|item| !seen.insert(*item))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -59,5 +83,20 @@ mod tests {
             check_episodes(100_001).unwrap_err(),
             "episodes = 100001; accepted: 1..=100000 per split"
         );
+        assert_eq!(
+            check_keep_checkpoints(0).unwrap_err(),
+            "keep_checkpoints = 0; accepted: 1..=10000, or none to keep every one"
+        );
+        assert!(check_keep_checkpoints(3).is_ok());
+        assert_eq!(
+            check_eval_every(0).unwrap_err(),
+            "eval_every = 0; accepted: at least 1 env step"
+        );
+        let splits = ["train".to_string(), "far".into(), "train".into()];
+        assert_eq!(
+            check_splits_once(&splits).unwrap_err(),
+            "split `train` is given twice; give each split once"
+        );
+        assert!(check_splits_once(&splits[..2]).is_ok());
     }
 }

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use spp_benchmark::ObsMode;
 
+use crate::limits::first_repeat;
 use crate::RunnerError;
 
 type Result<T, E = RunnerError> = std::result::Result<T, E>;
@@ -54,8 +55,8 @@ impl NewRun {
     /// `episodes` and `envs` within [`crate::limits`].
     pub fn check_bounds(&self) -> Result<()> {
         let bad = |what: String| Err(RunnerError::Invalid(what));
-        if self.eval_every == Some(0) {
-            return bad("eval_every = 0; accepted: at least 1".into());
+        if let Some(n) = self.eval_every {
+            crate::limits::check_eval_every(n).map_err(RunnerError::Invalid)?;
         }
         if let Some(n) = self.episodes {
             crate::limits::check_episodes(n).map_err(RunnerError::Invalid)?;
@@ -63,9 +64,7 @@ impl NewRun {
         if let Some(id) = &self.run_id {
             check_run_id(id)?;
         }
-        if let Some(split) = first_repeat(self.splits.iter()) {
-            return bad(format!("split `{split}` is given twice; give each split once"));
-        }
+        crate::limits::check_splits_once(&self.splits).map_err(RunnerError::Invalid)?;
         if let Some(split) = first_repeat(self.split_eval_every.iter().map(|(s, _)| s)) {
             return bad(format!(
                 "split_eval_every gives split `{split}` twice; give each split once"
@@ -82,12 +81,6 @@ impl NewRun {
             None => Ok(()),
         }
     }
-}
-
-/// The first value that appears twice.
-fn first_repeat<'a>(items: impl Iterator<Item = &'a String>) -> Option<&'a String> {
-    let mut seen = std::collections::BTreeSet::new();
-    items.into_iter().find(|item| !seen.insert(*item))
 }
 
 pub use crate::limits::MAX_EPISODES;

@@ -29,7 +29,7 @@ pub use eval_pool::{evaluate_at_checkpoint, CheckpointEval, EvalPool, EvalRecord
 pub use events::HarnessEvents;
 pub use lockstep::{Lockstep, LockstepConfig, RegimeBuilder, ResolvedEnd};
 pub use persist::{restore_run_checkpoint, save_run_checkpoint, Restored};
-pub use schedule::{check_split_eval_every, split_is_due, CheckpointSchedule};
+pub use schedule::{check_eval_every, check_split_eval_every, split_is_due, CheckpointSchedule};
 pub use train::{RunSummary, TrainConfig, Trainer};
 pub use workers::{Parallelism, Workers};
 

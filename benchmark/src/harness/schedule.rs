@@ -63,6 +63,16 @@ pub fn split_is_due(every: Option<u64>, since: u64, steps: u64, last: bool) -> b
     last || steps / every * every > since
 }
 
+/// Refuses a checkpoint interval of 0 env steps (the one definition of this rule: the CLI, the
+/// runner, the Python `Run` and the trainer all call it).
+pub fn check_eval_every(eval_every: u64) -> Result<(), String> {
+    if eval_every == 0 {
+        Err("eval_every = 0; accepted: at least 1 env step".into())
+    } else {
+        Ok(())
+    }
+}
+
 /// Checks per-split intervals against a run's splits and interval: each names an evaluated
 /// split and is a positive multiple of `eval_every` (the message names the bad entry and what
 /// is accepted).

@@ -14,7 +14,7 @@ use crate::harness::eval_pool::{evaluate_at_checkpoint, CheckpointEval, EvalPool
 use crate::harness::events::HarnessEvents;
 use crate::harness::lockstep::{Lockstep, LockstepConfig, RegimeBuilder};
 use crate::harness::persist::{restore_run_checkpoint, save_run_checkpoint};
-use crate::harness::schedule::{check_split_eval_every, CheckpointSchedule};
+use crate::harness::schedule::{check_eval_every, check_split_eval_every, CheckpointSchedule};
 use crate::harness::workers::{Parallelism, Workers};
 use crate::harness::HarnessError;
 use crate::observation::ObsMode;
@@ -109,8 +109,8 @@ impl<'f> Trainer<'f> {
         if config.num_envs == 0 || config.eval_batch == 0 {
             return Err(HarnessError::Config("num_envs and eval_batch must be at least 1".into()));
         }
-        if config.train_steps > 0 && config.eval_every == 0 {
-            return Err(HarnessError::Config("eval_every must be at least 1".into()));
+        if config.train_steps > 0 {
+            check_eval_every(config.eval_every).map_err(HarnessError::Config)?;
         }
         check_split_eval_every(&config.split_eval_every, &config.eval_splits, config.eval_every)
             .map_err(HarnessError::Config)?;

@@ -30,6 +30,8 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from spp_bench import _native
+
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover - Python 3.10
@@ -180,8 +182,10 @@ def _check_types(table: dict[str, Any], where: str) -> None:
         splits = table["splits"]
         if not splits or not all(isinstance(s, str) for s in splits):
             raise GridError(f"{where}: splits must be a non-empty list of split names")
-        if len(set(splits)) != len(splits):
-            raise GridError(f"{where}: splits {splits} name a split twice")
+        try:
+            _native.check_splits(list(splits))
+        except ValueError as e:
+            raise GridError(f"{where}: {e}") from None
     for key in ("options", "agent_options"):
         for k, v in table.get(key, {}).items():
             if isinstance(v, dict | list):
