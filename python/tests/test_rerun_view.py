@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -152,6 +153,9 @@ def _serve(rerun: str, rrd: Path, log: Path) -> tuple[subprocess.Popen[bytes], s
         stdout=log.open("wb"),
         stderr=subprocess.STDOUT,
         env={**os.environ, "RERUN_ANALYTICS": "0"},
+        # The `rerun` script starts the viewer binary as its child: a session of their own,
+        # so that both are stopped together.
+        start_new_session=True,
     )
     deadline = time.monotonic() + 60
     while True:
@@ -160,23 +164,34 @@ def _serve(rerun: str, rrd: Path, log: Path) -> tuple[subprocess.Popen[bytes], s
             break
         except OSError:
             if proc.poll() is not None or time.monotonic() > deadline:
-                proc.kill()
+                _stop(proc)
                 pytest.fail(f"rerun --serve-web did not start: {log.read_text()}")
             time.sleep(0.5)
     return proc, f"http://127.0.0.1:{web}/?url=rerun%2Bhttp://127.0.0.1:{grpc}/proxy"
 
 
+def _stop(proc: subprocess.Popen[bytes] | subprocess.Popen[str]) -> None:
+    """Stops a process started in a session of its own, and every child it started."""
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.wait()
+
+
 def _screenshots(node: str, script: str, url: str, prefix: Path) -> Iterator[Path]:
     proc = subprocess.Popen(
-        [node, script, url, str(prefix), "150"], stdout=subprocess.PIPE, text=True
+        [node, script, url, str(prefix), "150"],
+        stdout=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # node and the Chromium it starts are stopped together
     )
     assert proc.stdout is not None
     try:
         for line in proc.stdout:
             yield Path(line.strip())
     finally:
-        proc.kill()
-        proc.wait()
+        _stop(proc)
 
 
 def _check_view(
@@ -196,8 +211,7 @@ def _check_view(
                     shutil.copy(shot, Path(keep) / f"{args[1]}-{args[-1]}.png")
                 return
     finally:
-        server.kill()
-        server.wait()
+        _stop(server)
     pytest.fail("the viewer never showed a scene and a curve:\n" + "\n".join(seen))
 
 
