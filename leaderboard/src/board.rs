@@ -237,6 +237,28 @@ pub fn board(entries: &[Entry], tasks: &BoardTasks) -> String {
     s
 }
 
+/// The registry's tasks as `spp-bench` passes them, for the crate's tests (the leaderboard
+/// crate does not depend on the tasks).
+#[cfg(test)]
+pub(crate) fn registry_order() -> BoardTasks {
+    let task = |id: &str, tutorial: bool, splits: &[&str]| BoardTask {
+        id: id.into(),
+        name: id.rsplit_once("-v").unwrap().0.into(),
+        tutorial,
+        splits: splits.iter().map(|s| s.to_string()).collect(),
+    };
+    BoardTasks(vec![
+        task(
+            "spp-v2",
+            false,
+            &["train", "pos-ood", "pos-ood-wide", "vis-ood", "obj-ood", "all-ood"],
+        ),
+        task("sawyer-peg-v3", false, &["in-domain", "novel-box", "novel-hole"]),
+        task("objectnav-v1", false, &["train", "val"]),
+        task("line-v1", true, &["train", "far"]),
+    ])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -266,17 +288,7 @@ mod tests {
     }
 
     fn tasks() -> BoardTasks {
-        let task = |id: &str, tutorial: bool, splits: &[&str]| BoardTask {
-            id: id.into(),
-            name: id.rsplit_once("-v").unwrap().0.into(),
-            tutorial,
-            splits: splits.iter().map(|s| s.to_string()).collect(),
-        };
-        BoardTasks(vec![
-            task("spp-v2", false, &["train", "pos-ood"]),
-            task("sawyer-peg-v3", false, &["in-domain", "novel-box"]),
-            task("line-v1", true, &["train", "far"]),
-        ])
+        registry_order()
     }
 
     #[test]

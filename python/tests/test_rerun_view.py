@@ -215,19 +215,21 @@ def _check_view(
     pytest.fail("the viewer never showed a scene and a curve:\n" + "\n".join(seen))
 
 
-@pytest.mark.xdist_group("rerun-view")
-def test_an_spp_state_recording_opens_on_its_scene_and_curves(
-    spp_bench_bin: Path, browser_tools: tuple[str, str], rerun_cli: str, tmp_path: Path
-) -> None:
-    args = ["--task", "spp", "--split", "train", "--regime", "ours-std"]
-    args += ["--train-steps", "2000", "--eval-every", "1000", "--obs-mode", "state"]
-    _check_view(spp_bench_bin, browser_tools, rerun_cli, tmp_path, args)
+RECORDINGS = {
+    "spp-state": ["--task", "spp", "--split", "train", "--regime", "ours-std"]
+    + ["--train-steps", "2000", "--eval-every", "1000", "--obs-mode", "state"],
+    "sawyer-peg-rgb": ["--task", "sawyer-peg", "--split", "in-domain", "--regime", "ours-std"]
+    + ["--train-steps", "1000", "--eval-every", "500", "--obs-mode", "rgb"],
+}
 
 
 @pytest.mark.xdist_group("rerun-view")
-def test_a_sawyer_peg_rgb_recording_opens_on_its_scene_and_curves(
-    spp_bench_bin: Path, browser_tools: tuple[str, str], rerun_cli: str, tmp_path: Path
+@pytest.mark.parametrize("name", sorted(RECORDINGS))
+def test_a_recording_opens_on_its_scene_and_curves(
+    name: str,
+    spp_bench_bin: Path,
+    browser_tools: tuple[str, str],
+    rerun_cli: str,
+    tmp_path: Path,
 ) -> None:
-    args = ["--task", "sawyer-peg", "--split", "in-domain", "--regime", "ours-std"]
-    args += ["--train-steps", "1000", "--eval-every", "500", "--obs-mode", "rgb"]
-    _check_view(spp_bench_bin, browser_tools, rerun_cli, tmp_path, args)
+    _check_view(spp_bench_bin, browser_tools, rerun_cli, tmp_path, RECORDINGS[name])

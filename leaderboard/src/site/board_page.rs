@@ -8,7 +8,7 @@ use std::collections::BTreeSet;
 use super::compare_page;
 use super::html::{self, count, esc, slug, table, Cell};
 use super::{Page, SiteInput};
-use crate::board::{board_tables, BoardTable, Standing, PARETO_MEANING};
+use crate::board::{board_tables, BoardRow, BoardTable, Standing, PARETO_MEANING};
 use crate::entry::{agent_label, regime_label, SCORE_DECADES};
 
 fn filter(name: &str, label: &str, values: &BTreeSet<String>) -> String {
@@ -23,31 +23,39 @@ fn filter(name: &str, label: &str, values: &BTreeSet<String>) -> String {
     s
 }
 
+/// The columns of a board row (the board's tables and the comparison pages).
+pub(crate) const ROW_HEADER: [&str; 8] =
+    ["entry", "agent", "regime", "seeds", "score", "final success", "final resets", "Pareto"];
+
+/// The cells of a board row; `up` is the path from the page to the site root.
+pub(crate) fn row_cells(row: &BoardRow<'_>, up: &str) -> Vec<Cell> {
+    let (e, r, front) = row;
+    let link = format!("<a href=\"{up}entries/{}.html\">{}</a>", slug(&e.name), esc(&e.name));
+    vec![
+        Cell::Html(link, e.name.clone()),
+        Cell::Text(agent_label(e)),
+        Cell::Text(regime_label(e)),
+        Cell::Num(r.seeds.to_string(), r.seeds as f64),
+        Cell::Num(format!("{:.3}", r.score), r.score),
+        Cell::Num(format!("{:.3}", r.final_success), r.final_success),
+        Cell::Num(count(r.final_resets.round()), r.final_resets),
+        Cell::Text(if *front { "yes".into() } else { String::new() }),
+    ]
+}
+
 /// One table of the board, in its `<section>`.
 fn section(t: &BoardTable<'_>) -> String {
-    let header =
-        ["entry", "agent", "regime", "seeds", "score", "final success", "final resets", "Pareto"];
     let cells: Vec<(String, Vec<Cell>)> = t
         .rows
         .iter()
-        .map(|(e, r, front)| {
-            let link = format!("<a href=\"entries/{}.html\">{}</a>", slug(&e.name), esc(&e.name));
+        .map(|row| {
+            let (e, _, front) = row;
             let attrs = format!(
                 " data-regime=\"{}\"{}",
                 esc(&e.regime),
                 if *front { " class=\"pareto\"" } else { "" }
             );
-            let cells = vec![
-                Cell::Html(link, e.name.clone()),
-                Cell::Text(agent_label(e)),
-                Cell::Text(regime_label(e)),
-                Cell::Num(r.seeds.to_string(), r.seeds as f64),
-                Cell::Num(format!("{:.3}", r.score), r.score),
-                Cell::Num(format!("{:.3}", r.final_success), r.final_success),
-                Cell::Num(count(r.final_resets.round()), r.final_resets),
-                Cell::Text(if *front { "yes".into() } else { String::new() }),
-            ];
-            (attrs, cells)
+            (attrs, row_cells(row, ""))
         })
         .collect();
     let mut s = format!(
@@ -67,7 +75,7 @@ fn section(t: &BoardTable<'_>) -> String {
             t.rows.len()
         ));
     }
-    s.push_str(&table(&header, &cells));
+    s.push_str(&table(&ROW_HEADER, &cells));
     s.push_str("</section>\n");
     s
 }

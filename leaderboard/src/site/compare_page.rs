@@ -3,13 +3,13 @@
 //! entry pages; the legend toggles entries, every dot gives its numbers on hover. This is the
 //! paper's central figure, drawn from the committed records.
 
+use super::board_page::{row_cells, ROW_HEADER};
 use super::chart::{self, Chart, XAxis};
 use super::curves;
 use super::entry_page::runs_of;
-use super::html::{self, count, esc, slug, table, Cell};
+use super::html::{self, esc, table, Cell};
 use super::{Page, SiteInput, SiteRun};
 use crate::board::{board_tables, BoardTable, Standing};
-use crate::entry::regime_label;
 
 /// The comparison page of table `t` (relative to the site root), if it has one (two or more
 /// entries).
@@ -73,28 +73,9 @@ fn page(t: &BoardTable<'_>, path: String, input: &SiteInput) -> Page {
     for n in notes {
         body.push_str(&format!("<p class=\"superseded\">{}</p>\n", esc(&n)));
     }
-    let rows: Vec<(String, Vec<Cell>)> = t
-        .rows
-        .iter()
-        .map(|(e, r, front)| {
-            let link =
-                format!("<a href=\"../entries/{}.html\">{}</a>", slug(&e.name), esc(&e.name));
-            let cells = vec![
-                Cell::Html(link, e.name.clone()),
-                Cell::Text(regime_label(e)),
-                Cell::Num(r.seeds.to_string(), r.seeds as f64),
-                Cell::Num(format!("{:.3}", r.score), r.score),
-                Cell::Num(format!("{:.3}", r.final_success), r.final_success),
-                Cell::Num(count(r.final_resets.round()), r.final_resets),
-                Cell::Text(if *front { "yes".into() } else { String::new() }),
-            ];
-            (String::new(), cells)
-        })
-        .collect();
-    body.push_str(&table(
-        &["entry", "regime", "seeds", "score", "final success", "final resets", "Pareto"],
-        &rows,
-    ));
+    let rows: Vec<(String, Vec<Cell>)> =
+        t.rows.iter().map(|row| (String::new(), row_cells(row, "../"))).collect();
+    body.push_str(&table(&ROW_HEADER, &rows));
     Page { path, html: html::page(&format!("Compare: {}", t.title()), 1, &body) }
 }
 

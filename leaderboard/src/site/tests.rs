@@ -4,34 +4,13 @@
 use std::path::{Path, PathBuf};
 
 use super::*;
-use crate::board::{BoardTask, BoardTasks};
+use crate::board::registry_order;
 use crate::entries_dir::read_entries;
 use crate::entry::Entry;
 use crate::load_run;
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-/// The registry's tasks as `spp-bench site` passes them (the leaderboard crate does not
-/// depend on the tasks).
-fn registry_order() -> BoardTasks {
-    let task = |id: &str, tutorial: bool, splits: &[&str]| BoardTask {
-        id: id.into(),
-        name: id.rsplit_once("-v").unwrap().0.into(),
-        tutorial,
-        splits: splits.iter().map(|s| s.to_string()).collect(),
-    };
-    BoardTasks(vec![
-        task(
-            "spp-v2",
-            false,
-            &["train", "pos-ood", "pos-ood-wide", "vis-ood", "obj-ood", "all-ood"],
-        ),
-        task("sawyer-peg-v3", false, &["in-domain", "novel-box", "novel-hole"]),
-        task("objectnav-v1", false, &["train", "val"]),
-        task("line-v1", true, &["train", "far"]),
-    ])
 }
 
 /// Two committed entries and one committed run of the first.
