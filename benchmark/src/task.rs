@@ -211,6 +211,15 @@ pub trait Task: Send {
     /// Privileged state (object poses) for scripted oracles, available in either mode.
     fn privileged_state(&self) -> Vec<f32>;
 
+    /// The task's own "back at the start" test: whether the current state lies in the
+    /// support of its split's start-state distribution (a state a reset could have drawn, to
+    /// the tolerances the task documents). It decides a backward oracle's success and ends an
+    /// `oracle-reset` return. `None`: the task defines no such test (and has no backward
+    /// oracle).
+    fn start_state_reached(&self) -> Option<bool> {
+        None
+    }
+
     /// Task metrics of the episode that just ended (for example `spl`), for evaluation.
     fn episode_metrics(&self) -> BTreeMap<String, f64> {
         BTreeMap::new()

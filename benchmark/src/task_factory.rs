@@ -77,6 +77,14 @@ pub trait TaskFactory: Send + Sync {
         None
     }
 
+    /// The task's scripted backward oracle, if it has one: it drives the current state back
+    /// into the start-state support that [`Task::start_state_reached`] tests (the way back of
+    /// forward-backward demonstrations and of the `oracle-reset` regime). Like the forward
+    /// oracle it reads privileged state and draws no random numbers.
+    fn backward_oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
+        None
+    }
+
     /// The task's scripted physics stress test, if it has one: a privileged agent that presses
     /// objects into static geometry, to count the faults and repairs the simulation lets
     /// through (not a policy; results mark it as privileged).

@@ -5,7 +5,7 @@ use spp_benchmark::{
     TaskId, TaskOptionSpec, TaskRequest, TaskSpec,
 };
 
-use super::oracle::LineOracle;
+use super::oracle::{LineBackwardOracle, LineOracle};
 use super::world::{LineConfig, LineWorld};
 
 const SPLIT_FILES: [(&str, &str); 2] = [
@@ -54,6 +54,10 @@ impl TaskFactory for LineWorldFactory {
 
     fn oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
         Some(Box::new(LineOracle))
+    }
+
+    fn backward_oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
+        Some(Box::new(LineBackwardOracle))
     }
 
     fn make(&self, request: &TaskRequest<'_>) -> Result<Box<dyn Task>, TaskError> {

@@ -12,5 +12,5 @@ mod oracle;
 mod world;
 
 pub use factory::LineWorldFactory;
-pub use oracle::LineOracle;
+pub use oracle::{LineBackwardOracle, LineOracle};
 pub use world::{LineConfig, LineWorld};

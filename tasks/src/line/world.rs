@@ -259,6 +259,10 @@ impl Task for LineWorld {
         self.state.position == PIT
     }
 
+    fn start_state_reached(&self) -> Option<bool> {
+        Some((self.config.start_min..=self.config.start_max).contains(&self.state.position))
+    }
+
     fn privileged_state(&self) -> Vec<f32> {
         vec![self.state.position as f32, self.state.goal_cell as f32]
     }

@@ -9,6 +9,7 @@ use spp_benchmark::{
 
 use super::adversary::SawyerPegAdversary;
 use super::arm::Arm;
+use super::backward::SawyerPegBackwardOracle;
 use super::config::SawyerPegConfig;
 use super::oracle::SawyerPegOracle;
 use super::spec::{sawyer_peg_id, CAMERA_SIDE};
@@ -69,6 +70,10 @@ impl TaskFactory for SawyerPegFactory {
 
     fn oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
         Some(Box::new(SawyerPegOracle::new()))
+    }
+
+    fn backward_oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
+        Some(Box::new(SawyerPegBackwardOracle::new()))
     }
 
     fn adversary(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {

@@ -19,6 +19,7 @@
 mod action_space;
 mod adversary;
 mod arm;
+mod backward;
 mod config;
 mod factory;
 mod fingers;
@@ -33,12 +34,14 @@ mod profile;
 mod recipe;
 mod scene;
 mod spec;
+mod start_test;
 mod step_times;
 mod task_impl;
 mod world;
 
 pub use adversary::{SawyerPegAdversary, ATTACK_STEPS};
 pub use arm::Arm;
+pub use backward::SawyerPegBackwardOracle;
 pub use config::SawyerPegConfig;
 pub use factory::SawyerPegFactory;
 pub use frames::{FRAME_LEN, STACK, STATE_LEN};
@@ -53,6 +56,7 @@ pub use profile::profile;
 pub use recipe::{clearance, draw_recipe, BoxLayout, Recipe};
 pub use scene::tags;
 pub use spec::{sawyer_peg_id, sawyer_peg_spec, CAMERAS, CAMERA_SIDE};
+pub use start_test::{peg_lies_at_start, AXIS_TOLERANCE, FLAT_TOLERANCE, HAND_TOLERANCE};
 pub use task_impl::reward;
 pub use world::SawyerPegTask;
 

@@ -16,7 +16,7 @@ use super::privileged::{self, Privileged};
 /// Horizontal error at which the hand starts lowering onto the peg.
 const ALIGN_XY: f32 = 0.004;
 /// Height of the tool centre while travelling to the peg (the open fingers clear it).
-const HOVER_Z: f32 = 0.1;
+pub(super) const HOVER_Z: f32 = 0.1;
 /// Tool centre height over the peg's centre at which the fingers close.
 const GRASP_ABOVE_CENTRE: f32 = 0.025;
 /// A finger opening below this after closing means the fingers closed on nothing (a held
@@ -25,17 +25,33 @@ const CLOSED_EMPTY: f32 = 0.005;
 /// The peg head's line (y, z) error at which the peg may enter the hole.
 const ALIGN_HOLE: f32 = 0.003;
 /// How far in front of the face the head waits until it is on the hole's line.
-const STANDOFF: f32 = 0.04;
+pub(super) const STANDOFF: f32 = 0.04;
 /// The peg head's least height while carried to a point goal.
-const CARRY_Z: f32 = 0.06;
+pub(super) const CARRY_Z: f32 = 0.06;
 
 /// What the oracle remembers of one env within a phase.
 #[derive(Clone, Copy, Debug, Default)]
-struct Memory {
+pub(super) struct Memory {
     /// Consecutive closes that shut the fingers without grasping.
-    failed_closes: u32,
+    pub failed_closes: u32,
     /// Whether the last action closed the fingers without holding.
-    closing: bool,
+    pub closing: bool,
+}
+
+impl Memory {
+    /// Counts a close that shut on nothing (cleared while holding or high above the table).
+    pub fn see(&mut self, p: &Privileged) {
+        if p.held || p.tcp.z >= HOVER_Z - 0.011 {
+            self.failed_closes = 0;
+        } else if missed_close(p, self.closing) {
+            self.failed_closes += 1;
+        }
+    }
+
+    /// Remembers whether `action` closes the fingers on nothing held.
+    pub fn acted(&mut self, p: &Privileged, action: &[u32; 4]) {
+        self.closing = !p.held && action[3] == nearest_bin(1.0);
+    }
 }
 
 /// The scripted oracle of Sawyer-Peg.
@@ -126,13 +142,9 @@ impl Agent for SawyerPegOracle {
             } else {
                 self.memory.get(&env).copied().unwrap_or_default()
             };
-            if p.held || p.tcp.z >= HOVER_Z - 0.011 {
-                mem.failed_closes = 0;
-            } else if missed_close(&p, mem.closing) {
-                mem.failed_closes += 1;
-            }
+            mem.see(&p);
             let a = decide(&p, &mem);
-            mem.closing = !p.held && a[3] == nearest_bin(1.0);
+            mem.acted(&p, &a);
             self.memory.insert(env, mem);
             out.push(Action::MultiDiscrete(a.to_vec()));
         }

@@ -101,6 +101,10 @@ impl Task for SawyerPegTask {
         Privileged::of(self).to_vec()
     }
 
+    fn start_state_reached(&self) -> Option<bool> {
+        Some(self.at_start_state())
+    }
+
     fn episode_metrics(&self) -> BTreeMap<String, f64> {
         let d = self.peg_head().distance(self.goal_position());
         [

@@ -7,6 +7,7 @@ use spp_benchmark::{
     TaskOptionSpec, TaskRequest, TaskSpec,
 };
 
+use super::backward::SppBackwardOracle;
 use super::config::{parse_budget, SppConfig};
 use super::oracle::SppOracle;
 use super::spec::{spp_id, WRIST_CAMERA};
@@ -74,6 +75,10 @@ impl TaskFactory for SppFactory {
 
     fn oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
         SppOracle::new().ok().map(|o| Box::new(o) as Box<dyn Agent>)
+    }
+
+    fn backward_oracle(&self, _spec: &TaskSpec) -> Option<Box<dyn Agent>> {
+        SppBackwardOracle::new().ok().map(|o| Box::new(o) as Box<dyn Agent>)
     }
 
     fn make(&self, request: &TaskRequest<'_>) -> Result<Box<dyn Task>, TaskError> {

@@ -14,6 +14,7 @@
 //! vector, trigger box, blocked moves) and in docs/tasks/spp.md.
 
 mod action_space;
+mod backward;
 mod config;
 mod factory;
 mod goals;
@@ -26,9 +27,11 @@ mod oracle_view;
 mod placement;
 mod scene;
 mod spec;
+mod start_test;
 mod task_impl;
 mod world;
 
+pub use backward::SppBackwardOracle;
 pub use config::{parse_budget, Placement, SppConfig, BUDGETS};
 pub use factory::SppFactory;
 pub use goals::{CONTAINER_TOLERANCE, POINT_TOLERANCE, TRIGGER_ABOVE_RIM};
@@ -37,9 +40,10 @@ pub use motion::{decode, Act, ACTION_NAMES, GRASP_RADIUS, MOVE_STEP, YAW_STEP};
 pub use observe::polar;
 pub use oracle::SppOracle;
 pub use oracle_view::{Privileged, PRIVILEGED_LEN};
-pub use placement::{draw_recipe, PlacementError, START};
+pub use placement::{draw_recipe, object_start_ok, placement_area, PlacementError, START};
 pub use scene::{tags, Placed, Recipe, Room};
 pub use spec::{spp_id, spp_spec, WRIST_CAMERA};
+pub use start_test::UPRIGHT_TOLERANCE;
 pub use task_impl::reward;
 pub use world::SppTask;
 

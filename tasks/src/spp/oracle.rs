@@ -15,14 +15,14 @@ use super::oracle_view::{Privileged, PRIVILEGED_LEN};
 use super::world::Kinematics;
 
 /// Lowest hand height for horizontal travel (clears every container and object).
-const TRAVEL_Z: f32 = TABLE_TOP + 0.22;
+pub(super) const TRAVEL_Z: f32 = TABLE_TOP + 0.22;
 /// The palm's bottom lies this far below the grasp centre.
 const PALM_BELOW: f32 = 0.02;
 /// Yaw steps searched on each side of the current yaw.
 const YAW_SEARCH: i32 = 30;
 
 /// Action indices.
-mod a {
+pub(super) mod a {
     pub const fn plus(dof: usize) -> u32 {
         (dof * 2) as u32
     }
@@ -35,11 +35,11 @@ mod a {
 
 /// What the oracle remembers of one env within a phase.
 #[derive(Clone, Copy, Debug, Default)]
-struct Memory {
+pub(super) struct Memory {
     /// The configuration of a PickUp that did not grasp.
-    failed_pick_at: Option<[f64; 4]>,
+    pub failed_pick_at: Option<[f64; 4]>,
     /// The last action.
-    last: Option<u32>,
+    pub last: Option<u32>,
 }
 
 /// The scripted oracle of SPP.
@@ -57,7 +57,7 @@ impl SppOracle {
         Ok(Self { kin, base, memory: BTreeMap::new() })
     }
 
-    fn hand(&self, q: &[f64; 4]) -> Vec3 {
+    pub(super) fn hand(&self, q: &[f64; 4]) -> Vec3 {
         let t = self.kin.model.link_poses(&self.base, q)[self.kin.grasp].translation.vector;
         Vec3::new(t.x as f32, t.y as f32, t.z as f32)
     }
@@ -113,7 +113,7 @@ impl SppOracle {
     }
 
     /// One step toward configuration `goal` horizontally (yaw, then arm, then base).
-    fn horizontal_step(q: &[f64; 4], goal: &[f64; 4]) -> Option<u32> {
+    pub(super) fn horizontal_step(q: &[f64; 4], goal: &[f64; 4]) -> Option<u32> {
         for (dof, step) in [(YAW, YAW_STEP), (ARM, MOVE_STEP), (BASE, MOVE_STEP)] {
             let d = goal[dof] - q[dof];
             if d.abs() > step / 2.0 {
@@ -123,7 +123,7 @@ impl SppOracle {
         None
     }
 
-    fn decide(&self, p: &Privileged, mem: &Memory) -> u32 {
+    pub(super) fn decide(&self, p: &Privileged, mem: &Memory) -> u32 {
         let q = p.q;
         let hand = self.hand(&q);
         let container_top = p.container.z + p.container_half.z;

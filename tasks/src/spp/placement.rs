@@ -42,6 +42,31 @@ fn on_table(at: [f32; 2], radius: f32) -> bool {
         && at[1] + m <= TABLE_MAX[1]
 }
 
+/// The area a split's resets draw the object (and a moving container) from.
+pub fn placement_area(placement: Placement) -> &'static Region {
+    match placement {
+        Placement::Train | Placement::Countertop => &COUNTERTOP_SPACE,
+        Placement::Wide => &REACHABLE_TABLE_AREA,
+    }
+}
+
+/// Whether an object of footprint radius `ro` standing at `at` is where a reset could put
+/// it, given a container of radius `rc` at `container_at`: inside `area`, at least
+/// [`MIN_SEPARATION`] and a 2 cm gap from the container, fully on the table; every distance
+/// tightened by `margin` (0 for the reset's own test; the backward oracle aims with a margin).
+pub fn object_start_ok(
+    area: &Region,
+    at: [f32; 2],
+    container_at: [f32; 2],
+    ro: f32,
+    rc: f32,
+    margin: f32,
+) -> bool {
+    let d = (at[0] - container_at[0]).hypot(at[1] - container_at[1]) - margin;
+    let inside = (0..2).all(|i| at[i] >= area.min[i] + margin && at[i] <= area.max[i] - margin);
+    inside && d >= MIN_SEPARATION && d >= ro + rc + 0.02 && on_table(at, ro + margin)
+}
+
 fn pick<'a>(rng: &mut StreamRng, names: &'a [String]) -> &'a str {
     &names[rng.random_range(0..names.len())]
 }
@@ -60,10 +85,7 @@ pub fn draw_recipe(
     let radius = |name: &str| catalogue.get(name).map_or(0.15, |p| p.footprint_radius());
     let (ro, rc) = (radius(&object_name), radius(&container_name));
     let fail = |what: &str| PlacementError { seed, what: what.into(), tries: PLACEMENT_TRIES };
-    let area = match config.placement {
-        Placement::Train | Placement::Countertop => &COUNTERTOP_SPACE,
-        Placement::Wide => &REACHABLE_TABLE_AREA,
-    };
+    let area = placement_area(config.placement);
     let container_at = match config.placement {
         Placement::Train => TRAIN_CONTAINER_AT,
         Placement::Countertop | Placement::Wide => (0..PLACEMENT_TRIES)
@@ -73,10 +95,7 @@ pub fn draw_recipe(
     };
     let object_at = (0..PLACEMENT_TRIES)
         .map(|_| uniform(rng, area))
-        .find(|&at| {
-            let d = (at[0] - container_at[0]).hypot(at[1] - container_at[1]);
-            d >= MIN_SEPARATION && d >= ro + rc + 0.02 && on_table(at, ro)
-        })
+        .find(|&at| object_start_ok(area, at, container_at, ro, rc, 0.0))
         .ok_or_else(|| fail(&object_name))?;
     let object_yaw = rng.random_range(0.0..std::f32::consts::TAU);
     // The container keeps its rotation (the reference sets none), but in `pos-ood-wide`.
