@@ -44,8 +44,21 @@ pub fn summary_table(evals: &[EvalRecord], totals: &Counters) -> String {
         pct(d.recall()),
         d.mean_steps_before_reset().map_or("n/a".to_string(), |x| format!("{x:.1}"))
     );
+    let s = &totals.scripted;
+    let scripted = if s.returns > 0 {
+        format!(
+            "\nscripted returns (oracle-reset): {} ({} back at a start state, {} failed and reset), \
+             {} env steps",
+            s.returns,
+            s.returns_reached,
+            s.returns - s.returns_reached,
+            s.return_steps
+        )
+    } else {
+        String::new()
+    };
     format!(
-        "{t}\n{detector}\ntraining: {} env steps, {} resets ({} initial, {} regime, {} agent, {} ground-truth, {} fault), \
+        "{t}\n{detector}{scripted}\ntraining: {} env steps, {} resets ({} initial, {} regime, {} agent, {} ground-truth, {} fault), \
          {} phases, {} successes (task {}, random {}, backward {}), {} repairs",
         totals.env_steps,
         totals.resets,

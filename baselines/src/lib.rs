@@ -8,4 +8,4 @@ pub mod measures;
 pub mod regimes;
 
 pub use agents::{PpoAgent, PpoConfig, RandomAgent};
-pub use regimes::{build_regime, regime_catalog, RegimeInfo};
+pub use regimes::{build_regime, regime_catalog, returns_by_script, RegimeInfo};

@@ -99,6 +99,14 @@ pub trait ResetRegime: Send {
         false
     }
 
+    /// Whether, at a phase end where this regime resets, the task's backward oracle drives
+    /// the env back into its start-state support instead (the `oracle-reset` regime): the
+    /// return's steps count as env steps and in `counters.scripted`, not as a reset; a return
+    /// that fails spends a real reset.
+    fn returns_by_script(&self) -> bool {
+        false
+    }
+
     /// The goal kind of the next phase when no reset happened.
     fn goal_kind(&mut self, context: &GoalContext, rng: &mut StreamRng) -> GoalKind;
 

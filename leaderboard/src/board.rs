@@ -134,9 +134,11 @@ fn standing(task: &str, semantics_version: u32, tasks: &BoardTasks) -> Standing 
 }
 
 /// Tracks in board order: the full protocol (`custom`) before the short one (`lite`), the
-/// state track before the visual within each.
+/// state track before the visual within each; a scripted-reset track (`+oracle-reset`) right
+/// after its protocol's.
 fn track_rank(track: &str) -> (bool, bool, String) {
-    (track.ends_with("/lite"), !track.starts_with("state/"), track.to_string())
+    let base = track.split('+').next().unwrap_or(track);
+    (base.ends_with("/lite"), !track.starts_with("state/"), track.to_string())
 }
 
 /// The sort key of a table: standing, the task's place in the registry, track, the split's

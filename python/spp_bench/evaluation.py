@@ -7,7 +7,8 @@ from typing import Any
 
 from spp_bench import _native
 from spp_bench._policy import Policy, adapt
-from spp_bench.vector import VectorEnv, _options, default_threads
+from spp_bench._vector_args import options_of
+from spp_bench.vector import VectorEnv, default_threads
 
 
 def evaluate(
@@ -54,7 +55,7 @@ def evaluate(
         split=split,
         episodes=episodes,
         obs_mode=obs_mode,
-        options=_options(options),
+        options=options_of(options),
         greedy=bool(greedy),
         threads=int(default_threads() if threads is None else threads),
         agent_name=agent_name,

@@ -20,6 +20,7 @@ from gymnasium.vector.utils import batch_space
 
 from spp_bench import _actions, _native
 from spp_bench._spaces import GOAL_KINDS, RESET_CAUSES, TaskInfo, task_info
+from spp_bench._vector_args import autoreset_of, native_env, options_of, seed_of
 
 _GOAL_KIND_NAMES = np.array(GOAL_KINDS, dtype=object)
 _CAUSE_NAMES = np.array((None, *RESET_CAUSES), dtype=object)
@@ -31,63 +32,6 @@ RENDER_MODES = (None, "rgb_array")
 RENDER_FPS = 10
 """The playback rate ``metadata["render_fps"]`` declares for recorded videos (env steps per
 second of video; the tasks' specs hold no wall-clock control rate)."""
-
-
-def _native_env(
-    task: str,
-    regime: str,
-    obs_mode: str,
-    options: dict[str, str],
-    num_envs: int,
-    seed: int,
-    threads: int,
-    autoreset: str,
-) -> _native.NativeVecEnv:
-    """The native env of these settings (one typed request; Rust checks every value)."""
-    request = dict(
-        task=task,
-        regime=regime,
-        obs_mode=obs_mode,
-        options=options,
-        num_envs=num_envs,
-        seed=seed,
-        threads=threads,
-        autoreset=autoreset,
-    )
-    return _native.NativeVecEnv(json.dumps(request))
-
-
-def _options(options: dict[str, Any] | None) -> dict[str, str]:
-    if options is None:
-        return {}
-    if not isinstance(options, dict):
-        raise TypeError(f"options must be a dict of task options, got {type(options).__name__}")
-    return {str(k): str(v).lower() if isinstance(v, bool) else str(v) for k, v in options.items()}
-
-
-def _autoreset(mode: AutoresetMode | str) -> AutoresetMode:
-    """Accepts the enum or its name in any spelling (``"same-step"``, ``"SameStep"``)."""
-    if not isinstance(mode, AutoresetMode):
-        key = str(mode).replace("-", "").replace("_", "").lower()
-        named = {m.value.lower(): m for m in AutoresetMode}
-        if key not in named:
-            raise ValueError(
-                f"autoreset_mode {mode!r}; accepted: AutoresetMode.NEXT_STEP ('next-step'), "
-                "AutoresetMode.SAME_STEP ('same-step')"
-            )
-        mode = named[key]
-    if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
-        raise ValueError(
-            f"autoreset_mode {mode.value!r} is not supported (the harness decides resets); "
-            "accepted: AutoresetMode.NEXT_STEP ('next-step'), AutoresetMode.SAME_STEP ('same-step')"
-        )
-    return mode
-
-
-def _seed(seed: Any) -> int:
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or not 0 <= seed < 2**64:
-        raise ValueError(f"seed {seed!r}; accepted: one integer in 0..2**64-1 for all envs")
-    return int(seed)
 
 
 #: The bounds Rust owns (``spp_runner::limits``, the CLI's too): most envs, threads, and
@@ -107,8 +51,15 @@ class VectorEnv(gym.vector.VectorEnv):
         task: task name (``spp``, ``sawyer-peg``, ``objectnav``, ``line``).
         num_envs: K; defaults to the task's protocol value (SPP 16, Sawyer-Peg 8,
             RM-ObjectNav 60). K is part of the protocol: each env's initial reset counts.
-        split: the training split (default: the task's, ``train`` or ``in-domain``); training
-            always draws from it, evaluation splits are given to ``Run`` or ``evaluate``.
+        split: the split resets draw from (default: the task's training split, ``train`` or
+            ``in-domain``, the protocol's). Any split of the task is accepted for data
+            collection (``spp_bench.datasets``); ``spp_bench.Run`` refuses an env on another
+            split than the training split (evaluation splits go to ``Run`` or ``evaluate``).
+        start: what follows every reset: ``"reset"`` (the protocol: the reset's start state
+            and the task goal) or ``"solved"`` (the task's forward oracle first solves the
+            task, then the phase has the backward goal and succeeds by the task's start-state
+            test: backward demonstrations; SPP, Sawyer-Peg and the line world). The oracle's
+            steps count in ``counters["scripted"]`` and in the env steps.
         regime: any ``spp-bench run --regime`` value (``episodic``, ``periodic-10k``,
             ``fb-rl-gt``, ``ours-std``, ``ours-l2:threshold=0.1``...).
         obs_mode: ``state`` or ``rgb``.
@@ -149,47 +100,52 @@ class VectorEnv(gym.vector.VectorEnv):
         threads: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         render_mode: str | None = None,
+        start: str = "reset",
     ) -> None:
         if render_mode not in RENDER_MODES:
             raise ValueError(
                 f"render_mode {render_mode!r}; accepted: None, 'rgb_array' (a frame of each "
                 "env's scene; camera images are also observations in obs_mode='rgb')"
             )
-        mode = _autoreset(autoreset_mode)
+        mode = autoreset_of(autoreset_mode)
         tasks = {t["name"]: t for t in json.loads(_native.tasks_json())}
         tasks.update({t["id"]: t for t in list(tasks.values())})
         if task not in tasks:
             # The native layer words the did-you-mean error.
-            _native_env(task, regime, obs_mode, {}, 1, 0, 1, "next-step")
-        train = [s["name"] for s in tasks[task]["splits"] if s["role"] == "train"]
-        if split is not None and split not in train:
-            raise ValueError(
-                f"split {split!r}: training draws from the task's training split; accepted: "
-                f"{', '.join(train)} (evaluation splits go to spp_bench.Run or evaluate)"
-            )
+            native_env(task, regime, obs_mode, {}, 1, 0, 1, "next-step")
+        if split is not None and not isinstance(split, str):
+            raise TypeError(f"split must be a split name or None, got {split!r}")
+        if not isinstance(start, str):
+            raise TypeError(f"start must be 'reset' or 'solved', got {start!r}")
         if num_envs is None:
-            probe = _native_env(task, regime, obs_mode, _options(options), 1, 0, 1, "next-step")
+            probe = native_env(task, regime, obs_mode, options_of(options), 1, 0, 1, "next-step")
             num_envs = int(json.loads(probe.spec_json())["defaults"]["num_envs"])
         if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer):
             raise TypeError(f"num_envs must be an integer, got {num_envs!r}")
         threads = default_threads() if threads is None else threads
         if isinstance(threads, bool) or not isinstance(threads, int | np.integer):
             raise TypeError(f"threads must be an integer or None, got {threads!r}")
-        self._seed_value = _seed(seed)
-        self._native = _native_env(
+        self._seed_value = seed_of(seed)
+        self._native = native_env(
             task,
             regime,
             obs_mode,
-            _options(options),
+            options_of(options),
             int(num_envs),
             self._seed_value,
             int(threads),
             "next-step" if mode == AutoresetMode.NEXT_STEP else "same-step",
+            split,
+            start,
         )
         info = task_info(self._native.spec_json(), dict(self._native.bounds()))
         self.task_info: TaskInfo = info
         """The task's ID, spec and single-env spaces."""
         self.task = task
+        self.split = split
+        """The split resets draw from (``None``: the training split)."""
+        self.start = start
+        """What follows every reset (``reset`` or ``solved``)."""
         self.regime = regime
         self.obs_mode = obs_mode
         self.num_envs = int(num_envs)
@@ -261,7 +217,7 @@ class VectorEnv(gym.vector.VectorEnv):
         if seed is not None or not self._started:
             if mask is not None:
                 raise ValueError("reset_mask needs a started run; call reset(seed=...) first")
-            run_seed = self._seed_value if seed is None else _seed(seed)
+            run_seed = self._seed_value if seed is None else seed_of(seed)
             super().reset(seed=run_seed)
             obs, prompts = self._native.reset(run_seed)
             self._seed_value = run_seed
@@ -414,21 +370,25 @@ class VectorEnv(gym.vector.VectorEnv):
         self._check_open()
         return self._native.privileged_states()
 
-    def oracle_actions(self) -> np.ndarray:
+    def oracle_actions(self, direction: str = "forward") -> np.ndarray:
         """The task's scripted oracle's actions for the current observations, one row per env
         (as :meth:`step` takes them). The oracle reads the privileged state; its draws come
         from per-env ``oracle`` streams of the run seed, so calling it moves no other stream.
         For demonstrations and encoder pretraining data: an agent that steps with these is
         not a camera agent (``spp_bench.Run(..., privileged_agent=True)``).
 
+        Args:
+            direction: ``"forward"`` (solve the task) or ``"backward"`` (back into the
+                task's start-state support: SPP, Sawyer-Peg and the line world).
+
         Raises:
             RuntimeError: before :meth:`reset`.
-            ValueError: the task has no scripted oracle.
+            ValueError: an unknown direction, or the task has no such oracle.
         """
         self._check_open()
         if not self._started:
             raise RuntimeError("call reset() first")
-        return self._native.oracle_actions()
+        return self._native.oracle_actions(direction)
 
     def close_extras(self, **kwargs: Any) -> None:
         """Releases the envs; later calls raise ``ClosedEnvironmentError``."""

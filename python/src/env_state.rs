@@ -31,6 +31,10 @@ pub struct EnvSettings {
     pub seed: u64,
     pub threads: usize,
     pub autoreset: Autoreset,
+    /// The split resets draw from (`None`: the training split).
+    pub split: Option<String>,
+    /// What follows every reset.
+    pub start: spp_benchmark::harness::EpisodeStart,
 }
 
 /// The task's scripted oracle with one seeded stream per env (named `oracle`, so drawing from
@@ -38,6 +42,37 @@ pub struct EnvSettings {
 pub struct Oracle {
     pub agent: Box<dyn Agent>,
     pub rngs: Vec<StreamRng>,
+}
+
+/// Which scripted oracle `oracle_actions` asks: the task's forward or backward one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// The forward oracle (solves the task).
+    Forward,
+    /// The backward oracle (back into the start-state support).
+    Backward,
+}
+
+impl Direction {
+    /// Parses `forward` or `backward`, or the error naming both.
+    pub fn parse(name: &str) -> Result<Self, String> {
+        match name {
+            "forward" => Ok(Direction::Forward),
+            "backward" => Ok(Direction::Backward),
+            other => Err(format!("oracle direction `{other}`; accepted: forward, backward")),
+        }
+    }
+
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Direction::Forward => "oracle",
+            Direction::Backward => "backward oracle",
+        }
+    }
 }
 
 /// What one call of `step` produced.
@@ -58,9 +93,9 @@ pub struct EnvState {
     pub run: Option<RunState>,
     /// The twin that renders `render()` frames in state mode (built at the first call).
     pub viewer: Option<Viewer>,
-    /// The task's scripted oracle and its per-env `oracle` streams (built at the first
-    /// `oracle_actions` call, dropped at the next start).
-    pub oracle: Option<Oracle>,
+    /// The task's scripted oracles (forward, backward) and their per-env `oracle` streams
+    /// (each built at its first `oracle_actions` call, dropped at the next start).
+    pub oracles: [Option<Oracle>; 2],
     pub closed: bool,
 }
 
@@ -75,6 +110,8 @@ impl EnvState {
             num_envs: s.num_envs,
             obs_mode: s.obs_mode,
             options: s.options.clone(),
+            split: s.split.clone(),
+            start: s.start,
         };
         let regime = s.regime.clone();
         let core = Lockstep::new(self.factory, &config, workers, &|spec| {
@@ -82,7 +119,7 @@ impl EnvState {
         })?;
         self.settings.seed = seed;
         self.core = Some(core);
-        self.oracle = None;
+        self.oracles = Default::default();
         self.requests = vec![false; self.settings.num_envs];
         if self.run.is_none() {
             self.out = Box::new(MemoryOutput::default());
@@ -90,23 +127,27 @@ impl EnvState {
         Ok(())
     }
 
-    /// The task's scripted oracle's actions for the current observations (built at the first
-    /// call with per-env `oracle` streams of the run seed). A scripted oracle takes
-    /// microseconds per env, so callers need not release the GIL for it (the lockstep core is
-    /// not `Sync`, so it could not be lent to a GIL-free closure anyway).
-    pub fn oracle_actions(&mut self) -> Result<Vec<Action>, String> {
-        if self.oracle.is_none() {
-            let agent = self
-                .factory
-                .oracle(&self.spec)
-                .ok_or_else(|| format!("task `{}` has no scripted oracle", self.spec.id))?;
+    /// The task's scripted oracle's actions (`direction`'s) for the current observations
+    /// (built at the first call with per-env `oracle` streams of the run seed). A scripted
+    /// oracle takes microseconds per env, so callers need not release the GIL for it (the
+    /// lockstep core is not `Sync`, so it could not be lent to a GIL-free closure anyway).
+    pub fn oracle_actions(&mut self, direction: Direction) -> Result<Vec<Action>, String> {
+        let slot = &mut self.oracles[direction.index()];
+        if slot.is_none() {
+            let agent = match direction {
+                Direction::Forward => self.factory.oracle(&self.spec),
+                Direction::Backward => self.factory.backward_oracle(&self.spec),
+            }
+            .ok_or_else(|| {
+                format!("task `{}` has no scripted {}", self.spec.id, direction.name())
+            })?;
             let seed = self.settings.seed;
             let rngs = (0..self.settings.num_envs)
                 .map(|i| spp_benchmark::stream(seed, "oracle", i as u64))
                 .collect();
-            self.oracle = Some(Oracle { agent, rngs });
+            *slot = Some(Oracle { agent, rngs });
         }
-        let oracle = self.oracle.as_mut().expect("built above");
+        let oracle = slot.as_mut().expect("built above");
         let core = self.core.as_mut().ok_or("call reset() first")?;
         let privileged = core.privileged_states();
         oracle
@@ -119,7 +160,7 @@ impl EnvState {
                 privileged: &privileged,
                 mode: ActMode::Train,
             })
-            .map_err(|e| format!("oracle: {e}"))
+            .map_err(|e| format!("{}: {e}", direction.name()))
     }
 
     /// One call of the vector env's `step` (with the GIL released): resolves and steps per

@@ -6,6 +6,7 @@
 //! Gymnasium's spaces, masks and docstrings on top.
 
 mod actions;
+mod env_request;
 mod env_state;
 mod errors;
 mod evaluate;

@@ -149,6 +149,26 @@ pub(crate) fn eval_pools(state: &EnvState, splits: &[String]) -> PyResult<Vec<Ev
     build_pools(state.factory, splits, s.obs_mode, &s.options)
 }
 
+/// Refuses a run folder over an env that departs from the training protocol: resets drawn
+/// from another split than the training split, or solved starts (data-collection envs).
+fn check_protocol_env(state: &EnvState) -> PyResult<()> {
+    let (settings, train) = (&state.settings, &state.factory.train_split().name);
+    if let Some(split) = settings.split.as_ref().filter(|s| *s != train) {
+        return Err(errors::value(format!(
+            "a run trains on the task's training split `{train}`; this env draws resets from \
+             `{split}` (a data-collection env); accepted: split=None or '{train}'"
+        )));
+    }
+    if settings.start != spp_benchmark::harness::EpisodeStart::Reset {
+        return Err(errors::value(format!(
+            "a run trains from the reset's start state; this env starts `{}` (a \
+             data-collection env: spp_bench.datasets); accepted: start='reset'",
+            settings.start.as_str()
+        )));
+    }
+    Ok(())
+}
+
 /// Creates the run folder of a new run (the env reset, not yet stepped) and points the env's
 /// phase records at it; `save` fills each checkpoint's agent part.
 pub fn attach(state: &mut EnvState, req: RunRequest, save: Option<Py<PyAny>>) -> PyResult<String> {
@@ -162,6 +182,7 @@ pub fn attach(state: &mut EnvState, req: RunRequest, save: Option<Py<PyAny>>) ->
         ));
     }
     check_request(&req)?;
+    check_protocol_env(state)?;
     let pools = eval_pools(state, &req.splits)?;
     let regime = spp_baselines::build_regime(&state.settings.regime, &state.spec)
         .map_err(|e| errors::value(e.to_string()))?;

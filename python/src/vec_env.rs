@@ -3,7 +3,6 @@
 //! The Python class `spp_bench.VectorEnv` wraps it with Gymnasium's spaces and info masks.
 //! Every method releases the GIL while Rust steps, renders or writes.
 
-use std::collections::BTreeMap;
 use std::sync::{Mutex, MutexGuard, TryLockError};
 
 use numpy::IntoPyArray;
@@ -13,38 +12,15 @@ use pyo3::types::{PyDict, PyTuple};
 use spp_benchmark::harness::ResetCause;
 use spp_benchmark::harness::ResolvedEnd;
 use spp_benchmark::results::MemoryOutput;
-use spp_runner::limits;
 
-use crate::env_state::{Autoreset, EnvSettings, EnvState};
+use crate::env_state::{Autoreset, Direction, EnvState};
 use crate::obs::{ObsLayout, PackedObs};
-use crate::{actions, errors, registry, run_folder};
+use crate::{actions, env_request, errors, run_folder};
 
 /// The code of a reset cause in `info["reset_cause"]`: its position in `ResetCause::ALL`
 /// (Python reads the order from `reset_causes()`), -1 for no reset.
 fn cause_code(cause: Option<ResetCause>) -> i64 {
     cause.map_or(-1, |c| c.index() as i64)
-}
-
-/// What `spp_bench.VectorEnv` asks the native env for (JSON; an unknown field is refused).
-#[derive(Debug, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct EnvRequest {
-    /// Task name or ID.
-    task: String,
-    /// Any `--regime` value.
-    regime: String,
-    /// `state` or `rgb`.
-    obs_mode: String,
-    /// Task options.
-    options: BTreeMap<String, String>,
-    /// K (signed, so a negative one is named).
-    num_envs: i64,
-    /// Run seed.
-    seed: u64,
-    /// Worker threads.
-    threads: i64,
-    /// `next-step` or `same-step`.
-    autoreset: String,
 }
 
 /// K envs of one task in lockstep (see the module docs).
@@ -112,40 +88,10 @@ impl NativeVecEnv {
     /// Builds (without resetting) the envs `request_json` asks for (an `EnvRequest` as JSON).
     #[new]
     fn new(request_json: &str) -> PyResult<Self> {
-        let request: EnvRequest = serde_json::from_str(request_json)
-            .map_err(|e| errors::value(format!("env request: {e}")))?;
-        let EnvRequest { task, regime, obs_mode, options, num_envs, seed, threads, autoreset } =
-            request;
-        let (task, regime, obs_mode, autoreset) =
-            (task.as_str(), regime.as_str(), obs_mode.as_str(), autoreset.as_str());
-        let factory = registry::factory(task)?;
-        let obs_mode = registry::obs_mode(obs_mode)?;
-        let num_envs = limits::count_from("num_envs", num_envs, limits::MAX_ENVS as u64)
-            .map_err(errors::value)? as usize;
-        let threads = limits::count_from("threads", threads, limits::MAX_THREADS as u64)
-            .map_err(errors::value)? as usize;
-        let autoreset = match autoreset {
-            "next-step" => Autoreset::NextStep,
-            "same-step" => Autoreset::SameStep,
-            other => {
-                return Err(errors::value(format!(
-                    "autoreset mode `{other}`; accepted: next-step, same-step"
-                )))
-            }
-        };
-        let spec = registry::spec(factory, obs_mode, &options)?;
-        spp_baselines::build_regime(regime, &spec).map_err(|e| errors::value(e.to_string()))?;
+        let (factory, spec, settings) = env_request::settings_of(request_json)?;
         // The task's state vector is part of every state-mode observation.
         let layout = ObsLayout::new(&spec, true);
-        let settings = EnvSettings {
-            regime: regime.to_string(),
-            obs_mode,
-            options,
-            num_envs,
-            seed,
-            threads,
-            autoreset,
-        };
+        let num_envs = settings.num_envs;
         Ok(Self {
             state: Mutex::new(EnvState {
                 factory,
@@ -157,7 +103,7 @@ impl NativeVecEnv {
                 out: Box::new(MemoryOutput::default()),
                 run: None,
                 viewer: None,
-                oracle: None,
+                oracles: Default::default(),
                 closed: false,
             }),
         })
@@ -331,11 +277,14 @@ impl NativeVecEnv {
     /// The task's scripted oracle's actions for the current observations (it reads each env's
     /// privileged state; draws come from per-env `oracle` streams of the run seed): for
     /// demonstrations and encoder pretraining data, never a scored agent's input.
-    fn oracle_actions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    /// `direction`: `forward` (the task) or `backward` (back into the start-state support).
+    #[pyo3(signature = (direction = "forward"))]
+    fn oracle_actions<'py>(&self, py: Python<'py>, direction: &str) -> PyResult<Bound<'py, PyAny>> {
+        let direction = Direction::parse(direction).map_err(errors::value)?;
         let mut guard = self.lock()?;
         Self::started(&guard)?;
         let state: &mut EnvState = &mut guard;
-        let actions = state.oracle_actions().map_err(errors::value)?;
+        let actions = state.oracle_actions(direction).map_err(errors::value)?;
         actions::write(py, &actions, &state.spec.action_space)
     }
 

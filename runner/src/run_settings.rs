@@ -33,8 +33,18 @@ pub fn train_config(settings: &RunSettings, interrupt_at_step: Option<u64>) -> T
 }
 
 /// The track of a run (`<obs mode>/<protocol>`): `lite` when it follows the task's lite
-/// protocol exactly (state mode, K, steps and interval), `eval-only`, else `custom`.
+/// protocol exactly (state mode, K, steps and interval), `eval-only`, else `custom`; a regime
+/// that returns by script (`oracle-reset`) adds `+oracle-reset`, a track of its own.
 pub fn track(settings: &RunSettings, spec: &TaskSpec) -> String {
+    let base = protocol_track(settings, spec);
+    if spp_baselines::returns_by_script(&settings.regime) {
+        format!("{base}+oracle-reset")
+    } else {
+        base
+    }
+}
+
+fn protocol_track(settings: &RunSettings, spec: &TaskSpec) -> String {
     let d = &spec.defaults;
     let protocol = if settings.train_steps == 0 {
         "eval-only"

@@ -22,6 +22,7 @@ mod determinism_rgb;
 mod docs_layout;
 mod docs_links;
 mod log_summary;
+mod oracle_reset;
 mod ppo;
 mod record;
 // The recording test reads .rrd files back: it needs the recorder (cargo feature `rerun`).

@@ -4,6 +4,7 @@ mod agent_decides;
 mod episodic;
 mod fb_rl_gt;
 pub mod goals;
+mod oracle_reset;
 mod ours;
 pub mod params;
 mod periodic;
@@ -13,6 +14,7 @@ pub mod steps;
 pub use agent_decides::AgentDecides;
 pub use episodic::Episodic;
 pub use fb_rl_gt::FbRlGt;
+pub use oracle_reset::OracleReset;
 pub use ours::{NTolMode, Ours};
 pub use periodic::Periodic;
 pub use probe::Probe;
@@ -65,6 +67,11 @@ pub fn regime_catalog() -> Vec<RegimeInfo> {
             params: "N: steps",
         },
         RegimeInfo {
+            name: "oracle-reset",
+            description: "after every phase the task's backward oracle drives the env back (env steps, counted apart; not a reset); a failed return spends a reset. A reference, its own track",
+            params: "none",
+        },
+        RegimeInfo {
             name: "agent",
             description: "random goals; resets only when the agent requests one",
             params: "none",
@@ -83,12 +90,19 @@ fn suggestions(spec: &TaskSpec) -> Vec<String> {
         format!("fb-rl-gt-{}", format_steps(spec.defaults.fb_reset_steps)),
         "fb-rl-gt".into(),
         "agent".into(),
+        "oracle-reset".into(),
         "ours-std".into(),
         "ours-ent".into(),
         "ours-l2".into(),
         "ours-dtw".into(),
         "ours-dtw-window".into(),
     ]
+}
+
+/// Whether the regime called `name` replaces resets by scripted returns (its runs form a
+/// track of their own: `<obs mode>/oracle-reset`).
+pub fn returns_by_script(name: &str) -> bool {
+    params::split_params(name).is_ok_and(|(n, _)| n == "oracle-reset")
 }
 
 /// Every measure's name.
@@ -150,6 +164,7 @@ pub fn build_regime(full_name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetReg
     Ok(match name {
         "episodic" => Box::new(Episodic),
         "agent" => Box::new(AgentDecides),
+        "oracle-reset" => Box::new(OracleReset),
         "periodic" => Box::new(Periodic { interval: spec.defaults.periodic_reset_steps }),
         "fb-rl-gt" => Box::new(FbRlGt { interval: spec.defaults.fb_reset_steps }),
         _ => {

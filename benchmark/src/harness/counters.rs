@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::goal::GoalKind;
+use crate::harness::scripted::ScriptedCounts;
 
 /// Why a reset happened.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -181,6 +182,10 @@ pub struct Counters {
     pub ground_truth_irreversible_steps: u64,
     /// Detector diagnostics.
     pub detector: DetectorCounts,
+    /// Scripted drives (`oracle-reset` returns, solved starts); left out of records when
+    /// nothing was scripted.
+    #[serde(default, skip_serializing_if = "ScriptedCounts::is_zero")]
+    pub scripted: ScriptedCounts,
 }
 
 impl Counters {
@@ -208,6 +213,7 @@ impl Counters {
         self.repairs += other.repairs;
         self.ground_truth_irreversible_steps += other.ground_truth_irreversible_steps;
         self.detector.add(&other.detector);
+        self.scripted.add(&other.scripted);
     }
 
     /// The sum of `parts`.

@@ -5,11 +5,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::goal::GoalKind;
 use crate::harness::counters::{Counters, ResetCause};
+use crate::harness::scripted::{at_start, drive_scripted, solved, EpisodeStart, Scripts};
 use crate::harness::HarnessError;
 use crate::measure_state::MeasureState;
 use crate::observation::Observation;
 use crate::regime::{GoalContext, PhaseDecision, PhaseSummary, ResetRegime, StepVerdict, StepView};
-use crate::results::{PhaseEnd, PhaseRecord};
+use crate::results::{PhaseEnd, PhaseRecord, ScriptedReturn};
 use crate::rng::{stream, StreamRng};
 use crate::space::Action;
 use crate::task::Task;
@@ -98,7 +99,14 @@ pub(crate) struct EnvSlot {
     pub phase: PhaseState,
     pub measure: MeasureState,
     pub pending: Option<PendingEnd>,
+    /// The oracles of scripted returns and solved starts (none for the protocol's regimes).
+    pub scripts: Scripts,
+    /// What follows every reset.
+    pub start: EpisodeStart,
 }
+
+/// Most tries of a solved start (resets whose task the forward oracle could not solve).
+const SOLVE_TRIES: u32 = 10;
 
 impl EnvSlot {
     /// A new env, not yet reset.
@@ -121,18 +129,110 @@ impl EnvSlot {
             },
             measure: MeasureState::default(),
             pending: None,
+            scripts: Scripts::default(),
+            start: EpisodeStart::Reset,
+        }
+    }
+
+    /// Gives the env its scripted oracles and episode start.
+    pub fn with_scripts(mut self, scripts: Scripts, start: EpisodeStart) -> Self {
+        self.scripts = scripts;
+        self.start = start;
+        self
+    }
+
+    /// The goal kind after a reset (or a scripted return): the task goal, or the backward
+    /// goal from a solved start.
+    fn first_kind(&self) -> GoalKind {
+        match self.start {
+            EpisodeStart::Reset => GoalKind::Task,
+            EpisodeStart::Solved => GoalKind::Backward,
         }
     }
 
     /// The env's initial reset (counted) and first task goal.
     pub fn start(&mut self, obs: &mut Observation) -> Result<(), HarnessError> {
         self.reset(ResetCause::Initial)?;
-        self.begin_phase(GoalKind::Task)?;
+        self.begin_phase(self.first_kind())?;
         self.task.observe(obs).map_err(|e| HarnessError::task(self.index, e))?;
         Ok(())
     }
 
     fn reset(&mut self, cause: ResetCause) -> Result<(), HarnessError> {
+        self.reset_once(cause)?;
+        if self.start == EpisodeStart::Solved {
+            self.solve_start(cause)?;
+        }
+        Ok(())
+    }
+
+    /// A solved start: the forward oracle drives the task from the reset until its goal holds
+    /// (under the task goal), resetting again (a counted reset of the same cause) when it
+    /// cannot within two phases.
+    fn solve_start(&mut self, cause: ResetCause) -> Result<(), HarnessError> {
+        let budget = 2 * self.task.spec().phase_len;
+        for _ in 0..SOLVE_TRIES {
+            let goal = self.task.sample_goal(GoalKind::Task, &mut self.streams.goal);
+            self.task.set_goal(&goal).map_err(|e| HarnessError::task(self.index, e))?;
+            let oracle = self.scripts.forward.as_mut().expect("built for solved starts");
+            let drive = drive_scripted(
+                self.task.as_mut(),
+                oracle.as_mut(),
+                self.index,
+                budget,
+                &solved,
+                &mut |_, _, _| {},
+            )?;
+            self.count_scripted_steps(&drive);
+            self.counters.scripted.solved_starts += 1;
+            self.counters.scripted.solve_steps += u64::from(drive.steps);
+            if drive.reached {
+                return Ok(());
+            }
+            self.counters.scripted.unsolved_starts += 1;
+            self.reset_once(cause)?;
+        }
+        Err(HarnessError::Config(format!(
+            "env {}: the forward oracle solved none of {SOLVE_TRIES} resets in a row",
+            self.index
+        )))
+    }
+
+    /// Counts a scripted drive's steps as env steps (with their failed actions, repairs and
+    /// ground-truth steps).
+    fn count_scripted_steps(&mut self, drive: &crate::harness::ScriptedDrive) {
+        let c = &mut self.counters;
+        c.env_steps += u64::from(drive.steps);
+        c.failed_actions += u64::from(drive.failed_actions);
+        c.repairs += u64::from(drive.repairs);
+        c.ground_truth_irreversible_steps += u64::from(drive.ground_truth_steps);
+        c.faults += u64::from(drive.fault.is_some());
+        self.phase.steps_since_reset += u64::from(drive.steps);
+        self.phase.ground_truth_steps_since_reset += u64::from(drive.ground_truth_steps);
+    }
+
+    /// The `oracle-reset` return: the backward oracle drives the env until the task's
+    /// start-state test holds, for at most two phases' steps.
+    fn scripted_return(&mut self) -> Result<ScriptedReturn, HarnessError> {
+        let budget = 2 * self.task.spec().phase_len;
+        let oracle = self.scripts.backward.as_mut().expect("built for returning regimes");
+        let drive = drive_scripted(
+            self.task.as_mut(),
+            oracle.as_mut(),
+            self.index,
+            budget,
+            &at_start,
+            &mut |_, _, _| {},
+        )?;
+        self.count_scripted_steps(&drive);
+        let s = &mut self.counters.scripted;
+        s.returns += 1;
+        s.returns_reached += u64::from(drive.reached);
+        s.return_steps += u64::from(drive.steps);
+        Ok(ScriptedReturn { steps: drive.steps, reached: drive.reached })
+    }
+
+    fn reset_once(&mut self, cause: ResetCause) -> Result<(), HarnessError> {
         let seed = self.streams.reset.next_u64();
         self.task.reset(seed).map_err(|e| HarnessError::task(self.index, e))?;
         self.counters.count_reset(cause);
@@ -185,6 +285,14 @@ impl EnvSlot {
             success: out.success,
             steps_since_reset: self.phase.steps_since_reset,
         });
+        let mut out = out;
+        if self.start == EpisodeStart::Solved && self.phase.goal_kind == GoalKind::Backward {
+            // A backward phase from a solved start succeeds (and ends) by the start-state test,
+            // not by the backward point goal (its reward terms stay the task's).
+            let reached = at_start(self.task.as_ref());
+            out.terminated = reached || (out.terminated && !out.success);
+            out.success = reached;
+        }
         let terminated = out.fault.is_none() && (out.success || out.terminated);
         let end = if out.fault.is_some() {
             self.counters.faults += 1;
@@ -229,13 +337,24 @@ impl EnvSlot {
             ground_truth_irreversible: pending.ground_truth,
             agent_requested_reset,
         });
-        let cause = match pending.end {
+        let mut cause = match pending.end {
             PhaseEnd::Fault => Some(ResetCause::Fault),
             PhaseEnd::GroundTruth => Some(ResetCause::GroundTruth),
             _ if decision == PhaseDecision::Reset => Some(ResetCause::Regime),
             _ if agent_requested_reset => Some(ResetCause::Agent),
             _ => None,
         };
+        let final_observation = std::mem::take(obs);
+        let scripted_return =
+            if cause == Some(ResetCause::Regime) && self.regime.returns_by_script() {
+                let r = self.scripted_return()?;
+                if r.reached {
+                    cause = None;
+                }
+                Some(r)
+            } else {
+                None
+            };
         self.counters.phases += 1;
         self.counters.phases_by_goal_kind.bump(kind);
         let d = &mut self.counters.detector;
@@ -268,13 +387,17 @@ impl EnvSlot {
             reset: cause,
             fault: pending.fault,
             measures: self.regime.last_values(),
+            scripted_return,
         };
-        let final_observation = std::mem::take(obs);
         self.phase.index += 1;
         let next_kind = match cause {
             Some(cause) => {
                 self.reset(cause)?;
-                GoalKind::Task
+                self.first_kind()
+            }
+            None if scripted_return.is_some() => {
+                self.phase.phases_since_reset += 1;
+                self.first_kind()
             }
             None => {
                 self.phase.phases_since_reset += 1;

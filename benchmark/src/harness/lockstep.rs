@@ -14,6 +14,7 @@
 use crate::agent::Transition;
 use crate::harness::counters::{Counters, ResetCause};
 use crate::harness::env_slot::EnvSlot;
+use crate::harness::scripted::{EpisodeStart, Scripts};
 use crate::harness::workers::Workers;
 use crate::harness::HarnessError;
 use crate::observation::{ObsMode, Observation};
@@ -39,6 +40,10 @@ pub struct LockstepConfig {
     pub obs_mode: ObsMode,
     /// Task options.
     pub options: TaskOptions,
+    /// The split resets draw from (`None`: the task's training split, the protocol's).
+    pub split: Option<String>,
+    /// What follows every reset (the protocol: the reset's own start state).
+    pub start: EpisodeStart,
 }
 
 /// A phase end that was resolved: its record (already written) and the last observation of
@@ -72,8 +77,9 @@ pub struct Lockstep {
 }
 
 impl Lockstep {
-    /// Builds `config.num_envs` envs on `factory`'s training split, each with its regime, and
-    /// gives each its initial (counted) reset and first task goal.
+    /// Builds `config.num_envs` envs on `factory`'s training split (or `config.split`), each
+    /// with its regime (and the oracles a returning regime or a solved start needs), and gives
+    /// each its initial (counted) reset and first goal.
     pub fn new(
         factory: &dyn TaskFactory,
         config: &LockstepConfig,
@@ -81,7 +87,10 @@ impl Lockstep {
         make_regime: &RegimeBuilder<'_>,
     ) -> Result<Self, HarnessError> {
         let k = config.num_envs;
-        let split = factory.train_split();
+        let split = match &config.split {
+            Some(name) => factory.split(name).map_err(|e| HarnessError::Config(e.to_string()))?,
+            None => factory.train_split(),
+        };
         let mut envs = Vec::with_capacity(k);
         for i in 0..k {
             let request = TaskRequest {
@@ -94,7 +103,11 @@ impl Lockstep {
             let mut task = factory.make(&request).map_err(|e| HarnessError::task(i, e))?;
             let regime = make_regime(task.spec())?;
             task.use_episodic_rules(regime.resets_every_phase());
-            envs.push(EnvSlot::new(i, config.seed, task, regime));
+            let scripts =
+                Scripts::build(factory, task.spec(), regime.returns_by_script(), config.start)?;
+            envs.push(
+                EnvSlot::new(i, config.seed, task, regime).with_scripts(scripts, config.start),
+            );
         }
         let mut observations = vec![Observation::default(); k];
         for (env, obs) in envs.iter_mut().zip(observations.iter_mut()) {

@@ -31,7 +31,7 @@ pub use events::HarnessEvents;
 pub use lockstep::{Lockstep, LockstepConfig, RegimeBuilder, ResolvedEnd};
 pub use persist::{restore_run_checkpoint, save_run_checkpoint, Restored};
 pub use schedule::{check_eval_every, check_split_eval_every, split_is_due, CheckpointSchedule};
-pub use scripted::{drive_scripted, ScriptedDrive};
+pub use scripted::{check_scripts, drive_scripted, EpisodeStart, ScriptedCounts, ScriptedDrive};
 pub use train::{RunSummary, TrainConfig, Trainer};
 pub use workers::{Parallelism, Workers};
 

@@ -128,6 +128,8 @@ impl<'f> Trainer<'f> {
             num_envs: if config.train_steps > 0 { config.num_envs } else { 0 },
             obs_mode: config.obs_mode,
             options: config.options.clone(),
+            split: None,
+            start: crate::harness::EpisodeStart::Reset,
         };
         let core = Lockstep::new(factory, &core_config, workers, make_regime)?;
         let spec = match (core.spec(), eval_pools.first()) {

@@ -118,6 +118,18 @@ pub struct PhaseRecord {
     /// The simulation fault that ended the phase (kind and what happened), if one did.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fault: Option<crate::task::SimFault>,
+    /// The scripted return that followed the phase instead of a reset (`oracle-reset`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scripted_return: Option<ScriptedReturn>,
+}
+
+/// A scripted return after a phase (the `oracle-reset` regime): the backward oracle's drive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ScriptedReturn {
+    /// Env steps it took (counted in `env_steps`; `total_steps` includes them).
+    pub steps: u32,
+    /// It passed the task's start-state test (else a reset followed, in `reset`).
+    pub reached: bool,
 }
 
 /// One line of `eval.jsonl`: one split evaluated at one checkpoint.
