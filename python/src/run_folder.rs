@@ -175,6 +175,7 @@ pub fn attach(state: &mut EnvState, req: RunRequest, save: Option<Py<PyAny>>) ->
     if state.run.is_some() {
         return Err(PyRuntimeError::new_err("this env already writes a run folder"));
     }
+    check_protocol_env(state)?;
     let core = state.core.as_ref().expect("checked by the caller");
     if core.total_steps() > 0 {
         return Err(PyRuntimeError::new_err(
@@ -182,7 +183,6 @@ pub fn attach(state: &mut EnvState, req: RunRequest, save: Option<Py<PyAny>>) ->
         ));
     }
     check_request(&req)?;
-    check_protocol_env(state)?;
     let pools = eval_pools(state, &req.splits)?;
     let regime = spp_baselines::build_regime(&state.settings.regime, &state.spec)
         .map_err(|e| errors::value(e.to_string()))?;
