@@ -353,6 +353,28 @@ mod tests {
     }
 
     #[test]
+    fn an_oracle_reset_track_is_a_table_of_its_own_after_its_protocols() {
+        let v = spp_benchmark::results::SEMANTICS_VERSION;
+        let mut scripted = entry("spp-orr", "spp-v2", "train", v, 16.0, 0.9);
+        scripted.track = "state/custom+oracle-reset".into();
+        let mut lite = entry("spp-lite", "spp-v2", "train", v, 16.0, 0.5);
+        lite.track = "state/lite".into();
+        let entries = vec![lite, scripted, entry("spp-ppo", "spp-v2", "train", v, 900.0, 0.5)];
+        let tables = board_tables(&entries, &tasks());
+        let titles: Vec<String> = tables.iter().map(|t| t.title()).collect();
+        assert_eq!(
+            titles,
+            [
+                "spp-v2 · train · state/custom",
+                "spp-v2 · train · state/custom+oracle-reset",
+                "spp-v2 · train · state/lite",
+            ]
+        );
+        assert!(tables.iter().all(|t| t.rows.len() == 1), "never mixed with its protocol's");
+        assert_eq!(tables[1].key(), format!("spp-v2.state_custom_oracle-reset.train.v{v}"));
+    }
+
+    #[test]
     fn table_keys_are_file_names_and_distinct_per_semantics() {
         let v = spp_benchmark::results::SEMANTICS_VERSION;
         let entries = vec![

@@ -321,6 +321,49 @@ impl EnvSlot {
         })
     }
 
+    /// Counts a phase end of goal `kind` followed by `cause`'s reset (or none): phases,
+    /// successes and the detector diagnostics.
+    fn count_phase_end(&mut self, kind: GoalKind, pending: &PendingEnd, cause: Option<ResetCause>) {
+        self.counters.phases += 1;
+        self.counters.phases_by_goal_kind.bump(kind);
+        let d = &mut self.counters.detector;
+        if matches!(cause, Some(ResetCause::Regime | ResetCause::GroundTruth)) {
+            d.regime_resets += 1;
+            d.regime_resets_in_ground_truth += u64::from(pending.ground_truth);
+        }
+        if pending.ground_truth {
+            d.ground_truth_phase_ends += 1;
+            d.ground_truth_phase_ends_reset += u64::from(cause.is_some());
+        }
+        if pending.success {
+            self.counters.successes.bump(kind);
+        }
+    }
+
+    /// The goal kind after a phase end followed by `cause`'s reset, a scripted return
+    /// (`returned`) or neither (the regime's choice).
+    fn next_kind(
+        &mut self,
+        previous: GoalKind,
+        cause: Option<ResetCause>,
+        returned: bool,
+    ) -> Result<GoalKind, HarnessError> {
+        if let Some(cause) = cause {
+            self.reset(cause)?;
+            return Ok(self.first_kind());
+        }
+        self.phase.phases_since_reset += 1;
+        if returned {
+            return Ok(self.first_kind());
+        }
+        let context = GoalContext {
+            previous_kind: previous,
+            task_goal_satisfied: self.task.task_goal_satisfied(),
+            phases_since_reset: self.phase.phases_since_reset,
+        };
+        Ok(self.regime.goal_kind(&context, &mut self.streams.regime))
+    }
+
     /// Resolves a pending phase end: regime decision, optional reset, next goal, new observation.
     pub fn finish_phase(
         &mut self,
@@ -355,20 +398,7 @@ impl EnvSlot {
             } else {
                 None
             };
-        self.counters.phases += 1;
-        self.counters.phases_by_goal_kind.bump(kind);
-        let d = &mut self.counters.detector;
-        if matches!(cause, Some(ResetCause::Regime | ResetCause::GroundTruth)) {
-            d.regime_resets += 1;
-            d.regime_resets_in_ground_truth += u64::from(pending.ground_truth);
-        }
-        if pending.ground_truth {
-            d.ground_truth_phase_ends += 1;
-            d.ground_truth_phase_ends_reset += u64::from(cause.is_some());
-        }
-        if pending.success {
-            self.counters.successes.bump(kind);
-        }
+        self.count_phase_end(kind, &pending, cause);
         let mut record = PhaseRecord {
             env: self.index,
             phase: self.phase.index,
@@ -390,25 +420,7 @@ impl EnvSlot {
             scripted_return,
         };
         self.phase.index += 1;
-        let next_kind = match cause {
-            Some(cause) => {
-                self.reset(cause)?;
-                self.first_kind()
-            }
-            None if scripted_return.is_some() => {
-                self.phase.phases_since_reset += 1;
-                self.first_kind()
-            }
-            None => {
-                self.phase.phases_since_reset += 1;
-                let context = GoalContext {
-                    previous_kind: kind,
-                    task_goal_satisfied: self.task.task_goal_satisfied(),
-                    phases_since_reset: self.phase.phases_since_reset,
-                };
-                self.regime.goal_kind(&context, &mut self.streams.regime)
-            }
-        };
+        let next_kind = self.next_kind(kind, cause, scripted_return.is_some())?;
         self.begin_phase(next_kind)?;
         record.env_resets = self.counters.resets;
         self.task.observe(obs).map_err(|e| HarnessError::task(self.index, e))?;

@@ -28,6 +28,11 @@ struct BackMemory {
     forward: Memory,
     /// Where the object goes (x, y), chosen at the drive's first step.
     target: [f32; 2],
+    /// The configuration of the last step, and whether it lowered the lift.
+    last_q: Option<[f64; 4]>,
+    /// A configuration where lowering was blocked (a link would enter the container): a
+    /// PickUp is tried from there, whatever the height rule says.
+    lower_blocked_at: Option<[f64; 4]>,
 }
 
 /// The scripted backward oracle of SPP.
@@ -111,6 +116,11 @@ impl SppBackwardOracle {
         if object_placed(p, 0.0) {
             return go_home(&p.q);
         }
+        let blocked_here = mem.lower_blocked_at == Some(p.q);
+        if !p.held && blocked_here && mem.forward.failed_pick_at != Some(p.q) {
+            // Deep in a container: as low as the robot goes; the grasp may still reach.
+            return a::PICK_UP;
+        }
         let goal = Vec3::new(mem.target[0], mem.target[1], TABLE_TOP + p.object_half.z);
         let put_down = Privileged { goal_is_container: false, goal, ..*p };
         self.forward.decide(&put_down, &mem.forward)
@@ -140,11 +150,20 @@ impl Agent for SppBackwardOracle {
             let env = input.envs[i];
             let mut mem = match self.memory.get(&env) {
                 Some(m) if !input.phase_start[i] => *m,
-                _ => BackMemory { forward: Memory::default(), target: put_down_target(&p) },
+                _ => BackMemory {
+                    forward: Memory::default(),
+                    target: put_down_target(&p),
+                    last_q: None,
+                    lower_blocked_at: None,
+                },
             };
             if mem.forward.last == Some(a::PICK_UP) && !p.held {
                 mem.forward.failed_pick_at = Some(p.q);
             }
+            if mem.forward.last == Some(a::minus(LIFT)) && mem.last_q == Some(p.q) {
+                mem.lower_blocked_at = Some(p.q);
+            }
+            mem.last_q = Some(p.q);
             let action = self.decide(&p, &mem);
             mem.forward.last = Some(action);
             self.memory.insert(env, mem);
