@@ -11,10 +11,10 @@ use thiserror::Error;
 
 use crate::goal::GoalKind;
 use crate::measure_state::MeasureState;
-use crate::observation::Observation;
+use crate::observation::{Observation, ObservationSpace};
 use crate::rng::{stream, StreamRng};
 use crate::space::Action;
-use crate::task::{StepOutcome, Task, TaskMode};
+use crate::task::{StepOutcome, Task, TaskMode, TaskSpec};
 use crate::task_factory::{TaskFactory, TaskOptions, TaskRequest};
 
 /// A failed check.
@@ -162,37 +162,8 @@ fn check_instance(
     for (i, (_, o)) in ta.iter().enumerate() {
         space.check(o).map_err(|e| fail("observation space", format!("step {i}: {e}")))?;
     }
-    // Measure states.
-    let mut m = MeasureState::default();
-    a.measure_state(&mut m);
-    for key in &spec.measure_keys {
-        match m.get(&key.name) {
-            Some(v) if v.len() == key.dim && v.iter().all(|x| x.is_finite()) => {}
-            other => {
-                return Err(fail(
-                    "measure state",
-                    format!("key `{}` is {other:?}, dim {}", key.name, key.dim),
-                ))
-            }
-        }
-    }
-    // Goals honoured.
-    for kind in GoalKind::ALL {
-        let g = a.sample_goal(kind, &mut stream(3, "goal-check", kind.index() as u64));
-        if g.kind != kind {
-            return Err(fail("goals", format!("asked for a {kind} goal, got a {} goal", g.kind)));
-        }
-        a.set_goal(&g).map_err(|e| fail("goals", e.to_string()))?;
-        let mut o = Observation::default();
-        a.observe(&mut o).map_err(|e| fail("goals", e.to_string()))?;
-        if a.goal() != &g || o.goal_kind != Some(kind) {
-            return Err(fail(
-                "goals",
-                format!("set a {kind} goal, the task reports {:?}", o.goal_kind),
-            ));
-        }
-        space.check(&o).map_err(|e| fail("observation space", e.to_string()))?;
-    }
+    check_measure_state(a, &spec, fail)?;
+    check_goals(a, &space, fail)?;
     // Snapshot / restore round trip.
     let snap = a.snapshot().map_err(|e| fail("snapshot", e.to_string()))?;
     let after = run(a)?;
@@ -213,4 +184,51 @@ fn check_instance(
         ));
     }
     Ok(5 * STEPS as u64)
+}
+
+/// Every measure key of `spec` is in the task's measure state, finite, of its dimension.
+fn check_measure_state(
+    a: &mut dyn Task,
+    spec: &TaskSpec,
+    fail: &dyn Fn(&'static str, String) -> CheckFailure,
+) -> Result<(), CheckFailure> {
+    let mut m = MeasureState::default();
+    a.measure_state(&mut m);
+    for key in &spec.measure_keys {
+        match m.get(&key.name) {
+            Some(v) if v.len() == key.dim && v.iter().all(|x| x.is_finite()) => {}
+            other => {
+                return Err(fail(
+                    "measure state",
+                    format!("key `{}` is {other:?}, dim {}", key.name, key.dim),
+                ))
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Each goal kind asked for is the kind drawn, is taken, and shows in the observation.
+fn check_goals(
+    a: &mut dyn Task,
+    space: &ObservationSpace,
+    fail: &dyn Fn(&'static str, String) -> CheckFailure,
+) -> Result<(), CheckFailure> {
+    for kind in GoalKind::ALL {
+        let g = a.sample_goal(kind, &mut stream(3, "goal-check", kind.index() as u64));
+        if g.kind != kind {
+            return Err(fail("goals", format!("asked for a {kind} goal, got a {} goal", g.kind)));
+        }
+        a.set_goal(&g).map_err(|e| fail("goals", e.to_string()))?;
+        let mut o = Observation::default();
+        a.observe(&mut o).map_err(|e| fail("goals", e.to_string()))?;
+        if a.goal() != &g || o.goal_kind != Some(kind) {
+            return Err(fail(
+                "goals",
+                format!("set a {kind} goal, the task reports {:?}", o.goal_kind),
+            ));
+        }
+        space.check(&o).map_err(|e| fail("observation space", e.to_string()))?;
+    }
+    Ok(())
 }

@@ -227,13 +227,12 @@ class Run:
             path = self.env._native.attach_run(request, self._save)
             self.path = Path(path)
             return obs, info
-        path, obs, prompts, at_step, checkpoint, skipped = self.env._native.resume_run(
+        path, obs, prompts, at_step, checkpoint, skipped, run_seed = self.env._native.resume_run(
             str(root), request, seed, self._save, self._load
         )
         for why in skipped:
             warnings.warn(f"passing over a damaged checkpoint: {why}", stacklevel=2)
-        run_seed = int(json.loads((root / "run.json").read_text())["settings"]["seed"])
-        self.env._adopt_run(obs, run_seed)
+        self.env._adopt_run(obs, int(run_seed))
         self.path = Path(path)
         self.resumed_at_step = int(at_step)
         evals = self.path / "eval.jsonl"
@@ -254,13 +253,11 @@ class Run:
     ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         """``resume="auto"`` on a complete run: checks its settings, resets the env with its
         seed (no run attached: nothing is written) and hands the run back finished."""
-        self.env._native.check_complete_run(str(root), request, seed)
-        record = json.loads((root / "run.json").read_text())
-        run_seed = int(record["settings"]["seed"])
-        obs, info = self.env.reset(seed=run_seed)
+        run_seed = self.env._native.check_complete_run(str(root), request, seed)
+        obs, info = self.env.reset(seed=int(run_seed))
         self.path = root
         self.complete_before = True
-        self.resumed_at_step = int(record["settings"]["train_steps"])
+        self.resumed_at_step = self.train_steps  # checked equal to the run's
         evals = root / "eval.jsonl"
         if evals.exists():
             lines = evals.read_text().splitlines()

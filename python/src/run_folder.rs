@@ -13,7 +13,7 @@ use spp_benchmark::harness::{
     check_split_eval_every, evaluate_at_checkpoint, save_run_checkpoint, CheckpointEval,
     CheckpointSchedule, EvalPool, HarnessError,
 };
-use spp_benchmark::results::{ComponentRecord, RunDir, RunSettings};
+use spp_benchmark::results::{ComponentRecord, RunSettings};
 use spp_benchmark::{ObsMode, TaskFactory, TaskOptions};
 use spp_runner::{limits, RecordStart};
 
@@ -204,9 +204,7 @@ pub fn attach(state: &mut EnvState, req: RunRequest, save: Option<Py<PyAny>>) ->
     };
     let record = spp_runner::new_record(start, &state.spec);
     let root = req.out.join(&run_id);
-    let mut dir = RunDir::create(&root).map_err(errors::results)?;
-    dir.set_keep_checkpoints(record.keep_checkpoints);
-    dir.write_run(&record).map_err(errors::results)?;
+    let dir = spp_runner::session::open_new_run(&root, &record).map_err(errors::runner)?;
     state.out = Box::new(dir);
     state.run = Some(RunState {
         root: root.clone(),
@@ -300,13 +298,9 @@ pub fn after_step(
         Some(raised) => raised,
         None => agent.error_or(errors::harness(e)),
     })?;
-    run.record.counters = totals;
     run.record.threads = state.settings.threads;
-    spp_benchmark::results::write_json_atomic(
-        &run.root.join(spp_benchmark::results::names::RUN),
-        &run.record,
-    )
-    .map_err(errors::results)?;
+    spp_runner::session::record_checkpoint(&run.root, &mut run.record, totals)
+        .map_err(errors::runner)?;
     Ok(records.iter().map(|r| serde_json::to_string(r).unwrap_or_default()).collect())
 }
 
@@ -316,15 +310,7 @@ pub fn finish(state: &mut EnvState) -> PyResult<bool> {
     let steps = state.core.as_ref().map_or(0, |c| c.total_steps());
     let counters = state.core.as_ref().map(|c| c.totals()).unwrap_or_default();
     let complete = run.schedule.finished(steps) && run.schedule.done > 0;
-    if complete {
-        spp_runner::finish_record(&mut run.record, counters);
-    } else {
-        run.record.counters = counters;
-    }
-    spp_benchmark::results::write_json_atomic(
-        &run.root.join(spp_benchmark::results::names::RUN),
-        &run.record,
-    )
-    .map_err(errors::results)?;
+    spp_runner::session::finish_run(&run.root, &mut run.record, counters, complete)
+        .map_err(errors::runner)?;
     Ok(complete)
 }

@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
-use spp_benchmark::harness::checkpoint::latest_valid_checkpoint;
 use spp_benchmark::harness::{restore_run_checkpoint, CheckpointSchedule};
-use spp_benchmark::results::{RunDir, RunRecord};
+use spp_benchmark::results::RunRecord;
+use spp_runner::session::Continuation;
 
 use crate::env_state::EnvState;
 use crate::errors;
@@ -27,17 +27,20 @@ pub struct Resumed {
     pub checkpoint: Option<PathBuf>,
     /// Why newer checkpoints were passed over (torn or damaged).
     pub skipped: Vec<String>,
+    /// The run's seed (the envs were rebuilt with it).
+    pub seed: u64,
 }
 
 /// Checks that the complete Python-driven run in `dir` is the run this env and `req` ask for
 /// (the same settings as a resume checks, every differing field named), so that
-/// `resume="auto"` can hand it back as finished; reads only, writes nothing.
+/// `resume="auto"` can hand it back as finished; returns the run's seed. Reads only, writes
+/// nothing.
 pub fn check_complete(
     state: &EnvState,
     dir: &Path,
     req: &RunRequest,
     seed: Option<u64>,
-) -> PyResult<()> {
+) -> PyResult<u64> {
     check_request(req)?;
     let refuse = |why: String| errors::value(format!("cannot resume {}: {why}", dir.display()));
     let record = spp_benchmark::results::read_run(dir, spp_runner::CRATE_VERSION)
@@ -52,7 +55,7 @@ pub fn check_complete(
     if !differ.is_empty() {
         return Err(refuse(differ.join("; ")));
     }
-    Ok(())
+    Ok(record.settings.seed)
 }
 
 /// Every setting in which the stopped run `record` differs from what this env and `req` ask
@@ -102,6 +105,53 @@ fn has_files(dir: &Path) -> bool {
     std::fs::read_dir(dir).is_ok_and(|mut entries| entries.next().is_some())
 }
 
+/// Restores checkpoint `ckpt` into the started envs (`load(dir)` reads the agent's part) and
+/// the vector env's own state (autoreset mode, pending reset requests); returns the log byte
+/// lengths to cut back to. On failure the envs are dropped (nothing half-restored is used).
+fn restore(
+    py: Python<'_>,
+    state: &mut EnvState,
+    ckpt: &Path,
+    schedule: &mut CheckpointSchedule,
+    load: Option<&Py<PyAny>>,
+    refuse: &dyn Fn(String) -> PyErr,
+) -> PyResult<(u64, u64)> {
+    let task = state.factory.id();
+    let core = state.core.as_mut().expect("started by the caller");
+    let mut failure: Option<PyErr> = None;
+    let restored = py.detach(|| {
+        restore_run_checkpoint(ckpt, core, &task, schedule, |agent_dir| {
+            call_agent_io(load, "load", agent_dir, &mut failure)
+        })
+    });
+    let restored = match restored {
+        Ok(r) => r,
+        Err(e) => {
+            state.core = None;
+            return Err(failure.take().unwrap_or_else(|| errors::harness(e)));
+        }
+    };
+    let driver: Option<DriverState> = restored.driver.and_then(|v| serde_json::from_value(v).ok());
+    let ours = autoreset_name(state.settings.autoreset);
+    let driver = match driver {
+        Some(d) if d.autoreset == ours => d,
+        other => {
+            state.core = None;
+            return Err(refuse(match other {
+                Some(d) => format!("`autoreset_mode` is {} in the run, {ours} here", d.autoreset),
+                None => format!("checkpoint {} has no vector-env state", ckpt.display()),
+            }));
+        }
+    };
+    state.requests = vec![false; state.settings.num_envs];
+    for i in driver.reset_requests {
+        if let Some(r) = state.requests.get_mut(i) {
+            *r = true;
+        }
+    }
+    Ok((restored.train_log_bytes, restored.eval_log_bytes))
+}
+
 /// Continues the stopped Python-driven run in `dir`: checks that this env and `req` are the
 /// run's settings (naming every field that differs), rebuilds the envs with the run's seed,
 /// restores the newest undamaged checkpoint (passing over damaged ones; `load` reads its agent
@@ -133,14 +183,9 @@ pub fn resume(
     if !differ.is_empty() {
         return Err(refuse(differ.join("; ")));
     }
-    let (latest, skipped) = py.detach(|| latest_valid_checkpoint(&dir)).map_err(errors::harness)?;
-    if latest.is_none() && !skipped.is_empty() {
-        return Err(refuse(format!(
-            "no undamaged checkpoint ({}); nothing was changed",
-            skipped.join("; ")
-        )));
-    }
-    if let Some((_, ckpt)) = &latest {
+    let (latest, skipped) =
+        py.detach(|| spp_runner::session::checkpoint_to_resume(&dir)).map_err(errors::runner)?;
+    if let Some(ckpt) = &latest {
         if has_files(&ckpt.join("agent")) && load.is_none() {
             return Err(refuse(format!(
                 "its checkpoint {} holds the agent's state (written by `save`); give `load` to \
@@ -153,57 +198,22 @@ pub fn resume(
     let run_seed = record.settings.seed;
     py.detach(|| state.start(run_seed)).map_err(errors::harness)?;
     let mut schedule = CheckpointSchedule::new(req.train_steps, req.eval_every);
-    let mut logs = (0, 0);
-    if let Some((_, ckpt)) = &latest {
-        let task = state.factory.id();
-        let core = state.core.as_mut().expect("started above");
-        let mut failure: Option<PyErr> = None;
-        let restored = py.detach(|| {
-            restore_run_checkpoint(ckpt, core, &task, &mut schedule, |agent_dir| {
-                call_agent_io(load.as_ref(), "load", agent_dir, &mut failure)
-            })
-        });
-        let restored = match restored {
-            Ok(r) => r,
-            Err(e) => {
-                state.core = None;
-                return Err(failure.take().unwrap_or_else(|| errors::harness(e)));
-            }
-        };
-        let driver: DriverState =
-            restored.driver.and_then(|v| serde_json::from_value(v).ok()).ok_or_else(|| {
-                refuse(format!("checkpoint {} has no vector-env state", ckpt.display()))
-            })?;
-        let ours = autoreset_name(state.settings.autoreset);
-        if driver.autoreset != ours {
+    let logs = match &latest {
+        Some(ckpt) => restore(py, state, ckpt, &mut schedule, load.as_ref(), &refuse)?,
+        None => (0, 0),
+    };
+    let continuation = Continuation {
+        threads: state.settings.threads,
+        command_line: req.command_line.clone(),
+        keep_checkpoints: req.keep_checkpoints,
+    };
+    let run_dir =
+        spp_runner::session::reopen_run(&dir, logs, &mut record, continuation).map_err(|e| {
             state.core = None;
-            return Err(refuse(format!(
-                "`autoreset_mode` is {} in the run, {ours} here",
-                driver.autoreset
-            )));
-        }
-        state.requests = vec![false; state.settings.num_envs];
-        for i in driver.reset_requests {
-            if let Some(r) = state.requests.get_mut(i) {
-                *r = true;
-            }
-        }
-        logs = (restored.train_log_bytes, restored.eval_log_bytes);
-    }
-    let mut run_dir = RunDir::resume(&dir, logs.0, logs.1).map_err(|e| {
-        state.core = None;
-        errors::results(e)
-    })?;
-    spp_runner::continue_record(
-        &mut record,
-        state.settings.threads,
-        req.command_line.clone(),
-        req.keep_checkpoints,
-    );
-    run_dir.set_keep_checkpoints(record.keep_checkpoints);
-    run_dir.write_run(&record).map_err(errors::results)?;
+            errors::runner(e)
+        })?;
     let at_step = state.core.as_ref().map_or(0, |c| c.total_steps());
     state.out = Box::new(run_dir);
     state.run = Some(RunState { root: dir.clone(), record, schedule, pools, save });
-    Ok(Resumed { root: dir, at_step, checkpoint: latest.map(|(_, p)| p), skipped })
+    Ok(Resumed { root: dir, at_step, checkpoint: latest, skipped, seed: run_seed })
 }

@@ -362,7 +362,7 @@ impl NativeVecEnv {
     /// Continues the stopped run in `dir` (see `spp_bench.Run`): rebuilds the envs with the
     /// run's seed (`seed`, when given, must be it), restores the newest undamaged checkpoint
     /// (`load(dir)` reads the agent's part) and cuts the logs back to it. Returns
-    /// `(path, obs, prompts, at_step, checkpoint or None, skipped)`.
+    /// `(path, obs, prompts, at_step, checkpoint or None, skipped, the run's seed)`.
     #[pyo3(signature = (dir, request_json, seed=None, save=None, load=None))]
     fn resume_run<'py>(
         &self,
@@ -390,19 +390,21 @@ impl NativeVecEnv {
                 resumed.at_step.into_pyobject(py)?.into_any(),
                 checkpoint.into_pyobject(py)?.into_any(),
                 resumed.skipped.into_pyobject(py)?.into_any(),
+                resumed.seed.into_pyobject(py)?.into_any(),
             ],
         )
     }
 
     /// Checks that the complete run in `dir` has the settings of `request_json` (and `seed`,
-    /// when given): a `ValueError` naming each difference. Writes nothing.
+    /// when given): a `ValueError` naming each difference; returns the run's seed. Writes
+    /// nothing.
     #[pyo3(signature = (dir, request_json, seed=None))]
     fn check_complete_run(
         &self,
         dir: std::path::PathBuf,
         request_json: &str,
         seed: Option<u64>,
-    ) -> PyResult<()> {
+    ) -> PyResult<u64> {
         let request = run_folder::parse_request(request_json)?;
         let guard = self.lock()?;
         crate::run_resume::check_complete(&guard, &dir, &request, seed)

@@ -6,20 +6,16 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use spp_benchmark::harness::checkpoint::latest_valid_checkpoint;
 use spp_benchmark::harness::{
     check_split_eval_every, Counters, HarnessError, HarnessEvents, RunSummary, Trainer,
 };
 use spp_benchmark::record::Recorder;
-use spp_benchmark::results::{
-    names, write_json_atomic, ComponentRecord, EvalRecord, RunDir, RunRecord, RunSettings,
-};
+use spp_benchmark::results::{ComponentRecord, EvalRecord, RunDir, RunRecord, RunSettings};
 use spp_benchmark::{ObsMode, TaskFactory, TaskMode, TaskOptions, TaskRequest, TaskSpec};
 
 use crate::new_run::NewRun;
-use crate::run_record::{
-    continue_record, default_run_id, finish_record, new_record, resumable_record, RecordStart,
-};
+use crate::run_record::{default_run_id, new_record, resumable_record, RecordStart};
+use crate::session::{self, Continuation};
 use crate::{agent_config, memory, train_config, Registry, RunnerError};
 
 type Result<T, E = RunnerError> = std::result::Result<T, E>;
@@ -122,16 +118,7 @@ pub fn execute(
     if let Some((episodes, _)) = &recording {
         check_recorded_episodes(factory, &settings, episodes)?;
     }
-    let needs = memory::estimate(
-        &spec,
-        settings.num_envs,
-        crate::EVAL_BATCH,
-        &settings.agent,
-        settings.agent_config.as_deref(),
-        settings.train_steps,
-        &settings.regime,
-    )?;
-    memory::check_fits(&needs, memory::available_memory())?;
+    check_memory(&spec, &settings)?;
     let regime_probe = registry.regime(&settings.regime, &spec)?;
     let mut trainer = Trainer::new(
         factory,
@@ -152,8 +139,6 @@ pub fn execute(
             start_new_record(new, settings, &spec, &trainer, agent.as_ref(), probe, invocation)?
         }
     };
-    run_dir.set_keep_checkpoints(record.keep_checkpoints);
-    run_dir.write_run(&record)?;
     let root = run_dir.root().to_path_buf();
     let mut keeper = RunJsonKeeper { root: &root, record: record.clone(), inner: events };
     let summary = match trainer.run(agent.as_mut(), &mut run_dir, &mut keeper) {
@@ -163,9 +148,23 @@ pub fn execute(
         }
         Err(e) => return Err(e.into()),
     };
-    finish_record(&mut record, summary.totals.clone());
-    run_dir.write_run(&record)?;
+    session::finish_run(&root, &mut record, summary.totals.clone(), true)?;
     Ok(Finished { root, summary })
+}
+
+/// Refuses a run whose estimated memory (envs, evaluation batch, the agent's buffers) does
+/// not fit in this machine's available memory, before anything is built.
+fn check_memory(spec: &TaskSpec, settings: &RunSettings) -> Result<()> {
+    let needs = memory::estimate(
+        spec,
+        settings.num_envs,
+        crate::EVAL_BATCH,
+        &settings.agent,
+        settings.agent_config.as_deref(),
+        settings.train_steps,
+        &settings.regime,
+    )?;
+    memory::check_fits(&needs, memory::available_memory())
 }
 
 /// Creates a new run's folder and its first record (agent, regime, simulator, counters).
@@ -179,7 +178,7 @@ fn start_new_record(
     invocation: Invocation,
 ) -> Result<(RunDir, RunRecord)> {
     let run_id = new.run_id.clone().unwrap_or_else(|| default_run_id(&settings));
-    let run_dir = RunDir::create(&new.out.join(&run_id))?;
+    let root = new.out.join(&run_id);
     let start = RecordStart {
         run_id,
         agent: ComponentRecord { name: agent.name(), params: agent.params() },
@@ -193,7 +192,8 @@ fn start_new_record(
         keep_checkpoints: invocation.keep_checkpoints,
         settings,
     };
-    Ok((run_dir, new_record(start, spec)))
+    let record = new_record(start, spec);
+    Ok((session::open_new_run(&root, &record)?, record))
 }
 
 /// Refuses an invocation's bad counts (threads, `keep_checkpoints`), naming the accepted range.
@@ -215,28 +215,20 @@ fn resume_from_checkpoint(
     mut record: RunRecord,
     invocation: Invocation,
 ) -> Result<(RunDir, RunRecord)> {
-    let (latest, skipped) = latest_valid_checkpoint(dir)?;
-    if latest.is_none() && !skipped.is_empty() {
-        return Err(RunnerError::Invalid(format!(
-            "cannot resume {}: no undamaged checkpoint ({}); nothing was changed",
-            dir.display(),
-            skipped.join("; ")
-        )));
-    }
+    let (latest, skipped) = session::checkpoint_to_resume(dir)?;
     for why in &skipped {
         eprintln!("warning: passing over a damaged checkpoint: {why}");
     }
-    let (train_bytes, eval_bytes) = match latest {
-        Some((_, ckpt)) => trainer.restore(&ckpt, agent)?,
+    let logs = match latest {
+        Some(ckpt) => trainer.restore(&ckpt, agent)?,
         None => (0, 0),
     };
-    let run_dir = RunDir::resume(dir, train_bytes, eval_bytes)?;
-    continue_record(
-        &mut record,
-        invocation.threads,
-        invocation.command_line,
-        invocation.keep_checkpoints,
-    );
+    let continuation = Continuation {
+        threads: invocation.threads,
+        command_line: invocation.command_line,
+        keep_checkpoints: invocation.keep_checkpoints,
+    };
+    let run_dir = session::reopen_run(dir, logs, &mut record, continuation)?;
     Ok((run_dir, record))
 }
 
@@ -312,8 +304,7 @@ impl HarnessEvents for RunJsonKeeper<'_> {
         self.inner.eval_finished(record);
     }
     fn checkpoint_saved(&mut self, path: &Path, totals: &Counters) {
-        self.record.counters = totals.clone();
-        if let Err(e) = write_json_atomic(&self.root.join(names::RUN), &self.record) {
+        if let Err(e) = session::record_checkpoint(self.root, &mut self.record, totals.clone()) {
             eprintln!("warning: could not update run.json: {e}");
         }
         self.inner.checkpoint_saved(path, totals);

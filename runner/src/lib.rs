@@ -13,6 +13,7 @@ pub mod new_run;
 pub mod registry;
 pub mod run_record;
 pub mod run_settings;
+pub mod session;
 pub mod trajectory;
 
 use std::path::PathBuf;
@@ -67,6 +68,14 @@ pub enum RunnerError {
     /// A result file could not be read or written.
     #[error(transparent)]
     Results(#[from] ResultsError),
+    /// Every checkpoint of a run to resume is damaged: nothing is changed.
+    #[error("cannot resume {}: no undamaged checkpoint ({why}); nothing was changed", dir.display())]
+    NoUndamagedCheckpoint {
+        /// The run folder.
+        dir: PathBuf,
+        /// Why each checkpoint was passed over.
+        why: String,
+    },
     /// The run stopped at the test hook `interrupt_at_step`; its folder can be resumed.
     #[error("run interrupted at {at_step} env steps; continue it with --resume {}", root.display())]
     Interrupted {

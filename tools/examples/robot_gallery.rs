@@ -7,6 +7,7 @@ use std::path::Path;
 
 use glam::{Mat4, Vec3};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use rapier3d::math::Pose;
 use spp_tasks::sim::assets::Catalogue;
 use spp_tasks::sim::render::{save_png, Camera, Light, Material, Pattern, Renderer, Scene, View};
 use spp_tasks::sim::robot::{robot, to_pose, RobotModel};
@@ -63,25 +64,23 @@ fn table(s: &mut Scene, at: Vec3) {
     }
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/robots");
-    std::fs::create_dir_all(&out)?;
-    let catalogue = Catalogue::builtin();
-    let mut renderer = Renderer::new()?;
-    println!("adapter: {}", renderer.adapter().name);
-
-    // Stretch beside the SPP table, its arm reaching over it.
+/// The Stretch beside the SPP table, its arm reaching over it; with its wrist camera's pose.
+fn stretch_scene(catalogue: &Catalogue) -> Result<(Scene, Pose), Box<dyn std::error::Error>> {
     let stretch = robot("stretch_re1")?;
     let mut spp = room(Pattern::Checker);
     table(&mut spp, Vec3::new(0.0, -0.75, 0.0));
-    add_prop(&mut spp, &catalogue, "striped plate", Vec3::new(0.05, -0.75, 0.64), 3);
-    add_prop(&mut spp, &catalogue, "red apple", Vec3::new(-0.2, -0.6, 0.64), 4);
+    add_prop(&mut spp, catalogue, "striped plate", Vec3::new(0.05, -0.75, 0.64), 3);
+    add_prop(&mut spp, catalogue, "red apple", Vec3::new(-0.2, -0.6, 0.64), 4);
     let q = [0.0, 0.55, 0.3, 0.0];
     add_robot(&mut spp, &stretch, Isometry3::identity(), &q);
     let wrist_link = stretch.link("wrist_camera")?;
     let wrist = to_pose(&stretch.link_poses(&Isometry3::identity(), &q)[wrist_link]);
 
-    // Sawyer at its table with a peg and the box.
+    Ok((spp, wrist))
+}
+
+/// The Sawyer at its table with a peg and the box.
+fn sawyer_scene(catalogue: &Catalogue) -> Result<Scene, Box<dyn std::error::Error>> {
     let sawyer = robot("sawyer")?;
     let mut peg = room(Pattern::Plain);
     // The Sawyer stands on its table (top at z = 0); the room's floor is 0.8 m below.
@@ -91,7 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let top = Mat4::from_translation(Vec3::new(0.0, 0.6, -0.02));
     let wood = Material::patterned([0.5, 0.4, 0.3], Pattern::Wood);
     peg.add_shape(Shape::Box { half: [0.7, 0.5, 0.02] }, top, wood, 2);
-    add_prop(&mut peg, &catalogue, "blue cube", Vec3::new(0.1, 0.6, 0.0), 3);
+    add_prop(&mut peg, catalogue, "blue cube", Vec3::new(0.1, 0.6, 0.0), 3);
     let peg_box = Mat4::from_translation(Vec3::new(-0.3, 0.6, 0.06));
     peg.add_shape(
         Shape::Box { half: [0.06, 0.1, 0.06] },
@@ -105,12 +104,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     qs[5] = -0.6;
     add_robot(&mut peg, &sawyer, Isometry3::identity(), &qs);
 
-    // The LoCoBot-like base in a room with furniture.
+    Ok(peg)
+}
+
+/// The LoCoBot-like base in a room with furniture.
+fn locobot_scene(catalogue: &Catalogue) -> Result<Scene, Box<dyn std::error::Error>> {
     let locobot = robot("locobot")?;
     let mut nav = room(Pattern::Wood);
-    add_prop(&mut nav, &catalogue, "fridge", Vec3::new(1.2, 0.6, 0.0), 3);
-    add_prop(&mut nav, &catalogue, "shelves", Vec3::new(1.1, -0.8, 0.0), 4);
-    add_prop(&mut nav, &catalogue, "house plant", Vec3::new(-0.6, 1.0, 0.0), 5);
+    add_prop(&mut nav, catalogue, "fridge", Vec3::new(1.2, 0.6, 0.0), 3);
+    add_prop(&mut nav, catalogue, "shelves", Vec3::new(1.1, -0.8, 0.0), 4);
+    add_prop(&mut nav, catalogue, "house plant", Vec3::new(-0.6, 1.0, 0.0), 5);
     let yaw = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.3);
     add_robot(
         &mut nav,
@@ -118,6 +121,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Isometry3::from_parts(Translation3::identity(), yaw),
         &[0.0, 0.2],
     );
+
+    Ok(nav)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/robots");
+    std::fs::create_dir_all(&out)?;
+    let catalogue = Catalogue::builtin();
+    let mut renderer = Renderer::new()?;
+    println!("adapter: {}", renderer.adapter().name);
+
+    let (spp, wrist) = stretch_scene(&catalogue)?;
+    let peg = sawyer_scene(&catalogue)?;
+    let nav = locobot_scene(&catalogue)?;
 
     let third = |eye: Vec3, target: Vec3| Camera::look_at(eye, target, 55.0, 320, 240);
     let wrist_camera = Camera {

@@ -239,6 +239,71 @@ fn build_scene(
     scene
 }
 
+/// The navigation grid of a furnished plan: walls low enough to block the robot, furniture
+/// and floor objects are obstacles.
+fn nav_grid(
+    plan: &Floorplan,
+    walls: &[Part],
+    furniture: &[Furniture],
+    objects: &[GoalObject],
+) -> NavGrid {
+    let mut obstacles: Vec<Rect> = walls
+        .iter()
+        .map(Part::aabb)
+        .filter(|b| b.min.z < ROBOT_HEIGHT)
+        .map(|b| to_rect(&b))
+        .collect();
+    obstacles.extend(furniture.iter().map(|f| f.footprint));
+    obstacles.extend(
+        objects.iter().filter(|o| o.category.support() == Support::Floor).map(|o| to_rect(&o.aabb)),
+    );
+    NavGrid::build(plan.outline, obstacles)
+}
+
+/// Whether every room of the plan has a reachable cell.
+fn every_room_reachable(plan: &Floorplan, nav: &NavGrid) -> bool {
+    plan.rooms.iter().all(|(r, _)| {
+        (0..nav.reachable.len()).any(|c| {
+            nav.reachable[c] && {
+                let [x, y] = nav.centre(c);
+                r.contains(x, y)
+            }
+        })
+    })
+}
+
+/// Every box that blocks a line of sight, with the instance ID it shows as: walls, each
+/// furniture piece's parts, each object's parts.
+fn occluders_of(
+    walls: &[Part],
+    furniture: &[Furniture],
+    objects: &[GoalObject],
+) -> Vec<(Aabb, u32)> {
+    let mut occluders: Vec<(Aabb, u32)> = walls.iter().map(|p| (p.aabb(), WALL_ID)).collect();
+    for (i, f) in furniture.iter().enumerate() {
+        occluders.extend(f.parts.iter().map(|p| (p.aabb(), FURNITURE_ID + i as u32)));
+    }
+    for o in objects {
+        occluders.extend(o.parts.iter().map(|p| (p.aabb(), o.id)));
+    }
+    occluders
+}
+
+/// Per category, the geodesic distance field to its instances' viewpoints.
+fn distance_fields(nav: &NavGrid, objects: &[GoalObject]) -> Vec<Vec<f32>> {
+    Category::ALL
+        .iter()
+        .map(|c| {
+            let sources: Vec<(usize, f32)> = objects
+                .iter()
+                .filter(|o| o.category == *c)
+                .flat_map(|o| o.viewpoints.iter().map(|&v| (v, 0.0)))
+                .collect();
+            nav.distance_field(&sources)
+        })
+        .collect()
+}
+
 impl House {
     /// Generates the house of `seed` (deterministic: the same seed gives the same house).
     pub fn generate(seed: u64) -> Result<House, HouseError> {
@@ -257,40 +322,13 @@ impl House {
                     continue;
                 }
             };
-            let mut obstacles: Vec<Rect> = walls
-                .iter()
-                .map(Part::aabb)
-                .filter(|b| b.min.z < ROBOT_HEIGHT)
-                .map(|b| to_rect(&b))
-                .collect();
-            obstacles.extend(furniture.iter().map(|f| f.footprint));
-            obstacles.extend(
-                objects
-                    .iter()
-                    .filter(|o| o.category.support() == Support::Floor)
-                    .map(|o| to_rect(&o.aabb)),
-            );
-            let nav = NavGrid::build(plan.outline, obstacles);
-            let every_room = plan.rooms.iter().all(|(r, _)| {
-                (0..nav.reachable.len()).any(|c| {
-                    nav.reachable[c] && {
-                        let [x, y] = nav.centre(c);
-                        r.contains(x, y)
-                    }
-                })
-            });
+            let nav = nav_grid(&plan, &walls, &furniture, &objects);
+            let every_room = every_room_reachable(&plan, &nav);
             if !every_room {
                 reason = "a room has no reachable cell".into();
                 continue;
             }
-            let mut occluders: Vec<(Aabb, u32)> =
-                walls.iter().map(|p| (p.aabb(), WALL_ID)).collect();
-            for (i, f) in furniture.iter().enumerate() {
-                occluders.extend(f.parts.iter().map(|p| (p.aabb(), FURNITURE_ID + i as u32)));
-            }
-            for o in &objects {
-                occluders.extend(o.parts.iter().map(|p| (p.aabb(), o.id)));
-            }
+            let mut occluders = occluders_of(&walls, &furniture, &objects);
             for o in objects.iter_mut() {
                 o.viewpoints = viewpoints(&nav, o, &occluders);
             }
@@ -311,17 +349,7 @@ impl House {
                 continue;
             }
             occluders.retain(|(_, id)| *id < OBJECT_ID || objects.iter().any(|o| o.id == *id));
-            let fields = Category::ALL
-                .iter()
-                .map(|c| {
-                    let sources: Vec<(usize, f32)> = objects
-                        .iter()
-                        .filter(|o| o.category == *c)
-                        .flat_map(|o| o.viewpoints.iter().map(|&v| (v, 0.0)))
-                        .collect();
-                    nav.distance_field(&sources)
-                })
-                .collect::<Vec<_>>();
+            let fields = distance_fields(&nav, &objects);
             debug_assert_eq!(fields.len(), CATEGORY_COUNT);
             let scene = build_scene(&plan, &walls, &floors, &furniture, &objects, &mut look_rng);
             return Ok(House {

@@ -141,6 +141,43 @@ pub(super) fn furnish(plan: &Floorplan, rng: &mut StreamRng) -> Vec<Furniture> {
     placed
 }
 
+/// A spot for an object of `category` (footprint `half`, `height` tall) on a furniture
+/// surface with room for it: a surface drawn among those it fits (televisions mostly on TV
+/// stands), a point on it, a yaw jitter; `None` when no surface fits.
+fn surface_spot(
+    category: Category,
+    half: [f32; 2],
+    height: f32,
+    furniture: &[Furniture],
+    rng: &mut StreamRng,
+) -> Option<(Vec3, f32)> {
+    let fits = |s: &Surface, yaw: f32| {
+        let need = turned(half, yaw);
+        let have = turned(s.half, yaw);
+        s.headroom > height + 0.02 && have[0] >= need[0] && have[1] >= need[1]
+    };
+    let candidates: Vec<(Surface, f32)> = furniture
+        .iter()
+        .filter(|f| {
+            category != Category::Television
+                || f.kind == FurnitureKind::TvStand
+                || rng.random_bool(0.2)
+        })
+        .flat_map(|f| f.surfaces.iter().copied())
+        .filter(|(s, yaw)| fits(s, *yaw))
+        .collect();
+    if candidates.is_empty() {
+        return None;
+    }
+    let (s, yaw) = candidates[rng.random_range(0..candidates.len())];
+    let [ax, ay] = turned(s.half, yaw);
+    let [nx, ny] = turned(half, yaw);
+    let x = s.centre.x + rng.random_range(-(ax - nx)..=(ax - nx));
+    let y = s.centre.y + rng.random_range(-(ay - ny)..=(ay - ny));
+    let jitter = if category == Category::Television { 0.0 } else { rng.random_range(-0.6..0.6) };
+    Some((Vec3::new(x, y, s.centre.z), yaw + jitter))
+}
+
 /// Places the instances of every category; the category that found no place at all fails.
 pub(super) fn place_objects(
     plan: &Floorplan,
@@ -163,37 +200,7 @@ pub(super) fn place_objects(
             let height = local.max.z;
             let half = category.footprint();
             let spot = match category.support() {
-                Support::Surface => {
-                    let fits = |s: &Surface, yaw: f32| {
-                        let need = turned(half, yaw);
-                        let have = turned(s.half, yaw);
-                        s.headroom > height + 0.02 && have[0] >= need[0] && have[1] >= need[1]
-                    };
-                    let candidates: Vec<(Surface, f32)> = furniture
-                        .iter()
-                        .filter(|f| {
-                            category != Category::Television
-                                || f.kind == FurnitureKind::TvStand
-                                || rng.random_bool(0.2)
-                        })
-                        .flat_map(|f| f.surfaces.iter().copied())
-                        .filter(|(s, yaw)| fits(s, *yaw))
-                        .collect();
-                    if candidates.is_empty() {
-                        continue;
-                    }
-                    let (s, yaw) = candidates[rng.random_range(0..candidates.len())];
-                    let [ax, ay] = turned(s.half, yaw);
-                    let [nx, ny] = turned(half, yaw);
-                    let x = s.centre.x + rng.random_range(-(ax - nx)..=(ax - nx));
-                    let y = s.centre.y + rng.random_range(-(ay - ny)..=(ay - ny));
-                    let jitter = if category == Category::Television {
-                        0.0
-                    } else {
-                        rng.random_range(-0.6..0.6)
-                    };
-                    Some((Vec3::new(x, y, s.centre.z), yaw + jitter))
-                }
+                Support::Surface => surface_spot(category, half, height, furniture, rng),
                 Support::Floor => {
                     let (room, _) = plan.rooms[rng.random_range(0..plan.rooms.len())];
                     draw_spot(&room, half, true, rng).map(|(x, y, yaw)| (Vec3::new(x, y, 0.0), yaw))

@@ -88,40 +88,56 @@ pub fn profile(
     let observe = per_call(steps, || task.observe(&mut obs).expect("state mode renders nothing"));
     fig("observe, state mode", observe * 1e6, "us");
     if rgb_frames > 0 {
-        let renderer = render_pool().map_err(|e| TaskError::Other(e.to_string()))?;
-        let mut rgb = SawyerPegTask::new(config.clone(), arm, ObsMode::Rgb, Some(renderer))?;
-        rgb.reset(3)?;
-        rgb.observe(&mut obs)?;
-        let render = per_call(rgb_frames, || {
-            let a = random_action(&mut rng);
-            rgb.step(&a).expect("valid action");
-            rgb.observe(&mut obs).expect("a frame");
-        });
-        fig("step + observe, rgb mode (two 84x84 views, one submission)", render * 1e3, "ms");
-        let scene = rgb.bench.scene();
-        let build = per_call(rgb_frames, || {
-            std::hint::black_box(rgb.bench.scene());
-        });
-        fig("  of which the render scene (instances from the physics)", build * 1e3, "ms");
-        let views = [
-            View { scene: 0, camera: rgb.third_person_camera() },
-            View { scene: 0, camera: rgb.wrist_camera() },
-        ];
-        for envs in [1usize, 8] {
-            let scenes = vec![scene.clone(); envs];
-            let batch: Vec<View> = (0..envs)
-                .flat_map(|e| views.iter().map(move |v| View { scene: e, camera: v.camera }))
-                .collect();
-            let mut r = renderer.acquire().map_err(|e| TaskError::Other(e.to_string()))?;
-            let t = per_call(rgb_frames / envs as u64 + 1, || {
-                r.render(&scenes, &batch, false).expect("render");
-            });
-            fig(
-                &format!("  render {} views of {envs} env(s) in one submission", batch.len()),
-                t * 1e3,
-                "ms",
-            );
-        }
+        profile_rgb(config, arm, rgb_frames, &mut rng, &mut out)?;
     }
     Ok(out)
+}
+
+/// The rgb-mode figures of [`profile`]: `frames` observed steps of one env, the render scene
+/// and batched renders of 1 and 8 envs' views.
+fn profile_rgb(
+    config: &SawyerPegConfig,
+    arm: Arc<Arm>,
+    rgb_frames: u64,
+    rng: &mut StreamRng,
+    out: &mut Vec<Figure>,
+) -> Result<(), TaskError> {
+    let mut fig =
+        |name: &str, value: f64, unit| out.push(Figure { name: name.into(), value, unit });
+    let mut obs = Observation::default();
+    let renderer = render_pool().map_err(|e| TaskError::Other(e.to_string()))?;
+    let mut rgb = SawyerPegTask::new(config.clone(), arm, ObsMode::Rgb, Some(renderer))?;
+    rgb.reset(3)?;
+    rgb.observe(&mut obs)?;
+    let render = per_call(rgb_frames, || {
+        let a = random_action(rng);
+        rgb.step(&a).expect("valid action");
+        rgb.observe(&mut obs).expect("a frame");
+    });
+    fig("step + observe, rgb mode (two 84x84 views, one submission)", render * 1e3, "ms");
+    let scene = rgb.bench.scene();
+    let build = per_call(rgb_frames, || {
+        std::hint::black_box(rgb.bench.scene());
+    });
+    fig("  of which the render scene (instances from the physics)", build * 1e3, "ms");
+    let views = [
+        View { scene: 0, camera: rgb.third_person_camera() },
+        View { scene: 0, camera: rgb.wrist_camera() },
+    ];
+    for envs in [1usize, 8] {
+        let scenes = vec![scene.clone(); envs];
+        let batch: Vec<View> = (0..envs)
+            .flat_map(|e| views.iter().map(move |v| View { scene: e, camera: v.camera }))
+            .collect();
+        let mut r = renderer.acquire().map_err(|e| TaskError::Other(e.to_string()))?;
+        let t = per_call(rgb_frames / envs as u64 + 1, || {
+            r.render(&scenes, &batch, false).expect("render");
+        });
+        fig(
+            &format!("  render {} views of {envs} env(s) in one submission", batch.len()),
+            t * 1e3,
+            "ms",
+        );
+    }
+    Ok(())
 }

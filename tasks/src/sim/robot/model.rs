@@ -143,6 +143,35 @@ fn shape(link: &str, g: &urdf_rs::Geometry) -> Result<Shape, RobotError> {
     Ok(s)
 }
 
+/// A URDF joint's kind and limits: revolute and prismatic joints need finite limits
+/// (lower < upper), continuous ones have none, fixed ones none to speak of.
+fn kind_and_limits(j: &urdf_rs::Joint) -> Result<(JointKind, (f64, f64)), RobotError> {
+    let kind = match j.joint_type {
+        urdf_rs::JointType::Fixed => JointKind::Fixed,
+        urdf_rs::JointType::Revolute => JointKind::Revolute,
+        urdf_rs::JointType::Continuous => JointKind::Continuous,
+        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+        ref other => {
+            return Err(RobotError::UnsupportedJoint {
+                joint: j.name.clone(),
+                kind: format!("{other:?}").to_lowercase(),
+            })
+        }
+    };
+    let limits = match kind {
+        JointKind::Revolute | JointKind::Prismatic => {
+            let (lo, hi) = (j.limit.lower, j.limit.upper);
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return Err(RobotError::MissingLimits(j.name.clone()));
+            }
+            (lo, hi)
+        }
+        JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+        JointKind::Fixed => (0.0, 0.0),
+    };
+    Ok((kind, limits))
+}
+
 impl RobotModel {
     /// Parses and checks a URDF document.
     pub fn from_urdf(text: &str) -> Result<Self, RobotError> {
@@ -204,29 +233,7 @@ impl RobotModel {
         let mut joints = Vec::new();
         for &o in order.iter().skip(1) {
             let j = &robot.joints[parent_of[o].expect("non-root links have a parent")];
-            let kind = match j.joint_type {
-                urdf_rs::JointType::Fixed => JointKind::Fixed,
-                urdf_rs::JointType::Revolute => JointKind::Revolute,
-                urdf_rs::JointType::Continuous => JointKind::Continuous,
-                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-                ref other => {
-                    return Err(RobotError::UnsupportedJoint {
-                        joint: j.name.clone(),
-                        kind: format!("{other:?}").to_lowercase(),
-                    })
-                }
-            };
-            let limits = match kind {
-                JointKind::Revolute | JointKind::Prismatic => {
-                    let (lo, hi) = (j.limit.lower, j.limit.upper);
-                    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                        return Err(RobotError::MissingLimits(j.name.clone()));
-                    }
-                    (lo, hi)
-                }
-                JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
-                JointKind::Fixed => (0.0, 0.0),
-            };
+            let (kind, limits) = kind_and_limits(j)?;
             let axis = Vector3::from(j.axis.xyz.0);
             let axis = Unit::try_new(axis, 1e-9).unwrap_or(Vector3::x_axis());
             joints.push(Joint {
