@@ -110,3 +110,54 @@ def pick_device(name: str) -> torch.device:
     if name == "cuda" and not torch.cuda.is_available():
         raise ValueError("device cuda: torch sees no CUDA GPU here; accepted: auto, cpu")
     return torch.device(name)
+
+
+def split_steps(text: str) -> tuple[str, int]:
+    """``SPLIT=STEPS`` as a pair (an ``argparse`` error naming the bad value otherwise)."""
+    split, _, steps = text.partition("=")
+    if not split or not steps.isdigit() or int(steps) == 0:
+        raise SystemExit(
+            f"--split-eval-every `{text}`; accepted: SPLIT=STEPS, STEPS a positive integer"
+        )
+    return split, int(steps)
+
+
+def build_parser(tasks: list[str]) -> argparse.ArgumentParser:
+    """The command line of ``ppo_torch.py`` for ``tasks`` (settings left out take the task's
+    protocol values)."""
+    p = argparse.ArgumentParser(description="PPO (PyTorch) on an spp_bench task")
+    p.add_argument("--task", default="spp", choices=tasks)
+    p.add_argument("--obs-mode", default="state", choices=["state", "rgb"])
+    p.add_argument("--regime", default="ours-std")
+    p.add_argument("--splits", default=None, help="comma-separated eval splits")
+    p.add_argument("--train-steps", type=int, default=500_000)
+    p.add_argument("--eval-every", type=int, default=50_000)
+    p.add_argument(
+        "--split-eval-every",
+        action="append",
+        default=[],
+        metavar="SPLIT=STEPS",
+        help="evaluate SPLIT only every STEPS env steps (a multiple of --eval-every) and at "
+        "the end",
+    )
+    p.add_argument("--episodes", type=int, default=None)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--num-envs", type=int, default=None)
+    p.add_argument(
+        "--option",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="task option, e.g. budget=2",
+    )
+    for name in SETTINGS:
+        flag = f"--{name.replace('_', '-')}"
+        if isinstance(COMMON.get(name), bool):
+            p.add_argument(flag, action="store_const", const="true", default=None)
+        else:
+            p.add_argument(flag, default=None, help=f"(default: {COMMON.get(name, 'protocol')})")
+    p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--out", default="runs")
+    p.add_argument("--run-id", default=None)
+    p.add_argument("--timing", default=None, help="write the time split as JSON to this file")
+    return p

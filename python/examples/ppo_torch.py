@@ -49,17 +49,19 @@ from torch.distributions import Categorical
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import torch_nets  # noqa: E402  (the sibling files, also when a sweep loads this one by path)
-from ppo_settings import COMMON, SETTINGS, hyper_parameters, pick_device  # noqa: E402
+from ppo_settings import (  # noqa: E402
+    SETTINGS,
+    build_parser,
+    hyper_parameters,
+    pick_device,
+    split_steps,
+)
 
 import spp_bench  # noqa: E402
 from spp_bench.sweep import Point, Trial  # noqa: E402
 
-GYM_IDS = {
-    "spp": "spp_bench/SPP-v2",
-    "sawyer-peg": "spp_bench/SawyerPeg-v3",
-    "objectnav": "spp_bench/ObjectNav-v1",
-    "line": "spp_bench/Line-v1",
-}
+GYM_IDS = {task: gym_id for gym_id, task in spp_bench.env_ids().items()}
+"""Task name -> Gymnasium id, for every registered task (its current version)."""
 
 
 class Observations:
@@ -387,58 +389,8 @@ def ppo_loss(
     return pg + hp.vf_coef * vl - hp.ent_coef * ent.mean()
 
 
-def split_steps(text: str) -> tuple[str, int]:
-    """``SPLIT=STEPS`` as a pair (an ``argparse`` error naming the bad value otherwise)."""
-    split, _, steps = text.partition("=")
-    if not split or not steps.isdigit() or int(steps) == 0:
-        raise SystemExit(
-            f"--split-eval-every `{text}`; accepted: SPLIT=STEPS, STEPS a positive integer"
-        )
-    return split, int(steps)
-
-
-def build_parser() -> argparse.ArgumentParser:
-    """The command line (settings left out take the task's protocol values)."""
-    p = argparse.ArgumentParser(description="PPO (PyTorch) on an spp_bench task")
-    p.add_argument("--task", default="spp", choices=sorted(GYM_IDS))
-    p.add_argument("--obs-mode", default="state", choices=["state", "rgb"])
-    p.add_argument("--regime", default="ours-std")
-    p.add_argument("--splits", default=None, help="comma-separated eval splits")
-    p.add_argument("--train-steps", type=int, default=500_000)
-    p.add_argument("--eval-every", type=int, default=50_000)
-    p.add_argument(
-        "--split-eval-every",
-        action="append",
-        default=[],
-        metavar="SPLIT=STEPS",
-        help="evaluate SPLIT only every STEPS env steps (a multiple of --eval-every) and at "
-        "the end",
-    )
-    p.add_argument("--episodes", type=int, default=None)
-    p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--num-envs", type=int, default=None)
-    p.add_argument(
-        "--option",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="task option, e.g. budget=2",
-    )
-    for name in SETTINGS:
-        flag = f"--{name.replace('_', '-')}"
-        if isinstance(COMMON.get(name), bool):
-            p.add_argument(flag, action="store_const", const="true", default=None)
-        else:
-            p.add_argument(flag, default=None, help=f"(default: {COMMON.get(name, 'protocol')})")
-    p.add_argument("--threads", type=int, default=1)
-    p.add_argument("--out", default="runs")
-    p.add_argument("--run-id", default=None)
-    p.add_argument("--timing", default=None, help="write the time split as JSON to this file")
-    return p
-
-
 def main() -> None:
-    a = build_parser().parse_args()
+    a = build_parser(sorted(GYM_IDS)).parse_args()
     if a.splits:
         splits = a.splits.split(",")
     else:  # the training split and the first evaluation split

@@ -105,7 +105,6 @@ def collect(
         task,
         regime="episodic",
         obs_mode="rgb",
-        seed=seed,
         options={"camera_px": camera_px},
         threads=threads,
     )

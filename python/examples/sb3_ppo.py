@@ -52,7 +52,7 @@ def main() -> None:
     p.add_argument("--out", default="runs")
     p.add_argument("--run-id", default=None)
     a = p.parse_args()
-    envs = spp_bench.VectorEnv(a.task, regime=a.regime, seed=a.seed, autoreset_mode="same-step")
+    envs = spp_bench.VectorEnv(a.task, regime=a.regime, autoreset_mode="same-step")
     run = spp_bench.Run(
         a.out,
         envs,

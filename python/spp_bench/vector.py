@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from typing import Any
 
 import gymnasium as gym
@@ -63,7 +64,11 @@ class VectorEnv(gym.vector.VectorEnv):
         regime: any ``spp-bench run --regime`` value (``episodic``, ``periodic-10k``,
             ``fb-rl-gt``, ``ours-std``, ``ours-l2:threshold=0.1``...).
         obs_mode: ``state`` or ``rgb``.
-        seed: run seed (every env's named RNG streams derive from it and the env index).
+        seed: **deprecated** (Gymnasium's one seed door is ``reset(seed=...)``, and
+            Gymnasium's own vector envs take no seed): the run seed of a first ``reset()``
+            called without one (warns). Give the seed to ``reset(seed=s)``: every env's named
+            RNG streams derive from it and the env index; a first ``reset()`` without any
+            seed starts run seed 0, so an unseeded script is still reproducible.
         options: task options (``{"budget": 2}``), as ``spp-bench run --option``.
         threads: worker threads for stepping and rendering (results never depend on it);
             default ``None``: one per core (``os.cpu_count()``), as ``spp-bench run`` does.
@@ -95,7 +100,7 @@ class VectorEnv(gym.vector.VectorEnv):
         split: str | None = None,
         regime: str = "episodic",
         obs_mode: str = "state",
-        seed: int = 0,
+        seed: int | None = None,
         options: dict[str, Any] | None = None,
         threads: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
@@ -125,7 +130,15 @@ class VectorEnv(gym.vector.VectorEnv):
         threads = default_threads() if threads is None else threads
         if isinstance(threads, bool) or not isinstance(threads, int | np.integer):
             raise TypeError(f"threads must be an integer or None, got {threads!r}")
-        self._seed_value = seed_of(seed)
+        if seed is not None:
+            warnings.warn(
+                "VectorEnv(seed=...) and gym.make(..., seed=...) are deprecated: as in "
+                "Gymnasium, give the seed to reset(seed=...) (it is used only as the run seed "
+                "of a first reset() without one)",
+                DeprecationWarning,
+                stacklevel=3,
+            )
+        self._seed_value = seed_of(0 if seed is None else seed)
         self._native = native_env(
             task,
             regime,

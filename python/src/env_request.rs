@@ -69,7 +69,7 @@ pub fn settings_of(
         None => EpisodeStart::Reset,
     };
     let spec = registry::spec(factory, obs_mode, &request.options)?;
-    let regime = spp_baselines::build_regime(&request.regime, &spec)
+    let regime = crate::registry::regime(&request.regime, &spec)
         .map_err(|e| errors::value(e.to_string()))?;
     spp_benchmark::harness::check_scripts(factory, &spec, regime.returns_by_script(), start)
         .map_err(|e| errors::value(e.to_string()))?;

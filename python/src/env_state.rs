@@ -115,7 +115,7 @@ impl EnvState {
         };
         let regime = s.regime.clone();
         let core = Lockstep::new(self.factory, &config, workers, &|spec| {
-            spp_baselines::build_regime(&regime, spec)
+            crate::registry::regime(&regime, spec)
         })?;
         self.settings.seed = seed;
         self.core = Some(core);

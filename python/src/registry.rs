@@ -3,7 +3,7 @@
 use std::sync::OnceLock;
 
 use pyo3::prelude::*;
-use spp_benchmark::{ObsMode, TaskFactory, TaskOptions, TaskSpec};
+use spp_benchmark::{ObsMode, RegimeError, ResetRegime, TaskFactory, TaskOptions, TaskSpec};
 use spp_runner::Registry;
 
 use crate::errors;
@@ -37,4 +37,12 @@ pub fn spec(
     options: &TaskOptions,
 ) -> PyResult<TaskSpec> {
     spp_runner::training_spec(factory, obs_mode, options).map_err(errors::runner)
+}
+
+/// The regime called `name` for `spec`, built by the registry (the one the CLI uses).
+pub fn regime(name: &str, spec: &TaskSpec) -> Result<Box<dyn ResetRegime>, RegimeError> {
+    match registry() {
+        Ok(r) => r.regime(name, spec),
+        Err(e) => Err(RegimeError::Config(e.to_string())),
+    }
 }

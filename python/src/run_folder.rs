@@ -184,7 +184,7 @@ pub fn attach(state: &mut EnvState, req: RunRequest, save: Option<Py<PyAny>>) ->
     }
     check_request(&req)?;
     let pools = eval_pools(state, &req.splits)?;
-    let regime = spp_baselines::build_regime(&state.settings.regime, &state.spec)
+    let regime = crate::registry::regime(&state.settings.regime, &state.spec)
         .map_err(|e| errors::value(e.to_string()))?;
     let settings = settings_of(state, &req);
     let run_id = req.run_id.clone().unwrap_or_else(|| spp_runner::default_run_id(&settings));

@@ -107,3 +107,30 @@ def test_a_camera_env_without_xdg_runtime_dir_prints_no_driver_error(tmp_path: P
     assert "XDG_RUNTIME_DIR" not in done.stderr, done.stderr
     made = [p for p in tmp_path.iterdir() if p.name.startswith("spp-bench-xdg-")]
     assert len(made) == 1 and (made[0].stat().st_mode & 0o777) == 0o700
+
+
+def test_the_seed_enters_through_reset_as_in_gymnasium() -> None:
+    """Gymnasium's one seed door: ``reset(seed=...)``. The same seed gives the same data
+    (Gymnasium's own ``data_equivalence``), whatever the env saw before; a constructor seed is
+    deprecated and only stands in for a first unseeded ``reset()``."""
+    from gymnasium.utils.env_checker import data_equivalence
+
+    def rollout(envs: gym.vector.VectorEnv, seed: int | None) -> list:
+        out = [envs.reset(seed=seed)[0]]
+        envs.action_space.seed(7)
+        for _ in range(30):
+            out.append(envs.step(envs.action_space.sample())[:4])
+        return out
+
+    a = gym.make_vec("spp_bench/Line-v1", num_envs=3, regime="periodic-100")
+    b = gym.make_vec("spp_bench/Line-v1", num_envs=3, regime="periodic-100")
+    rollout(b, 99)  # another run first: the seed given to reset decides, not the history
+    assert data_equivalence(rollout(a, 5), rollout(b, 5))
+    assert not data_equivalence(rollout(a, 5), rollout(b, 6))
+    with pytest.warns(DeprecationWarning, match=r"reset\(seed=\.\.\.\)"):
+        old = spp_bench.VectorEnv("line", 3, regime="periodic-100", seed=5)
+    assert data_equivalence(rollout(old, None), rollout(a, 5)), "the deprecated seed still works"
+    unseeded = gym.make_vec("spp_bench/Line-v1", num_envs=3, regime="periodic-100")
+    assert data_equivalence(rollout(unseeded, None), rollout(a, 0)), "unseeded: run seed 0"
+    for envs in (a, b, old, unseeded):
+        envs.close()
