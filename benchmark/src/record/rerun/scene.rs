@@ -3,7 +3,7 @@
 
 use rerun::RecordingStream;
 
-use super::err;
+use super::recorder::err;
 use crate::record::RecordError;
 use crate::scene::{PrimitiveShape, ScenePrimitive};
 

@@ -1,5 +1,9 @@
 //! The guard's tests: user files survive, its own folders are replaced, protected paths refused.
 
+use std::fs;
+use std::io;
+use std::path::Path;
+
 use super::*;
 
 fn build_ok(dir: &Path) -> Result<(), io::Error> {
