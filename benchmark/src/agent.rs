@@ -81,6 +81,10 @@ pub enum AgentError {
     /// Any other failure.
     #[error("{0}")]
     Other(String),
+    /// A failure of the agent's own code outside Rust (a Python exception, for example),
+    /// carried whole so that the driver that called into it can hand it back as it was.
+    #[error("{0}")]
+    External(Box<dyn std::error::Error + Send + Sync>),
 }
 
 /// A batched agent over the K envs. Implement `name` and `act`; the rest has defaults.

@@ -6,11 +6,53 @@ use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::PyErr;
 use spp_benchmark::harness::HarnessError;
 use spp_benchmark::results::ResultsError;
-use spp_benchmark::TaskError;
+use spp_benchmark::{AgentError, TaskError};
 use spp_runner::RunnerError;
 
-/// A harness error as the Python exception a user can act on.
+/// A Python exception raised in a callback Rust called (a policy, an agent's `save` or
+/// `load`), carried through the Rust error path as itself (no side channel).
+#[derive(Debug)]
+pub struct Raised {
+    /// What raised it (`the agent's \`save\``, `the Python policy`).
+    pub context: String,
+    /// The exception.
+    pub error: PyErr,
+}
+
+impl std::fmt::Display for Raised {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} raised: {}", self.context, self.error)
+    }
+}
+
+impl std::error::Error for Raised {}
+
+/// `error`, raised by `context`, as an agent error that keeps it.
+pub fn raised(context: impl Into<String>, error: PyErr) -> AgentError {
+    AgentError::External(Box::new(Raised { context: context.into(), error }))
+}
+
+/// The Python exception inside an agent error made by [`raised`], or the error back.
+fn unwrap_raised(e: AgentError) -> Result<PyErr, AgentError> {
+    match e {
+        AgentError::External(b) => match b.downcast::<Raised>() {
+            Ok(r) => Ok(r.error),
+            Err(b) => Err(AgentError::External(b)),
+        },
+        other => Err(other),
+    }
+}
+
+/// A harness error as the Python exception a user can act on (a Python exception that
+/// crossed Rust comes back as itself).
 pub fn harness(e: HarnessError) -> PyErr {
+    let e = match e {
+        HarnessError::Agent(a) => match unwrap_raised(a) {
+            Ok(py_err) => return py_err,
+            Err(a) => HarnessError::Agent(a),
+        },
+        other => other,
+    };
     match &e {
         HarnessError::InvalidAction { .. }
         | HarnessError::ActionCount { .. }
@@ -44,6 +86,13 @@ pyo3::create_exception!(
 /// A runner error: unknown names and bad settings are `ValueError`; training and result-file
 /// errors as [`harness`] and [`results`] map them.
 pub fn runner(e: RunnerError) -> PyErr {
+    let e = match e {
+        RunnerError::Agent(a) => match unwrap_raised(a) {
+            Ok(py_err) => return py_err,
+            Err(a) => RunnerError::Agent(a),
+        },
+        other => other,
+    };
     match e {
         RunnerError::Harness(h) => harness(h),
         RunnerError::Results(r) => results(r),

@@ -67,10 +67,7 @@ pub fn evaluate(py: Python<'_>, policy: Bound<'_, PyAny>, request_json: &str) ->
     let summary = py.detach(|| {
         run_evaluation(&mut tasks, agent_ref.agent(), &eval_spec, &workers, &mut (), None)
     });
-    let summary = summary.map_err(|e| {
-        let fallback = errors::harness(e);
-        agent.error_or(fallback)
-    })?;
+    let summary = summary.map_err(errors::harness)?;
     let record = summary.record(&eval_spec, 0, 0, 0);
     serde_json::to_string(&record).map_err(|e| errors::value(e.to_string()))
 }

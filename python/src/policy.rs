@@ -16,14 +16,12 @@ use crate::{actions, errors, registry};
 /// episode's seeded `agent` stream (for reproducible sampling), `episode_start` a bool per
 /// episode, `prompts` each episode's current instruction (a list of str: text, so not in the
 /// observation dict, as `info["prompt"]` in training). A Python exception inside the policy
-/// is kept and re-raised by the caller.
+/// crosses Rust inside the error ([`errors::raised`]) and is raised as itself.
 pub struct PyPolicy {
     name: String,
     callable: Py<PyAny>,
     layout: ObsLayout,
     space: Space,
-    /// The exception the policy raised, if it did.
-    pub error: Option<PyErr>,
 }
 
 impl PyPolicy {
@@ -34,7 +32,6 @@ impl PyPolicy {
             callable,
             layout: ObsLayout::new(spec, with_state),
             space: spec.action_space.clone(),
-            error: None,
         }
     }
 
@@ -60,11 +57,8 @@ impl Agent for PyPolicy {
     }
 
     fn act(&mut self, mut input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
-        Python::attach(|py| self.call(py, &mut input)).map_err(|e| {
-            let message = e.to_string();
-            self.error = Some(e);
-            AgentError::Other(format!("the Python policy raised: {message}"))
-        })
+        Python::attach(|py| self.call(py, &mut input))
+            .map_err(|e| errors::raised("the Python policy", e))
     }
 }
 
@@ -111,14 +105,6 @@ impl EvalAgent {
         match self {
             EvalAgent::Rust(a) => a.as_mut(),
             EvalAgent::Python(p) => p,
-        }
-    }
-
-    /// The Python exception behind a failed evaluation, else `fallback`.
-    pub fn error_or(&mut self, fallback: PyErr) -> PyErr {
-        match self {
-            EvalAgent::Python(p) => p.error.take().unwrap_or(fallback),
-            EvalAgent::Rust(_) => fallback,
         }
     }
 }

@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use serde::{Deserialize, Serialize};
 use spp_benchmark::harness::{
     check_split_eval_every, evaluate_at_checkpoint, save_run_checkpoint, CheckpointEval,
-    CheckpointSchedule, EvalPool, HarnessError,
+    CheckpointSchedule, EvalPool, EvalSettings, HarnessError,
 };
 use spp_benchmark::results::{ComponentRecord, RunSettings};
 use spp_benchmark::{ObsMode, TaskFactory, TaskOptions};
@@ -216,20 +216,16 @@ pub fn attach(state: &mut EnvState, req: RunRequest, save: Option<Py<PyAny>>) ->
     Ok(root.display().to_string())
 }
 
-/// Calls the agent's `save(dir)` or `load(dir)` (taking the GIL); a Python exception is kept
-/// in `failure` and raised as itself.
+/// Calls the agent's `save(dir)` or `load(dir)` (taking the GIL); a Python exception comes
+/// back as itself through the error ([`errors::raised`]).
 pub(crate) fn call_agent_io(
     callable: Option<&Py<PyAny>>,
     what: &str,
     dir: &Path,
-    failure: &mut Option<PyErr>,
 ) -> Result<(), HarnessError> {
     let Some(callable) = callable else { return Ok(()) };
-    Python::attach(|py| callable.call1(py, (dir.display().to_string(),)).map(|_| ())).map_err(|e| {
-        let message = format!("the agent's `{what}` raised: {e}");
-        *failure = Some(e);
-        HarnessError::Config(message)
-    })
+    Python::attach(|py| callable.call1(py, (dir.display().to_string(),)).map(|_| ()))
+        .map_err(|e| HarnessError::Agent(errors::raised(format!("the agent's `{what}`"), e)))
 }
 
 /// Evaluates `policy` on every split due (all, but a split with its own interval only on it
@@ -255,18 +251,13 @@ pub fn after_step(
         with_state,
     )?;
     let task = state.factory.id();
-    let at = CheckpointEval {
-        task: &task,
+    let settings = EvalSettings {
         episodes: run.record.settings.eval_episodes,
         episode_len: state.spec.defaults.eval_episode_len,
         greedy: run.record.settings.greedy,
-        checkpoint: run.schedule.done,
-        total_steps: steps,
-        resets: totals.resets,
-        since,
         split_eval_every: &run.record.settings.split_eval_every,
-        last,
     };
+    let at = CheckpointEval::due(&task, &settings, &run.schedule, core, since, last);
     let driver = DriverState {
         autoreset: autoreset_name(state.settings.autoreset).into(),
         reset_requests: (0..state.requests.len()).filter(|&i| state.requests[i]).collect(),
@@ -274,8 +265,6 @@ pub fn after_step(
     let driver = serde_json::to_value(driver).map_err(|e| errors::value(e.to_string()))?;
     let out = state.out.as_mut();
     let agent_ref = &mut agent;
-    let mut failure: Option<PyErr> = None;
-    let failure_ref = &mut failure;
     let task_ref = &task;
     let (pools, schedule, save) = (&mut run.pools, &run.schedule, run.save.as_ref());
     // `move`: the closure owns the `&mut` borrows, which may cross to the GIL-free thread.
@@ -290,14 +279,11 @@ pub fn after_step(
             None,
         )?;
         save_run_checkpoint(core, task_ref, schedule, Some(driver), out, |dir| {
-            call_agent_io(save, "save", dir, failure_ref)
+            call_agent_io(save, "save", dir)
         })?;
         Ok::<_, HarnessError>(records)
     });
-    let records = result.map_err(|e| match failure.take() {
-        Some(raised) => raised,
-        None => agent.error_or(errors::harness(e)),
-    })?;
+    let records = result.map_err(errors::harness)?;
     run.record.threads = state.settings.threads;
     spp_runner::session::record_checkpoint(&run.root, &mut run.record, totals)
         .map_err(errors::runner)?;

@@ -118,17 +118,16 @@ fn restore(
 ) -> PyResult<(u64, u64)> {
     let task = state.factory.id();
     let core = state.core.as_mut().expect("started by the caller");
-    let mut failure: Option<PyErr> = None;
     let restored = py.detach(|| {
         restore_run_checkpoint(ckpt, core, &task, schedule, |agent_dir| {
-            call_agent_io(load, "load", agent_dir, &mut failure)
+            call_agent_io(load, "load", agent_dir)
         })
     });
     let restored = match restored {
         Ok(r) => r,
         Err(e) => {
             state.core = None;
-            return Err(failure.take().unwrap_or_else(|| errors::harness(e)));
+            return Err(errors::harness(e));
         }
     };
     let driver: Option<DriverState> = restored.driver.and_then(|v| serde_json::from_value(v).ok());

@@ -22,8 +22,10 @@ def envs() -> spp_bench.VectorEnv:
 def test_unknown_task_split_regime_and_mode_name_the_closest(envs) -> None:
     with pytest.raises(ValueError, match=r"unknown task `lin`.*did you mean `line`"):
         spp_bench.VectorEnv("lin", 1)
-    with pytest.raises(ValueError, match=r"training split; accepted: train"):
-        spp_bench.VectorEnv("line", 1, split="far")
+    with pytest.raises(ValueError, match=r"split of task `line` `farr` \(did you mean `far`"):
+        spp_bench.VectorEnv("line", 1, split="farr")
+    with pytest.raises(ValueError, match=r"episode start `backward`; accepted: reset, solved"):
+        spp_bench.VectorEnv("line", 1, start="backward")
     with pytest.raises(ValueError, match=r"ours-sdt"):
         spp_bench.VectorEnv("line", 1, regime="ours-sdt")
     with pytest.raises(ValueError, match=r"accepted: state, rgb"):

@@ -7,7 +7,8 @@ use std::collections::BTreeMap;
 use crate::agent::Agent;
 use crate::harness::eval::{evaluate, EvalSpec};
 use crate::harness::events::HarnessEvents;
-use crate::harness::schedule::split_is_due;
+use crate::harness::lockstep::Lockstep;
+use crate::harness::schedule::{split_is_due, CheckpointSchedule};
 use crate::harness::workers::Workers;
 use crate::harness::HarnessError;
 use crate::observation::ObsMode;
@@ -97,6 +98,46 @@ pub struct CheckpointEval<'a> {
     pub split_eval_every: &'a BTreeMap<String, u64>,
     /// This is the run's final checkpoint.
     pub last: bool,
+}
+
+/// A run's evaluation settings, the same at every checkpoint.
+#[derive(Clone, Copy, Debug)]
+pub struct EvalSettings<'a> {
+    /// Episodes per split (`None`: each split's own number).
+    pub episodes: Option<u32>,
+    /// Steps per evaluation episode.
+    pub episode_len: u32,
+    /// Greedy evaluation.
+    pub greedy: bool,
+    /// Splits evaluated on a longer interval of their own.
+    pub split_eval_every: &'a BTreeMap<String, u64>,
+}
+
+impl<'a> CheckpointEval<'a> {
+    /// The checkpoint that fell due for the envs of `core` under `schedule` (after its
+    /// `due`): its index, the envs' steps and resets, the window that opened at `since`.
+    /// Every driver builds its checkpoints this way (the trainer and the Python `Run`).
+    pub fn due(
+        task: &'a TaskId,
+        settings: &EvalSettings<'a>,
+        schedule: &CheckpointSchedule,
+        core: &Lockstep,
+        since: u64,
+        last: bool,
+    ) -> Self {
+        Self {
+            task,
+            episodes: settings.episodes,
+            episode_len: settings.episode_len,
+            greedy: settings.greedy,
+            checkpoint: schedule.done,
+            total_steps: core.total_steps(),
+            resets: core.totals().resets,
+            since,
+            split_eval_every: settings.split_eval_every,
+            last,
+        }
+    }
 }
 
 impl CheckpointEval<'_> {

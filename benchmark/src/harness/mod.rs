@@ -26,7 +26,7 @@ use crate::task::TaskError;
 
 pub use counters::{Counters, DetectorCounts, PerGoalKind, ResetCause, ResetCounts};
 pub use eval::{evaluate, EpisodeResult, EvalSpec, EvalSummary};
-pub use eval_pool::{evaluate_at_checkpoint, CheckpointEval, EvalPool, EvalRecorder};
+pub use eval_pool::{evaluate_at_checkpoint, CheckpointEval, EvalPool, EvalRecorder, EvalSettings};
 pub use events::HarnessEvents;
 pub use lockstep::{Lockstep, LockstepConfig, RegimeBuilder, ResolvedEnd};
 pub use persist::{restore_run_checkpoint, save_run_checkpoint, Restored};

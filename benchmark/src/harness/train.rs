@@ -10,7 +10,9 @@ use std::path::Path;
 
 use crate::agent::{ActInput, ActMode, Agent};
 use crate::harness::counters::Counters;
-use crate::harness::eval_pool::{evaluate_at_checkpoint, CheckpointEval, EvalPool, EvalRecorder};
+use crate::harness::eval_pool::{
+    evaluate_at_checkpoint, CheckpointEval, EvalPool, EvalRecorder, EvalSettings,
+};
 use crate::harness::events::HarnessEvents;
 use crate::harness::lockstep::{Lockstep, LockstepConfig, RegimeBuilder};
 use crate::harness::persist::{restore_run_checkpoint, save_run_checkpoint};
@@ -273,18 +275,14 @@ impl<'f> Trainer<'f> {
         since: u64,
         last: bool,
     ) -> Result<Vec<EvalRecord>, HarnessError> {
-        let at = CheckpointEval {
-            task: &self.spec.id,
+        let settings = EvalSettings {
             episodes: self.config.eval_episodes,
             episode_len: self.spec.defaults.eval_episode_len,
             greedy: self.config.greedy,
-            checkpoint: self.schedule.done,
-            total_steps: self.core.total_steps(),
-            resets: self.core.totals().resets,
-            since,
             split_eval_every: &self.config.split_eval_every,
-            last,
         };
+        let at =
+            CheckpointEval::due(&self.spec.id, &settings, &self.schedule, &self.core, since, last);
         let recording = self.recording.as_mut().map(|(episodes, recorder)| EvalRecorder {
             recorder: recorder.as_mut(),
             episodes: last.then_some(episodes.as_slice()),
