@@ -16,7 +16,7 @@ use spp_benchmark::{ObsMode, TaskFactory, TaskMode, TaskOptions, TaskRequest, Ta
 use crate::new_run::NewRun;
 use crate::run_record::{default_run_id, new_record, resumable_record, RecordStart};
 use crate::session::{self, Continuation};
-use crate::{agent_config, memory, train_config, Registry, RunnerError};
+use crate::{agent_config, memory, train_config, Registry, ResumeRefusal, RunnerError};
 
 type Result<T, E = RunnerError> = std::result::Result<T, E>;
 
@@ -267,12 +267,10 @@ fn resumable<'r>(
     let record = resumable_record(dir, allow_commit_change)?;
     let factory = registry.task(&record.settings.task.name)?;
     if factory.id() != record.settings.task {
-        return Err(RunnerError::Invalid(format!(
-            "cannot resume {}: it was run on {}, this spp-bench has {}",
-            dir.display(),
-            record.settings.task,
-            factory.id()
-        )));
+        return Err(RunnerError::CannotResume {
+            dir: dir.to_path_buf(),
+            why: ResumeRefusal::OtherTask { run: record.settings.task, this: factory.id() },
+        });
     }
     Ok((factory, record))
 }

@@ -68,6 +68,27 @@ pub enum RunnerError {
     /// A result file could not be read or written.
     #[error(transparent)]
     Results(#[from] ResultsError),
+    /// A run folder this build cannot continue (nothing is changed).
+    #[error("cannot resume {}: {why}", dir.display())]
+    CannotResume {
+        /// The run folder.
+        dir: PathBuf,
+        /// Why.
+        why: ResumeRefusal,
+    },
+    /// A run whose estimated memory does not fit in the memory available.
+    #[error(
+        "this run needs about {:.1} GiB ({:.1} GiB of observation buffers, {:.1} GiB of \
+         rollout) and {:.1} GiB is free: lower --envs, or the agent's rollout / image_size \
+         (--agent-option rollout=..., image_size=...)",
+        gib(needs.total()), gib(needs.observations), gib(needs.rollout), gib(*free)
+    )]
+    OutOfMemory {
+        /// The estimate.
+        needs: memory::MemoryEstimate,
+        /// Bytes available.
+        free: u64,
+    },
     /// Every checkpoint of a run to resume is damaged: nothing is changed.
     #[error("cannot resume {}: no undamaged checkpoint ({why}); nothing was changed", dir.display())]
     NoUndamagedCheckpoint {
@@ -84,4 +105,56 @@ pub enum RunnerError {
         /// The run folder.
         root: PathBuf,
     },
+}
+
+fn gib(bytes: u64) -> f64 {
+    bytes as f64 / (1u64 << 30) as f64
+}
+
+/// Why a run folder cannot be continued by this build.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ResumeRefusal {
+    /// It was run under another semantics version.
+    OtherSemantics {
+        /// The run's version.
+        run: u32,
+    },
+    /// It is complete.
+    Complete,
+    /// It was last written by the build of another commit (and no commit change is allowed).
+    OtherCommit {
+        /// The run's last commit.
+        run: String,
+    },
+    /// It was run on another version of its task.
+    OtherTask {
+        /// The run's task.
+        run: TaskId,
+        /// This build's.
+        this: TaskId,
+    },
+}
+
+impl std::fmt::Display for ResumeRefusal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ResumeRefusal::OtherSemantics { run } => write!(
+                f,
+                "it was run under semantics version {run}; this spp-bench has {} and cannot \
+                 continue it with the same meaning: start a new run",
+                spp_benchmark::results::SEMANTICS_VERSION
+            ),
+            ResumeRefusal::Complete => f.write_str("it is a complete run; nothing to resume"),
+            ResumeRefusal::OtherCommit { run } => write!(
+                f,
+                "it was last written by the build of commit {run}, this is {GIT_COMMIT}: its \
+                 records would mix two versions of the code; resume it with that build, or pass \
+                 --allow-commit-change (Python: `allow_commit_change=True`) to continue anyway \
+                 (the commits are recorded in run.json)"
+            ),
+            ResumeRefusal::OtherTask { run, this } => {
+                write!(f, "it was run on {run}, this spp-bench has {this}")
+            }
+        }
+    }
 }

@@ -71,17 +71,8 @@ pub fn available_memory() -> Option<u64> {
 /// Refuses an estimate above 90 % of `available` bytes, naming what to lower.
 pub fn check_fits(estimate: &MemoryEstimate, available: Option<u64>) -> Result<(), RunnerError> {
     let Some(free) = available else { return Ok(()) };
-    let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
     if estimate.total() as f64 > 0.9 * free as f64 {
-        return Err(RunnerError::Invalid(format!(
-            "this run needs about {:.1} GiB ({:.1} GiB of observation buffers, {:.1} GiB of \
-             rollout) and {:.1} GiB is free: lower --envs, or the agent's rollout / \
-             image_size (--agent-option rollout=..., image_size=...)",
-            gib(estimate.total()),
-            gib(estimate.observations),
-            gib(estimate.rollout),
-            gib(free)
-        )));
+        return Err(RunnerError::OutOfMemory { needs: *estimate, free });
     }
     Ok(())
 }
@@ -93,7 +84,9 @@ mod tests {
     #[test]
     fn a_run_over_the_free_memory_is_refused_with_its_figures() {
         let e = MemoryEstimate { observations: 3 << 30, rollout: 20 << 30 };
-        let msg = check_fits(&e, Some(16 << 30)).unwrap_err().to_string();
+        let err = check_fits(&e, Some(16 << 30)).unwrap_err();
+        assert!(matches!(err, RunnerError::OutOfMemory { free, .. } if free == 16 << 30));
+        let msg = err.to_string();
         assert!(msg.contains("about 23.0 GiB") && msg.contains("16.0 GiB is free"), "{msg}");
         check_fits(&e, Some(64 << 30)).unwrap();
         check_fits(&e, None).unwrap();

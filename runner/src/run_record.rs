@@ -12,7 +12,7 @@ use spp_benchmark::results::{
 };
 use spp_benchmark::TaskSpec;
 
-use crate::{cpu, provenance, track, RunnerError, CRATE_VERSION, GIT_COMMIT};
+use crate::{cpu, provenance, track, ResumeRefusal, RunnerError, CRATE_VERSION, GIT_COMMIT};
 
 /// What a new run's record is made of besides its settings.
 pub struct RecordStart {
@@ -125,26 +125,15 @@ pub fn default_run_id(s: &RunSettings) -> String {
 /// version, not complete, last written by this commit (unless `allow_commit_change`).
 pub fn resumable_record(dir: &Path, allow_commit_change: bool) -> Result<RunRecord, RunnerError> {
     let record = read_run(dir, CRATE_VERSION)?;
-    let refuse =
-        |why: String| RunnerError::Invalid(format!("cannot resume {}: {why}", dir.display()));
+    let refuse = |why| RunnerError::CannotResume { dir: dir.to_path_buf(), why };
     if record.semantics_version != SEMANTICS_VERSION {
-        return Err(refuse(format!(
-            "it was run under semantics version {}; this spp-bench has {} and cannot continue \
-             it with the same meaning: start a new run",
-            record.semantics_version, SEMANTICS_VERSION
-        )));
+        return Err(refuse(ResumeRefusal::OtherSemantics { run: record.semantics_version }));
     }
     if record.status == RunStatus::Complete {
-        return Err(refuse("it is a complete run; nothing to resume".into()));
+        return Err(refuse(ResumeRefusal::Complete));
     }
     if record.last_commit() != GIT_COMMIT && !allow_commit_change {
-        return Err(refuse(format!(
-            "it was last written by the build of commit {}, this is {GIT_COMMIT}: its records \
-             would mix two versions of the code; resume it with that build, or pass \
-             --allow-commit-change (Python: `allow_commit_change=True`) to continue anyway (the \
-             commits are recorded in run.json)",
-            record.last_commit()
-        )));
+        return Err(refuse(ResumeRefusal::OtherCommit { run: record.last_commit().to_string() }));
     }
     Ok(record)
 }

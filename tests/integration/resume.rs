@@ -96,3 +96,20 @@ fn a_corrupt_task_snapshot_is_a_clear_error() {
     let err = t.restore(&ckpt, &mut Tally::default()).unwrap_err().to_string();
     assert!(err.contains("env 2") && err.contains("snapshot"), "{err}");
 }
+
+#[test]
+fn a_refused_resume_says_why_in_a_type_a_caller_can_match() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = common::line_run(tmp.path(), "done", "400", "2", &["--agent", "random"]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let dir = tmp.path().join("done");
+    let err = spp_runner::resumable_record(&dir, false).unwrap_err();
+    assert!(
+        matches!(&err, spp_runner::RunnerError::CannotResume { why: spp_runner::ResumeRefusal::Complete, dir: d } if *d == dir),
+        "{err}"
+    );
+    assert_eq!(
+        err.to_string(),
+        format!("cannot resume {}: it is a complete run; nothing to resume", dir.display())
+    );
+}
