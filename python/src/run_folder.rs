@@ -10,8 +10,8 @@ use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use serde::{Deserialize, Serialize};
 use spp_benchmark::harness::{
-    check_split_eval_every, evaluate_at_checkpoint, save_run_checkpoint, CheckpointEval,
-    CheckpointSchedule, EvalPool, EvalSettings, HarnessError,
+    check_split_eval_every, CheckpointSchedule, CheckpointStep, EvalPool, EvalSettings,
+    HarnessError,
 };
 use spp_benchmark::results::{ComponentRecord, RunSettings};
 use spp_benchmark::{ObsMode, TaskFactory, TaskOptions};
@@ -238,9 +238,9 @@ pub fn after_step(
 ) -> PyResult<Vec<String>> {
     let Some(core) = state.core.as_mut() else { return Ok(Vec::new()) };
     let Some(run) = state.run.as_mut() else { return Ok(Vec::new()) };
-    let steps = core.total_steps();
-    let since = run.schedule.window_start();
-    let Some(last) = run.schedule.due(steps) else { return Ok(Vec::new()) };
+    let Some(due) = run.schedule.due_checkpoint(core.total_steps()) else {
+        return Ok(Vec::new());
+    };
     let totals = core.totals();
     let with_state = state.layout.has_state();
     let mut agent = EvalAgent::resolve(
@@ -251,37 +251,27 @@ pub fn after_step(
         with_state,
     )?;
     let task = state.factory.id();
+    let driver = DriverState {
+        autoreset: autoreset_name(state.settings.autoreset).into(),
+        reset_requests: (0..state.requests.len()).filter(|&i| state.requests[i]).collect(),
+    };
+    let driver = serde_json::to_value(driver).map_err(|e| errors::value(e.to_string()))?;
     let settings = EvalSettings {
         episodes: run.record.settings.eval_episodes,
         episode_len: state.spec.defaults.eval_episode_len,
         greedy: run.record.settings.greedy,
         split_eval_every: &run.record.settings.split_eval_every,
     };
-    let at = CheckpointEval::due(&task, &settings, &run.schedule, core, since, last);
-    let driver = DriverState {
-        autoreset: autoreset_name(state.settings.autoreset).into(),
-        reset_requests: (0..state.requests.len()).filter(|&i| state.requests[i]).collect(),
-    };
-    let driver = serde_json::to_value(driver).map_err(|e| errors::value(e.to_string()))?;
     let out = state.out.as_mut();
-    let agent_ref = &mut agent;
-    let task_ref = &task;
+    let (agent_ref, task_ref) = (&mut agent, &task);
     let (pools, schedule, save) = (&mut run.pools, &run.schedule, run.save.as_ref());
     // `move`: the closure owns the `&mut` borrows, which may cross to the GIL-free thread.
     let result = py.detach(move || {
-        let records = evaluate_at_checkpoint(
-            pools,
-            agent_ref.agent(),
-            &at,
-            core.workers(),
-            out,
-            &mut (),
-            None,
-        )?;
-        save_run_checkpoint(core, task_ref, schedule, Some(driver), out, |dir| {
+        let step = CheckpointStep { core, schedule, pools, task: task_ref, settings, out };
+        step.take(due, agent_ref.agent(), &mut (), None, Some(driver), |_, dir| {
             call_agent_io(save, "save", dir)
-        })?;
-        Ok::<_, HarnessError>(records)
+        })
+        .map(|(records, _)| records)
     });
     let records = result.map_err(errors::harness)?;
     run.record.threads = state.settings.threads;

@@ -2,6 +2,7 @@
 
 pub mod checkpoint;
 pub mod checkpoint_manifest;
+pub mod checkpoint_step;
 pub mod counters;
 pub mod env_slot;
 pub mod eval;
@@ -24,13 +25,16 @@ use crate::results::ResultsError;
 use crate::space::{ActionError, Space};
 use crate::task::TaskError;
 
+pub use checkpoint_step::CheckpointStep;
 pub use counters::{Counters, DetectorCounts, PerGoalKind, ResetCause, ResetCounts};
 pub use eval::{evaluate, EpisodeResult, EvalSpec, EvalSummary};
 pub use eval_pool::{evaluate_at_checkpoint, CheckpointEval, EvalPool, EvalRecorder, EvalSettings};
 pub use events::HarnessEvents;
 pub use lockstep::{Lockstep, LockstepConfig, RegimeBuilder, ResolvedEnd};
 pub use persist::{restore_run_checkpoint, save_run_checkpoint, Restored};
-pub use schedule::{check_eval_every, check_split_eval_every, split_is_due, CheckpointSchedule};
+pub use schedule::{
+    check_eval_every, check_split_eval_every, split_is_due, CheckpointSchedule, DueCheckpoint,
+};
 pub use scripted::{check_scripts, drive_scripted, EpisodeStart, ScriptedCounts, ScriptedDrive};
 pub use train::{RunSummary, TrainConfig, Trainer};
 pub use workers::{Parallelism, Workers};

@@ -37,6 +37,13 @@ impl CheckpointSchedule {
         steps >= self.train_steps
     }
 
+    /// [`Self::due`] with the window it closes: the checkpoint that falls at `steps`, if one
+    /// does (the schedule moves past it).
+    pub fn due_checkpoint(&mut self, steps: u64) -> Option<DueCheckpoint> {
+        let since = self.window_start();
+        self.due(steps).map(|last| DueCheckpoint { since, last })
+    }
+
     /// Called after each lockstep with the env steps so far: `Some(last)` when a checkpoint
     /// falls now (`last`: it is the final one), and the schedule moves past it.
     pub fn due(&mut self, steps: u64) -> Option<bool> {
@@ -49,6 +56,15 @@ impl CheckpointSchedule {
         }
         Some(steps >= self.train_steps)
     }
+}
+
+/// A checkpoint that fell due: where its window opened and whether it is the run's last.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DueCheckpoint {
+    /// [`CheckpointSchedule::window_start`] before the checkpoint fell.
+    pub since: u64,
+    /// It is the final checkpoint.
+    pub last: bool,
 }
 
 /// Whether a checkpoint at `steps` env steps (`last`: the final one) evaluates a split whose

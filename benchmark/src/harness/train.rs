@@ -9,14 +9,15 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::agent::{ActInput, ActMode, Agent};
+use crate::harness::checkpoint_step::CheckpointStep;
 use crate::harness::counters::Counters;
-use crate::harness::eval_pool::{
-    evaluate_at_checkpoint, CheckpointEval, EvalPool, EvalRecorder, EvalSettings,
-};
+use crate::harness::eval_pool::{EvalPool, EvalRecorder, EvalSettings};
 use crate::harness::events::HarnessEvents;
 use crate::harness::lockstep::{Lockstep, LockstepConfig, RegimeBuilder};
-use crate::harness::persist::{restore_run_checkpoint, save_run_checkpoint};
-use crate::harness::schedule::{check_eval_every, check_split_eval_every, CheckpointSchedule};
+use crate::harness::persist::restore_run_checkpoint;
+use crate::harness::schedule::{
+    check_eval_every, check_split_eval_every, CheckpointSchedule, DueCheckpoint,
+};
 use crate::harness::workers::{Parallelism, Workers};
 use crate::harness::HarnessError;
 use crate::observation::ObsMode;
@@ -202,7 +203,8 @@ impl<'f> Trainer<'f> {
     ) -> Result<RunSummary, HarnessError> {
         let mut evals = Vec::new();
         if self.config.train_steps == 0 {
-            evals.extend(self.evaluate_all(agent, out, events, 0, true)?);
+            let only = DueCheckpoint { since: 0, last: true };
+            evals.extend(self.checkpoint(only, agent, out, events, false)?);
             self.finish_recording()?;
             return Ok(RunSummary { totals: self.totals(), evals });
         }
@@ -218,10 +220,8 @@ impl<'f> Trainer<'f> {
                     return Err(HarnessError::Interrupted { at_step: steps });
                 }
             }
-            let since = self.schedule.window_start();
-            if let Some(last) = self.schedule.due(steps) {
-                evals.extend(self.evaluate_all(agent, out, events, since, last)?);
-                self.save_checkpoint(agent, out, events)?;
+            if let Some(due) = self.schedule.due_checkpoint(steps) {
+                evals.extend(self.checkpoint(due, agent, out, events, true)?);
             }
         }
         events.train_progress(&self.totals());
@@ -267,35 +267,44 @@ impl<'f> Trainer<'f> {
         agent.observe(&transitions).map_err(HarnessError::Agent)
     }
 
-    fn evaluate_all(
+    /// The checkpoint `due`: evaluates every split due (the recorder records its chosen
+    /// episodes at the last) and, when `save`, saves the checkpoint ([`CheckpointStep`], the
+    /// step the Python `Run` takes too).
+    fn checkpoint(
         &mut self,
+        due: DueCheckpoint,
         agent: &mut dyn Agent,
         out: &mut dyn RunOutput,
         events: &mut dyn HarnessEvents,
-        since: u64,
-        last: bool,
+        save: bool,
     ) -> Result<Vec<EvalRecord>, HarnessError> {
-        let settings = EvalSettings {
-            episodes: self.config.eval_episodes,
-            episode_len: self.spec.defaults.eval_episode_len,
-            greedy: self.config.greedy,
-            split_eval_every: &self.config.split_eval_every,
-        };
-        let at =
-            CheckpointEval::due(&self.spec.id, &settings, &self.schedule, &self.core, since, last);
         let recording = self.recording.as_mut().map(|(episodes, recorder)| EvalRecorder {
             recorder: recorder.as_mut(),
-            episodes: last.then_some(episodes.as_slice()),
+            episodes: due.last.then_some(episodes.as_slice()),
         });
-        evaluate_at_checkpoint(
-            &mut self.eval_pools,
-            agent,
-            &at,
-            self.core.workers(),
+        let mut step = CheckpointStep {
+            core: &self.core,
+            schedule: &self.schedule,
+            pools: &mut self.eval_pools,
+            task: &self.spec.id,
+            settings: EvalSettings {
+                episodes: self.config.eval_episodes,
+                episode_len: self.spec.defaults.eval_episode_len,
+                greedy: self.config.greedy,
+                split_eval_every: &self.config.split_eval_every,
+            },
             out,
-            events,
-            recording,
-        )
+        };
+        if !save {
+            return step.evaluate(due, agent, events, recording);
+        }
+        let (records, saved) = step.take(due, agent, events, recording, None, |agent, dir| {
+            agent.save(dir).map_err(HarnessError::Agent)
+        })?;
+        if let Some(path) = saved {
+            events.checkpoint_saved(&path, &self.totals());
+        }
+        Ok(records)
     }
 
     /// Simulator provenance reported by the first task instance.
@@ -329,21 +338,5 @@ impl<'f> Trainer<'f> {
                 agent.load(d).map_err(HarnessError::Agent)
             })?;
         Ok((restored.train_log_bytes, restored.eval_log_bytes))
-    }
-
-    fn save_checkpoint(
-        &mut self,
-        agent: &mut dyn Agent,
-        out: &mut dyn RunOutput,
-        events: &mut dyn HarnessEvents,
-    ) -> Result<(), HarnessError> {
-        let saved =
-            save_run_checkpoint(&self.core, &self.spec.id, &self.schedule, None, out, |d| {
-                agent.save(d).map_err(HarnessError::Agent)
-            })?;
-        if let Some(path) = saved {
-            events.checkpoint_saved(&path, &self.totals());
-        }
-        Ok(())
     }
 }
