@@ -9,8 +9,8 @@ use glam::Vec3;
 use spp_benchmark::{ActInput, Action, Agent, AgentError};
 
 use super::layout::{BACKWARD_HEAD, HAND_START, PEG_HALF};
-use super::oracle::{act, reach_and_close, Memory, CARRY_Z, STANDOFF};
-use super::privileged::{self, Privileged};
+use super::oracle::{act, act_per_env, reach_and_close, Memory, CARRY_Z, STANDOFF};
+use super::privileged::Privileged;
 use super::recipe::BoxLayout;
 use super::start_test::peg_lies_at_start;
 
@@ -74,22 +74,7 @@ impl Agent for SawyerPegBackwardOracle {
     }
 
     fn act(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
-        let records =
-            privileged::records(input.privileged, input.observations.len(), "backward oracle")?;
-        let mut out = Vec::with_capacity(records.len());
-        for (i, p) in records.into_iter().enumerate() {
-            let env = input.envs[i];
-            let mut mem = match self.memory.get(&env) {
-                Some(m) if !input.phase_start[i] => *m,
-                _ => Memory::default(),
-            };
-            mem.see(&p);
-            let a = decide(&p, &mem);
-            mem.acted(&p, &a);
-            self.memory.insert(env, mem);
-            out.push(Action::MultiDiscrete(a.to_vec()));
-        }
-        Ok(out)
+        act_per_env(&mut self.memory, &input, "backward oracle", decide)
     }
 
     fn uses_privileged_state(&self) -> bool {

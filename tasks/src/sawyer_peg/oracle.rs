@@ -127,28 +127,40 @@ fn decide(p: &Privileged, mem: &Memory) -> [u32; 4] {
     act(delta, 1.0)
 }
 
+/// The batched `act` of a Sawyer-Peg scripted agent: each env's privileged record and memory
+/// (cleared at a phase start, updated around `decide`), one action per env. `who` names the
+/// agent in errors.
+pub(super) fn act_per_env(
+    memory: &mut BTreeMap<usize, Memory>,
+    input: &ActInput<'_>,
+    who: &str,
+    decide: fn(&Privileged, &Memory) -> [u32; 4],
+) -> Result<Vec<Action>, AgentError> {
+    let records = privileged::records(input.privileged, input.observations.len(), who)?;
+    let mut out = Vec::with_capacity(records.len());
+    for (i, p) in records.into_iter().enumerate() {
+        let env = input.envs[i];
+        let mut mem = if input.phase_start[i] {
+            Memory::default()
+        } else {
+            memory.get(&env).copied().unwrap_or_default()
+        };
+        mem.see(&p);
+        let a = decide(&p, &mem);
+        mem.acted(&p, &a);
+        memory.insert(env, mem);
+        out.push(Action::MultiDiscrete(a.to_vec()));
+    }
+    Ok(out)
+}
+
 impl Agent for SawyerPegOracle {
     fn name(&self) -> String {
         "oracle".into()
     }
 
     fn act(&mut self, input: ActInput<'_>) -> Result<Vec<Action>, AgentError> {
-        let records = privileged::records(input.privileged, input.observations.len(), "oracle")?;
-        let mut out = Vec::with_capacity(records.len());
-        for (i, p) in records.into_iter().enumerate() {
-            let env = input.envs[i];
-            let mut mem = if input.phase_start[i] {
-                Memory::default()
-            } else {
-                self.memory.get(&env).copied().unwrap_or_default()
-            };
-            mem.see(&p);
-            let a = decide(&p, &mem);
-            mem.acted(&p, &a);
-            self.memory.insert(env, mem);
-            out.push(Action::MultiDiscrete(a.to_vec()));
-        }
-        Ok(out)
+        act_per_env(&mut self.memory, &input, "oracle", decide)
     }
 
     fn uses_privileged_state(&self) -> bool {
